@@ -1,0 +1,56 @@
+#include "core/conversion.hpp"
+
+#include <cmath>
+#include <glm/matrix.hpp>
+
+#include "core/basis.hpp"
+
+namespace vks {
+namespace {
+
+bool invertible(const glm::dmat4& m) {
+  // Relative to the matrix's scale: these matrices have entries of order one.
+  return std::abs(glm::determinant(m)) > 1e-12;
+}
+
+}  // namespace
+
+Segment apply_rows(const glm::dmat4& m, const Segment& g) {
+  Segment out{};
+  for (int i = 0; i < 4; ++i) {
+    Vec3 row(0.0);
+    for (int j = 0; j < 4; ++j) row += m[j][i] * g[static_cast<std::size_t>(j)];
+    out[static_cast<std::size_t>(i)] = row;
+  }
+  return out;
+}
+
+Segment to_power(const glm::dmat4& basis, const Segment& geometry) {
+  return apply_rows(basis, geometry);
+}
+
+Segment to_bezier(const glm::dmat4& basis, const Segment& geometry) {
+  const glm::dmat4 bezier_inverse = glm::inverse(basis_matrix(BasisType::Bezier));
+  return apply_rows(bezier_inverse * basis, geometry);
+}
+
+std::optional<Segment> from_bezier(const glm::dmat4& basis, const Segment& bezier) {
+  if (!invertible(basis)) return std::nullopt;
+  return apply_rows(glm::inverse(basis) * basis_matrix(BasisType::Bezier), bezier);
+}
+
+std::optional<Segment> from_power(const glm::dmat4& basis, const Segment& power) {
+  if (!invertible(basis)) return std::nullopt;
+  return apply_rows(glm::inverse(basis), power);
+}
+
+CurvePoint evaluate_matrix_form(const glm::dmat4& basis, const Segment& geometry, double u) {
+  const Segment c = to_power(basis, geometry);
+  CurvePoint out;
+  out.position = ((c[0] * u + c[1]) * u + c[2]) * u + c[3];
+  out.d1 = (3.0 * c[0] * u + 2.0 * c[1]) * u + c[2];
+  out.d2 = 6.0 * c[0] * u + 2.0 * c[1];
+  return out;
+}
+
+}  // namespace vks
