@@ -15,7 +15,10 @@ option(VKSPLINE_WERROR "Treat warnings in our own code as errors" ON)
 add_library(vkspline_warnings INTERFACE)
 target_compile_options(vkspline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
-                       $<$<BOOL:${VKSPLINE_WERROR}>:-Werror>)
+                       $<$<BOOL:${VKSPLINE_WERROR}>:-Werror>
+                       # GCC 12 at -O3 reports std::string concatenation as overlapping
+                       # memcpy (GCC bug 105329), a false positive.
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

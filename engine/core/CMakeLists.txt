@@ -7,6 +7,7 @@ add_library(engine_core STATIC
   lagrange.cpp
   reference.cpp
   spline.cpp
+  subdivision.cpp
   track_io.cpp
   tridiagonal.cpp
 )

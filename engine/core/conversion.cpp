@@ -1,5 +1,6 @@
 #include "core/conversion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/matrix.hpp>
 
@@ -8,9 +9,21 @@
 namespace vks {
 namespace {
 
+double norm1(const glm::dmat4& m) {
+  double best = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    best = std::max(best, std::abs(m[c][0]) + std::abs(m[c][1]) + std::abs(m[c][2]) + std::abs(m[c][3]));
+  }
+  return best;
+}
+
+// Singular in double precision: the condition number says how much of a result an inverse
+// would lose (the determinant does not: Catmull-Rom's is s^2 while its condition grows only
+// like 36/s).
 bool invertible(const glm::dmat4& m) {
-  // Relative to the matrix's scale: these matrices have entries of order one.
-  return std::abs(glm::determinant(m)) > 1e-12;
+  if (glm::determinant(m) == 0.0) return false;
+  const double condition = norm1(m) * norm1(glm::inverse(m));
+  return std::isfinite(condition) && condition < 1e15;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <stdexcept>
 
 namespace vks {
 
@@ -43,6 +44,7 @@ double ReferenceEvaluator::curvature(std::size_t segment, double u) const {
 }
 
 CurvePoint ReferenceEvaluator::at_global(double t) const {
+  if (std::isnan(t)) throw std::domain_error("the global curve parameter is NaN");
   const double count = static_cast<double>(bezier_.size());
   t = std::clamp(t, 0.0, count);
   const double k = std::min(std::floor(t), count - 1.0);

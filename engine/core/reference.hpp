@@ -38,7 +38,8 @@ class ReferenceEvaluator {
   double curvature(std::size_t segment, double u) const;
 
   // The global parameter t in [0, segment_count]: segment floor(t), u = t - floor(t); t equal
-  // to segment_count is the end of the last segment. t outside the range is clamped.
+  // to segment_count is the end of the last segment. t outside the range is clamped; NaN
+  // throws std::domain_error.
   CurvePoint at_global(double t) const;
 
  private:

@@ -1,11 +1,25 @@
 // Tracks: one or more curves read from a file, and the loaders of every track format.
 //
 // Formats (see README.md, "Track files"):
-//  - classic course spline files `.sp`: a header `N` or `N T`, then N lines `x y z` (z up);
+//  - classic course spline files `.sp`: a header `N` or `N T` (T, the course's unused
+//    "type", is read and ignored), then N lines `x y z`, z up unless LoadOptions says y;
 //  - classic track lists (any other extension, e.g. `track.txt`): a count, then that many
-//    `.sp` paths relative to the list's folder;
+//    whitespace-separated paths relative to the list's folder, each a `.sp`, a `.json` or
+//    another list (nesting is limited, so a list including itself fails cleanly);
 //  - the native JSON format `.json`, which also carries basis, tension, closed flag, axis
-//    convention, name, and room for knots and weights.
+//    convention, name, and room for knots and weights:
+//
+//      {"format": "vkspline-track", "version": 1, "name": "showcase", "up": "z",
+//       "curves": [{"name": "main", "basis": "catmull-rom", "tension": 0.5, "closed": true,
+//                   "points": [[x, y, z], ...], "degree": 3, "knots": [...],
+//                   "weights": [...]}]}
+//
+//    "format", "version" and "curves" (a non-empty array) and each curve's "points" are
+//    required; everything else is optional ("up" defaults to "z", a curve without "basis"
+//    gets the default CurveSpec). Unknown keys are errors naming the key, so a typo such as
+//    "tensoin" cannot be silently ignored. "degree" must be 3 (every basis is cubic);
+//    "knots" (non-decreasing) and "weights" (positive, one per point) are kept in the Curve
+//    but the uniform bases do not use them yet, so their presence adds a TrackWarning.
 // Every loaded point is in the engine's convention: z is up.
 #pragma once
 
@@ -22,9 +36,16 @@
 
 namespace vks {
 
+// The native format's identification: "format" and the newest "version" this loader reads.
+inline constexpr std::string_view kTrackFormat = "vkspline-track";
+inline constexpr int kTrackFormatVersion = 1;
+
 // The axis a file calls "up". Loaders convert y-up data to z-up:
 // (x, y, z)_zup = (x, -z, y)_yup, the inverse of the 2023 starter's (x, z, -y) remap.
 enum class UpAxis { Z, Y };
+
+// A point of a file whose up axis is `up`, in the engine's z-up convention.
+Vec3 to_z_up(const Vec3& point, UpAxis up);
 
 // A bad track file: which file, which line (1-based; 0 when not tied to a line) and what
 // was expected. what() is "FILE:LINE: MESSAGE".
@@ -41,7 +62,8 @@ class TrackError : public std::runtime_error {
   std::string message_;
 };
 
-// Legal but worth telling: consecutive duplicate points (they make zero tangents).
+// Legal but worth telling: consecutive duplicate points (they make zero tangents), knots
+// or weights the uniform bases ignore.
 struct TrackWarning {
   std::string file;
   std::size_t line = 0;
@@ -49,12 +71,14 @@ struct TrackWarning {
 };
 
 struct Curve {
-  std::string name;
+  std::string name;  // .sp: the file's stem; JSON: "name", else "curve K" (1-based)
   std::vector<Vec3> points;
-  CurveSpec spec;             // from the file where it says; defaults otherwise
+  CurveSpec spec;               // from the file where it says; defaults otherwise
   bool spec_from_file = false;  // true when the file named the basis (JSON does, .sp cannot)
-  std::string file;           // where the curve came from, for error messages
-  std::size_t line = 0;       // the line of its header (or of its JSON object)
+  std::string file;             // where the curve came from, for error messages
+  std::size_t line = 0;         // the line of its header (or of its JSON object)
+  std::vector<double> knots;    // JSON "knots", kept for non-uniform bases (unused so far)
+  std::vector<double> weights;  // JSON "weights", one per point (unused so far)
 };
 
 struct Track {
@@ -72,15 +96,24 @@ struct LoadOptions {
   std::size_t max_points = std::size_t{1} << 26;
 };
 
-// Loads any supported track file, chosen by extension (.sp, .json, else a track list).
-// Throws TrackError for a missing or unreadable file, an empty file, a header claiming more
-// points than the file has, non-numeric tokens, NaN/Inf, a count above the limits.
+// Loads any supported track file, chosen by extension (.sp, .json, case-insensitive; else
+// a track list). Throws TrackError for a missing or unreadable file, an empty file, a file
+// over the size limit, a bad header, a header claiming more or fewer points than the file
+// has, non-numeric tokens, a line without exactly 3 numbers, NaN/Inf, a count above the
+// limits, invalid JSON or JSON that does not follow the schema above.
 Track load_track(const std::filesystem::path& path, const LoadOptions& options = {});
 
 // The same parsers on text already in memory; `file` is only used in messages and to
-// resolve a track list's relative paths (against its parent folder).
+// resolve a track list's relative paths (against its parent folder). The Track's name is
+// the file's stem unless the JSON names it.
 Curve parse_sp(std::string_view text, const std::string& file, const LoadOptions& options = {});
+// As above, appending the file's warnings (duplicate points) to `warnings`.
+Curve parse_sp(std::string_view text, const std::string& file, const LoadOptions& options,
+               std::vector<TrackWarning>& warnings);
 Track parse_json_track(std::string_view text, const std::string& file,
+                       const LoadOptions& options = {});
+// A track list; its entries are loaded from disk with load_track's rules.
+Track parse_track_list(std::string_view text, const std::string& file,
                        const LoadOptions& options = {});
 
 // Builds the curve as a spline with the given spec. Throws TrackError naming the curve's
@@ -88,7 +121,12 @@ Track parse_json_track(std::string_view text, const std::string& file,
 // or the required form).
 Spline make_spline(const Curve& curve, const CurveSpec& spec);
 
-// Writes the native JSON format (z up), loadable by load_track.
+// Writes the native JSON format (z up), loadable by load_track, one point per line. Doubles
+// are written in a form that parses back to the same bits (nlohmann's), so loading the
+// output gives back identical points. "basis" is written only when spec_from_file is set,
+// "closed" and "tension" also when they differ from the defaults, so that the spec and
+// spec_from_file round-trip too. Throws TrackError for what load_track would refuse: a
+// non-finite value (JSON cannot hold one), a curve without points, a track without curves.
 std::string to_json(const Track& track);
 
 }  // namespace vks

@@ -24,9 +24,10 @@
    1.0,  0.0,  0.0,  0.0
 
 // Catmull-Rom with tension s, G = (p0, p1, p2, p3); the curve runs from p1 to p2.
-// B(s) = s * K1 + K0.
+// B(s) = s * K1 + K0; at s = 1/2 the familiar rows (-1 3 -3 1)/2, (2 -5 4 -1)/2, (-1 0 1 0)/2,
+// (0 2 0 0)/2.
 #define VKS_CATMULL_ROM_K1_ROWS \
-  -1.0,  1.0, -1.0,  1.0, \
+  -1.0, -1.0,  1.0,  1.0, \
    2.0,  1.0, -2.0, -1.0, \
   -1.0,  0.0,  1.0,  0.0, \
    0.0,  0.0,  0.0,  0.0

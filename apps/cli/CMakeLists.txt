@@ -1,0 +1,18 @@
+find_package(CLI11 REQUIRED)
+
+add_executable(vkspline
+  main.cpp
+  check_command.cpp
+  sample_command.cpp
+  sample_writer.cpp
+  svg_plot.cpp
+  tessellate_command.cpp
+  track_selection.cpp
+)
+target_link_libraries(vkspline PRIVATE engine_core CLI11::CLI11 vkspline_warnings)
+if(TARGET engine_gpu)
+  target_link_libraries(vkspline PRIVATE engine_gpu)
+  target_compile_definitions(vkspline PRIVATE VKSPLINE_HAVE_GPU=1)
+endif()
+# The binary lands at build/<preset>/vkspline so the README's commands stay short.
+set_target_properties(vkspline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

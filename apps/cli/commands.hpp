@@ -1,0 +1,42 @@
+// The vkspline subcommands. Each returns the process exit code; errors reach the caller as
+// exceptions (TrackError, std::invalid_argument, std::runtime_error) that main() prints.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "track_selection.hpp"
+
+namespace vks::cli {
+
+struct SampleOptions {
+  CurveOptions curve;
+  std::size_t per_segment = 16;
+  std::string backend = "cpu";
+  std::string out;     // empty or "-": standard output
+  std::string format = "csv";
+  std::string svg;     // empty: no picture
+  int device = -1;     // GPU backend: device index, -1 = automatic
+};
+int run_sample(const SampleOptions& options);
+
+struct CheckOptions {
+  CurveOptions curve;
+  bool joints = false;  // print every joint, not only the summary and the worst
+};
+int run_check(const CheckOptions& options);
+
+struct TessellateOptions {
+  CurveOptions curve;
+  std::optional<double> max_length;  // guaranteed: every line at most L
+  std::optional<double> tolerance;   // guaranteed: the curve within T of every line
+  std::optional<double> recursive;   // the classic midpoint recursion with length L
+  std::uint32_t max_depth = 20;
+  std::string backend = "cpu";
+  std::string out;
+};
+int run_tessellate(const TessellateOptions& options);
+
+}  // namespace vks::cli

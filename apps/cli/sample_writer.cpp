@@ -1,0 +1,131 @@
+#include "sample_writer.hpp"
+
+#include <bit>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+
+namespace vks::cli {
+namespace {
+
+constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+static_assert(std::endian::native == std::endian::little,
+              "the binary sample format is little-endian; add a byte swap for this target");
+
+// One CSV line: curve, segment, u, then the values; each number the shortest round-trip
+// decimal. The longest line (nine numbers of at most 24 characters) fits with room to spare.
+template <typename T>
+void put_csv_line(BufferedOutput& out, std::size_t curve, std::size_t segment, double u,
+                  std::span<const T> values) {
+  char line[512];
+  char* const end = line + sizeof(line) - 1;  // one byte kept for the newline
+  char* p = std::to_chars(line, end, curve).ptr;
+  auto field = [&](auto value) {
+    if (p == end) return;
+    *p++ = ',';
+    p = std::to_chars(p, end, value).ptr;
+  };
+  field(segment);
+  field(u);
+  for (T value : values) field(value);
+  *p++ = '\n';
+  out.put(line, static_cast<std::size_t>(p - line));
+}
+
+}  // namespace
+
+BufferedOutput::BufferedOutput(const std::string& path, bool binary)
+    : path_(path.empty() ? "-" : path), buffer_(kBufferBytes) {
+  if (path_ == "-") {
+    file_ = stdout;
+    return;
+  }
+  file_ = std::fopen(path_.c_str(), binary ? "wb" : "w");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+  }
+  owns_file_ = true;
+}
+
+BufferedOutput::~BufferedOutput() {
+  if (owns_file_ && file_ != nullptr) std::fclose(file_);
+}
+
+void BufferedOutput::put(const char* bytes, std::size_t size) {
+  if (used_ + size > buffer_.size()) flush_buffer();
+  std::memcpy(buffer_.data() + used_, bytes, size);
+  used_ += size;
+}
+
+void BufferedOutput::flush_buffer() {
+  if (used_ > 0 && std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
+    throw std::runtime_error("write to '" + path_ + "' failed: " + std::strerror(errno));
+  }
+  used_ = 0;
+}
+
+void BufferedOutput::finish() {
+  flush_buffer();
+  if (std::fflush(file_) != 0) {
+    throw std::runtime_error("write to '" + path_ + "' failed: " + std::strerror(errno));
+  }
+  if (owns_file_) {
+    const int rc = std::fclose(file_);
+    file_ = nullptr;
+    if (rc != 0) throw std::runtime_error("closing '" + path_ + "' failed: " + std::strerror(errno));
+  }
+}
+
+SampleWriter::SampleWriter(const std::string& path, SampleFormat format)
+    : out_(path, format == SampleFormat::Bin), format_(format) {
+  if (format_ == SampleFormat::Csv) {
+    static constexpr char kHeader[] = "curve,segment,u,x,y,z,dx,dy,dz\n";
+    out_.put(kHeader, sizeof(kHeader) - 1);
+  }
+}
+
+void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const Vec3& p,
+                       const Vec3& d) {
+  if (format_ == SampleFormat::Bin) {
+    const float position[3] = {static_cast<float>(p.x), static_cast<float>(p.y),
+                               static_cast<float>(p.z)};
+    const float derivative[3] = {static_cast<float>(d.x), static_cast<float>(d.y),
+                                 static_cast<float>(d.z)};
+    row(curve, segment, u, position, derivative);
+    return;
+  }
+  const double values[6] = {p.x, p.y, p.z, d.x, d.y, d.z};
+  put_csv_line<double>(out_, curve, segment, u, values);
+  ++rows_;
+}
+
+void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const float p[3],
+                       const float d[3]) {
+  const float values[6] = {p[0], p[1], p[2], d[0], d[1], d[2]};
+  if (format_ == SampleFormat::Csv) {
+    put_csv_line<float>(out_, curve, segment, u, values);
+  } else {
+    out_.put(reinterpret_cast<const char*>(values), sizeof(values));
+  }
+  ++rows_;
+}
+
+VertexWriter::VertexWriter(const std::string& path) : out_(path, false) {
+  static constexpr char kHeader[] = "curve,segment,u,x,y,z\n";
+  out_.put(kHeader, sizeof(kHeader) - 1);
+}
+
+void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const Vec3& p) {
+  const double values[3] = {p.x, p.y, p.z};
+  put_csv_line<double>(out_, curve, segment, u, values);
+  ++rows_;
+}
+
+void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const float p[3]) {
+  put_csv_line<float>(out_, curve, segment, u, std::span<const float>(p, 3));
+  ++rows_;
+}
+
+}  // namespace vks::cli

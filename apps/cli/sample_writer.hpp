@@ -1,0 +1,74 @@
+// Writers of the CLI's outputs: sample rows (CSV curve,segment,u,x,y,z,dx,dy,dz, or raw
+// little-endian float32) and polyline vertices (CSV curve,segment,u,x,y,z).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace vks::cli {
+
+// A buffered output to a file or stdout that reports write errors instead of losing data.
+class BufferedOutput {
+ public:
+  // path "-" or empty: standard output. Throws std::runtime_error when the file cannot be
+  // opened, naming it and the reason.
+  BufferedOutput(const std::string& path, bool binary);
+  ~BufferedOutput();
+  BufferedOutput(const BufferedOutput&) = delete;
+  BufferedOutput& operator=(const BufferedOutput&) = delete;
+
+  void put(const char* bytes, std::size_t size);
+  // Flushes and closes; throws std::runtime_error on a write error (disk full...).
+  void finish();
+
+ private:
+  void flush_buffer();
+
+  std::FILE* file_ = nullptr;
+  bool owns_file_ = false;
+  std::string path_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+};
+
+enum class SampleFormat { Csv, Bin };
+
+// Numbers are written as the shortest decimal that reads back to the same double (or
+// float, for GPU rows), so values survive a round trip exactly.
+class SampleWriter {
+ public:
+  SampleWriter(const std::string& path, SampleFormat format);
+
+  void row(std::size_t curve, std::size_t segment, double u, const Vec3& position,
+           const Vec3& derivative);
+  // The same row from float32 values (GPU output): printed as floats, not widened noise.
+  void row(std::size_t curve, std::size_t segment, double u, const float position[3],
+           const float derivative[3]);
+  void finish() { out_.finish(); }
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  BufferedOutput out_;
+  SampleFormat format_;
+  std::uint64_t rows_ = 0;
+};
+
+class VertexWriter {
+ public:
+  explicit VertexWriter(const std::string& path);
+  void row(std::size_t curve, std::size_t segment, double u, const Vec3& position);
+  void row(std::size_t curve, std::size_t segment, double u, const float position[3]);
+  void finish() { out_.finish(); }
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  BufferedOutput out_;
+  std::uint64_t rows_ = 0;
+};
+
+}  // namespace vks::cli

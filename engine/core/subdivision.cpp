@@ -1,0 +1,169 @@
+#include "core/subdivision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace vks {
+namespace {
+
+// ceil(x) as a count of at least 1, refusing values no count can hold.
+std::uint32_t count_from(double x) {
+  if (!(x < 4.0e9)) throw std::length_error("a segment needs more than 4e9 lines");
+  return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
+}
+
+void check_positive(double value, const char* what) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw std::invalid_argument(std::string(what) + " must be a positive finite number, got " +
+                                std::to_string(value));
+  }
+}
+
+// Recursion depth-first: emits the left end of every accepted line, so u comes out sorted.
+void recurse(const ReferenceEvaluator& curve, std::size_t k, double u0, const Vec3& p0, double u1,
+             const Vec3& p1, std::uint32_t depth, const SubdivisionOptions& options,
+             std::vector<double>& out, bool& hit_limit, std::uint64_t budget) {
+  if (glm::length(p1 - p0) > options.length) {
+    if (depth < options.max_depth) {
+      const double um = 0.5 * (u0 + u1);
+      const Vec3 pm = curve.at(k, um).position;
+      recurse(curve, k, u0, p0, um, pm, depth + 1, options, out, hit_limit, budget);
+      recurse(curve, k, um, pm, u1, p1, depth + 1, options, out, hit_limit, budget);
+      return;
+    }
+    hit_limit = true;
+  }
+  // The depth limit bounds one segment, not a whole curve: stop at the caller's budget.
+  if (out.size() >= budget) throw std::length_error("budget");
+  out.push_back(u0);
+}
+
+}  // namespace
+
+std::array<double, kSpeedBoundPieces> speed_bounds(const Segment& b) {
+  const Vec3 h0 = 3.0 * (b[1] - b[0]);
+  const Vec3 h1 = 3.0 * (b[2] - b[1]);
+  const Vec3 h2 = 3.0 * (b[3] - b[2]);
+  // The hodograph h(u) as a quadratic Bezier; on [a, c] its control points are h(a),
+  // the blossom h[a, c] and h(c).
+  auto blossom = [&](double a, double c) {
+    return (1.0 - a) * (1.0 - c) * h0 + ((1.0 - a) * c + a * (1.0 - c)) * h1 + a * c * h2;
+  };
+  std::array<double, kSpeedBoundPieces> bounds{};
+  for (int m = 0; m < kSpeedBoundPieces; ++m) {
+    const double a = static_cast<double>(m) / kSpeedBoundPieces;
+    const double c = static_cast<double>(m + 1) / kSpeedBoundPieces;
+    bounds[static_cast<std::size_t>(m)] =
+        std::max({glm::length(blossom(a, a)), glm::length(blossom(a, c)), glm::length(blossom(c, c))});
+  }
+  return bounds;
+}
+
+std::uint32_t max_length_count(const Segment& bezier, double length) {
+  double total = 0.0;
+  for (double s : speed_bounds(bezier)) total += s / kSpeedBoundPieces;
+  return count_from(total / length);
+}
+
+double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std::uint32_t n,
+                        std::uint32_t i) {
+  if (i == 0) return 0.0;
+  double total = 0.0;
+  for (double s : bounds) total += s / kSpeedBoundPieces;
+  const double target = total * static_cast<double>(i) / static_cast<double>(n);
+  double below = 0.0;  // S at the start of piece m
+  for (int m = 0; m < kSpeedBoundPieces; ++m) {
+    const double piece = bounds[static_cast<std::size_t>(m)] / kSpeedBoundPieces;
+    if (target <= below + piece || m == kSpeedBoundPieces - 1) {
+      const double within = piece > 0.0 ? std::clamp((target - below) / piece, 0.0, 1.0) : 0.0;
+      return (static_cast<double>(m) + within) / kSpeedBoundPieces;
+    }
+    below += piece;
+  }
+  return 1.0;
+}
+
+std::uint32_t flatness_count(const Segment& b, double tolerance) {
+  const double m = std::max(glm::length(b[2] - 2.0 * b[1] + b[0]),
+                            glm::length(b[3] - 2.0 * b[2] + b[1]));
+  return count_from(std::sqrt(0.75 * m / tolerance));
+}
+
+Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
+                      const SubdivisionOptions& options) {
+  if (options.mode == SubdivisionMode::Flatness) {
+    check_positive(options.tolerance, "the tolerance");
+  } else {
+    check_positive(options.length, "the maximum line length");
+  }
+  if (options.mode == SubdivisionMode::Recursive && options.max_depth > 40) {
+    throw std::invalid_argument("the recursion depth limit must be at most 40");
+  }
+  const std::size_t segments = curve.segment_count();
+  Subdivision result;
+  result.counts.resize(segments);
+
+  // Break points per segment. The bounded modes count first (closed form) so the total is
+  // known, and refused if too large, before anything is allocated.
+  std::vector<std::vector<double>> recursive_breaks;
+  std::uint64_t total = closed ? 0 : 1;
+  for (std::size_t k = 0; k < segments; ++k) {
+    std::uint32_t n = 0;
+    switch (options.mode) {
+      case SubdivisionMode::MaxLength:
+        n = max_length_count(curve.bezier(k), options.length);
+        break;
+      case SubdivisionMode::Flatness:
+        n = flatness_count(curve.bezier(k), options.tolerance);
+        break;
+      case SubdivisionMode::Recursive: {
+        std::vector<double> breaks;
+        bool hit = false;
+        try {
+          recurse(curve, k, 0.0, curve.at(k, 0.0).position, 1.0, curve.at(k, 1.0).position, 0,
+                  options, breaks, hit, options.max_vertices - total);
+        } catch (const std::length_error&) {
+          total = options.max_vertices + 1;  // reported below, like the bounded modes
+        }
+        result.segments_at_depth_limit += hit ? 1 : 0;
+        n = static_cast<std::uint32_t>(breaks.size());
+        recursive_breaks.push_back(std::move(breaks));
+        break;
+      }
+    }
+    result.counts[k] = n;
+    total += n;
+    if (total > options.max_vertices) {
+      throw std::length_error("the subdivision would emit more than " +
+                              std::to_string(options.max_vertices) +
+                              " vertices; use a larger length or tolerance");
+    }
+  }
+
+  result.vertices.reserve(total);
+  for (std::size_t k = 0; k < segments; ++k) {
+    const std::uint32_t n = result.counts[k];
+    const auto bounds = options.mode == SubdivisionMode::MaxLength
+                            ? speed_bounds(curve.bezier(k))
+                            : std::array<double, kSpeedBoundPieces>{};
+    for (std::uint32_t i = 0; i < n; ++i) {
+      double u = 0.0;
+      switch (options.mode) {
+        case SubdivisionMode::MaxLength: u = max_length_break(bounds, n, i); break;
+        case SubdivisionMode::Flatness: u = static_cast<double>(i) / static_cast<double>(n); break;
+        case SubdivisionMode::Recursive: u = recursive_breaks[k][i]; break;
+      }
+      result.vertices.push_back({static_cast<std::uint32_t>(k), u, curve.at(k, u).position});
+    }
+  }
+  if (!closed && segments > 0) {
+    const auto last = static_cast<std::uint32_t>(segments - 1);
+    result.vertices.push_back({last, 1.0, curve.at(last, 1.0).position});
+  }
+  return result;
+}
+
+}  // namespace vks

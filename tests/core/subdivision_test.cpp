@@ -1,0 +1,253 @@
+// Properties of the CPU reference subdivision, checked independently of the method: chord
+// lengths and distances are measured on the reference curve, densely sampled.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <random>
+
+#include "core/subdivision.hpp"
+
+namespace {
+
+using vks::BasisType;
+using vks::ReferenceEvaluator;
+using vks::Spline;
+using vks::SubdivisionMode;
+using vks::SubdivisionOptions;
+using vks::Vec3;
+
+std::vector<Vec3> random_points(std::size_t n, double extent, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-extent, extent);
+  std::vector<Vec3> points(n);
+  for (Vec3& p : points) p = Vec3(d(rng), d(rng), d(rng));
+  return points;
+}
+
+// Distance from q to the segment [a, b].
+double distance_to_chord(const Vec3& q, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(q - (a + t * ab));
+}
+
+// Arc length of one segment between u0 and u1, by a dense polyline (a lower bound that
+// converges quickly for a cubic).
+double arc_length(const ReferenceEvaluator& ref, std::size_t k, double u0, double u1, int steps) {
+  double length = 0.0;
+  Vec3 prev = ref.at(k, u0).position;
+  for (int i = 1; i <= steps; ++i) {
+    const Vec3 p = ref.at(k, u0 + (u1 - u0) * i / steps).position;
+    length += glm::length(p - prev);
+    prev = p;
+  }
+  return length;
+}
+
+struct Case {
+  BasisType basis;
+  bool closed;
+  std::size_t n;
+};
+const Case kCases[] = {{BasisType::CatmullRom, false, 12}, {BasisType::CatmullRom, true, 9},
+                       {BasisType::BSpline, false, 10},    {BasisType::Bezier, false, 10},
+                       {BasisType::Bezier, true, 9},       {BasisType::Hermite, false, 10},
+                       {BasisType::Natural, false, 8},     {BasisType::Natural, true, 8}};
+
+// Visits each emitted line: (segment of its start, u0, u1 on that segment, start, end).
+template <typename F>
+void for_each_line(const vks::Subdivision& s, const ReferenceEvaluator& ref, bool closed, F f) {
+  const auto& v = s.vertices;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const bool last = i + 1 == v.size();
+    if (last && !closed) break;
+    // The line ends at the next vertex, or at u = 1 of this segment when the next one
+    // starts another segment (the same point, by C0 continuity within the curve).
+    const bool same_segment = !last && v[i + 1].segment == v[i].segment;
+    const double u1 = same_segment ? v[i + 1].u : 1.0;
+    f(v[i].segment, v[i].u, u1, v[i].position, ref.at(v[i].segment, u1).position);
+  }
+}
+
+TEST(Subdivision, max_length_every_chord_at_most_length) {
+  for (const Case& c : kCases) {
+    for (double extent : {1e-3, 1.0, 1e5}) {
+      const Spline spline(random_points(c.n, extent, 7), {c.basis, 0.5, c.closed});
+      const ReferenceEvaluator ref(spline);
+      for (double fraction : {0.3, 0.05, 0.01}) {
+        SubdivisionOptions options;
+        options.mode = SubdivisionMode::MaxLength;
+        options.length = fraction * extent;
+        const auto result = vks::subdivide(ref, c.closed, options);
+        double worst = 0.0;
+        for_each_line(result, ref, c.closed, [&](auto, double, double, const Vec3& a, const Vec3& b) {
+          worst = std::max(worst, glm::length(b - a) / options.length);
+        });
+        // The bound is exact in real arithmetic; rounding of u and p costs ~1e-15 relative.
+        EXPECT_LE(worst, 1.0 + 1e-12) << vks::basis_name(c.basis) << " extent " << extent;
+      }
+    }
+  }
+}
+
+TEST(Subdivision, max_length_count_within_twice_the_ideal) {
+  for (const Case& c : kCases) {
+    const Spline spline(random_points(c.n, 10.0, 11), {c.basis, 0.5, c.closed});
+    const ReferenceEvaluator ref(spline);
+    double arc = 0.0;
+    for (std::size_t k = 0; k < ref.segment_count(); ++k) arc += arc_length(ref, k, 0.0, 1.0, 4000);
+    SubdivisionOptions options;
+    options.mode = SubdivisionMode::MaxLength;
+    options.length = arc / 2000.0;  // ideal: 2000 lines, far more than one per segment
+    const auto result = vks::subdivide(ref, c.closed, options);
+    std::uint64_t lines = 0;
+    for (auto n : result.counts) lines += n;
+    const double ideal = arc / options.length;
+    EXPECT_GE(static_cast<double>(lines), ideal * 0.999) << vks::basis_name(c.basis);
+    EXPECT_LE(static_cast<double>(lines), 2.0 * ideal) << vks::basis_name(c.basis);
+  }
+}
+
+TEST(Subdivision, flatness_curve_within_tolerance_of_every_chord) {
+  for (const Case& c : kCases) {
+    for (double extent : {1e-3, 1.0, 1e5}) {
+      const Spline spline(random_points(c.n, extent, 5), {c.basis, 0.5, c.closed});
+      const ReferenceEvaluator ref(spline);
+      for (double fraction : {1e-2, 1e-4}) {
+        SubdivisionOptions options;
+        options.mode = SubdivisionMode::Flatness;
+        options.tolerance = fraction * extent;
+        const auto result = vks::subdivide(ref, c.closed, options);
+        double worst = 0.0;
+        for_each_line(result, ref, c.closed,
+                      [&](std::uint32_t k, double u0, double u1, const Vec3& a, const Vec3& b) {
+                        for (int i = 1; i < 32; ++i) {
+                          const Vec3 q = ref.at(k, u0 + (u1 - u0) * i / 32.0).position;
+                          worst = std::max(worst, distance_to_chord(q, a, b) / options.tolerance);
+                        }
+                      });
+        EXPECT_LE(worst, 1.0 + 1e-9) << vks::basis_name(c.basis) << " extent " << extent;
+        EXPECT_GT(worst, 0.05) << "the bound should not be wildly pessimistic";
+      }
+    }
+  }
+}
+
+TEST(Subdivision, flatness_gives_flat_parts_few_lines) {
+  // A straight Bezier segment needs one line at any tolerance; a curved one many.
+  const Spline line({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 2, 0}, {3, 3, 0}},
+                    {BasisType::Bezier, 0.5, false});
+  const ReferenceEvaluator ref(line);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::Flatness;
+  options.tolerance = 1e-4;
+  const auto result = vks::subdivide(ref, false, options);
+  EXPECT_EQ(result.counts[0], 1u);
+  EXPECT_GT(result.counts[1], 20u);
+}
+
+TEST(Subdivision, recursive_lines_at_most_length_unless_depth_limit) {
+  for (const Case& c : kCases) {
+    const Spline spline(random_points(c.n, 10.0, 3), {c.basis, 0.5, c.closed});
+    const ReferenceEvaluator ref(spline);
+    SubdivisionOptions options;
+    options.mode = SubdivisionMode::Recursive;
+    options.length = 0.5;
+    const auto result = vks::subdivide(ref, c.closed, options);
+    EXPECT_EQ(result.segments_at_depth_limit, 0u);
+    for_each_line(result, ref, c.closed, [&](auto, double u0, double u1, const Vec3& a, const Vec3& b) {
+      EXPECT_LE(glm::length(b - a), options.length);
+      // Break points are dyadic: u1 - u0 is a power of two.
+      const double width = u1 - u0;
+      EXPECT_EQ(width, std::exp2(std::round(std::log2(width))));
+    });
+  }
+}
+
+TEST(Subdivision, recursive_reports_depth_limit) {
+  const Spline spline(random_points(6, 10.0, 3), {BasisType::CatmullRom, 0.5, false});
+  const ReferenceEvaluator ref(spline);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::Recursive;
+  options.length = 1e-6;
+  options.max_depth = 4;
+  const auto result = vks::subdivide(ref, false, options);
+  EXPECT_EQ(result.segments_at_depth_limit, ref.segment_count());
+  for (auto n : result.counts) EXPECT_EQ(n, 16u);
+}
+
+TEST(Subdivision, recursive_flaw_draws_a_closed_loop_segment_as_one_line) {
+  // A Bezier segment whose end points coincide: a loop of diameter ~2, one line of length 0.
+  const Spline loop({{0, 0, 0}, {3, 3, 0}, {-3, 3, 0}, {0, 0, 0}}, {BasisType::Bezier, 0.5, false});
+  const ReferenceEvaluator ref(loop);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::Recursive;
+  options.length = 0.01;
+  const auto recursive = vks::subdivide(ref, false, options);
+  EXPECT_EQ(recursive.counts[0], 1u) << "the classic test sees |p(1) - p(0)| = 0 and stops";
+  options.mode = SubdivisionMode::MaxLength;
+  const auto bounded = vks::subdivide(ref, false, options);
+  EXPECT_GT(bounded.counts[0], 200u) << "the guaranteed mode follows the loop";
+}
+
+TEST(Subdivision, degenerate_segments_give_minimal_output) {
+  const Spline point({{1, 2, 3}, {1, 2, 3}, {1, 2, 3}, {1, 2, 3}}, {BasisType::Bezier, 0.5, false});
+  const ReferenceEvaluator ref(point);
+  for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
+    SubdivisionOptions options;
+    options.mode = mode;
+    const auto result = vks::subdivide(ref, false, options);
+    ASSERT_EQ(result.vertices.size(), 2u);
+    EXPECT_EQ(result.vertices[0].position, Vec3(1, 2, 3));
+    EXPECT_EQ(result.vertices[1].u, 1.0);
+  }
+}
+
+TEST(Subdivision, rejects_zero_negative_and_nan_lengths) {
+  const Spline spline(random_points(5, 1.0, 1), {});
+  const ReferenceEvaluator ref(spline);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    SubdivisionOptions options;
+    options.length = bad;
+    options.tolerance = bad;
+    for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
+      options.mode = mode;
+      EXPECT_THROW(vks::subdivide(ref, false, options), std::invalid_argument);
+    }
+  }
+}
+
+TEST(Subdivision, refuses_outputs_above_the_vertex_limit_before_allocating) {
+  const Spline spline(random_points(5, 1e6, 1), {});
+  const ReferenceEvaluator ref(spline);
+  SubdivisionOptions options;
+  options.length = 1e-9;  // ~1e15 vertices
+  options.mode = SubdivisionMode::MaxLength;
+  EXPECT_THROW(vks::subdivide(ref, false, options), std::length_error);
+  options.mode = SubdivisionMode::Recursive;
+  options.max_depth = 40;
+  options.max_vertices = 100000;
+  EXPECT_THROW(vks::subdivide(ref, false, options), std::length_error);
+}
+
+TEST(Subdivision, vertices_are_ordered_and_open_curves_end_at_u_one) {
+  const Spline spline(random_points(8, 1.0, 2), {});
+  const ReferenceEvaluator ref(spline);
+  SubdivisionOptions options;
+  options.length = 0.05;
+  const auto result = vks::subdivide(ref, false, options);
+  for (std::size_t i = 1; i < result.vertices.size(); ++i) {
+    const auto& a = result.vertices[i - 1];
+    const auto& b = result.vertices[i];
+    EXPECT_TRUE(b.segment > a.segment || (b.segment == a.segment && b.u > a.u));
+  }
+  EXPECT_EQ(result.vertices.back().segment, ref.segment_count() - 1);
+  EXPECT_EQ(result.vertices.back().u, 1.0);
+}
+
+}  // namespace
