@@ -1,0 +1,16 @@
+# End-to-end tests of the vkspline command-line tool, one CTest test per property.
+set(cli_test_script ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+foreach(name
+    samples_every_course_track_with_every_applicable_basis
+    sample_rows_follow_the_contract
+    check_reports_continuity_of_good_ride
+    bad_input_exits_with_a_clear_error
+    every_command_has_help
+    writes_svg_picture
+    bin_format_matches_csv)
+  add_test(NAME cli_${name}
+           COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
+                   ${VKSPLINE_USC_TRACKS})
+  # 77: the course tracks are absent (reported as skipped, never as passed).
+  set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# End-to-end tests of the vkspline CLI: cli_test.sh TEST VKSPLINE SOURCE_DIR USC_TRACKS
+set -uo pipefail
+test_name=$1 vkspline=$2 source_dir=$3 usc=$4
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# Segments of n points for a basis, open curves (the contract in README.md); empty when the
+# count does not suit the basis.
+segments() {
+  local basis=$1 n=$2
+  case $basis in
+    catmull-rom|bspline) ((n >= 4)) && echo $((n - 3)) ;;
+    natural) ((n >= 2)) && echo $((n - 1)) ;;
+    bezier) ((n >= 4 && (n - 1) % 3 == 0)) && echo $(((n - 1) / 3)) ;;
+    hermite) ((n >= 4 && n % 2 == 0)) && echo $((n / 2 - 1)) ;;
+  esac
+}
+
+case $test_name in
+  samples_every_course_track_with_every_applicable_basis)
+    [[ -d $usc/splines ]] || { echo "course tracks not found at $usc: skipped"; exit 77; }
+    count=0
+    for file in "$usc"/splines/*.sp; do
+      n=$(head -n 1 "$file" | awk '{print $1}')
+      for basis in catmull-rom bspline natural bezier hermite; do
+        seg=$(segments $basis "$n")
+        if [[ -z $seg ]]; then
+          # Not applicable: the CLI must refuse with the file and what was expected.
+          "$vkspline" sample "$file" --basis $basis -n 4 >/dev/null 2>"$work/err" &&
+            fail "$file as $basis should be refused"
+          grep -q "$(basename "$file")" "$work/err" || fail "error does not name the file: $(cat "$work/err")"
+          continue
+        fi
+        "$vkspline" sample "$file" --basis $basis -n 8 --out "$work/s.csv" 2>"$work/err" ||
+          fail "$file as $basis: $(cat "$work/err")"
+        rows=$(($(wc -l <"$work/s.csv") - 1))
+        ((rows == seg * 8 + 1)) || fail "$file as $basis: $rows rows, expected $((seg * 8 + 1))"
+        count=$((count + 1))
+      done
+    done
+    echo "sampled $count (track, basis) pairs"
+    ((count >= 14 * 3)) || fail "only $count pairs sampled"
+    ;;
+  sample_rows_follow_the_contract)
+    # 7 points, closed catmull-rom: 7 segments, 4 rows each, no end row.
+    printf '7 0\n0 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0 0\n6 1 0\n' >"$work/t.sp"
+    "$vkspline" sample "$work/t.sp" --closed -n 4 --out "$work/c.csv" || fail "closed sample"
+    head -n 1 "$work/c.csv" | grep -qx 'curve,segment,u,x,y,z,dx,dy,dz' || fail "header"
+    (($(wc -l <"$work/c.csv") == 1 + 28)) || fail "closed rows: $(wc -l <"$work/c.csv")"
+    # Rows are segment-major with u = j/N; closed curve's last row is segment 6, u = 0.75.
+    tail -n 1 "$work/c.csv" | grep -q '^0,6,0.75,' || fail "closed last row: $(tail -n 1 "$work/c.csv")"
+    # Open: 4 segments x 4 + the end row (segment 3, u = 1), which is point 5.
+    "$vkspline" sample "$work/t.sp" -n 4 --out "$work/o.csv" || fail "open sample"
+    (($(wc -l <"$work/o.csv") == 1 + 17)) || fail "open rows"
+    tail -n 1 "$work/o.csv" | grep -q '^0,3,1,5,0,0,' || fail "open last row: $(tail -n 1 "$work/o.csv")"
+    # Catmull-Rom interpolates: segment 0 starts at point 1.
+    sed -n 2p "$work/o.csv" | grep -q '^0,0,0,1,0,0,' || fail "first row: $(sed -n 2p "$work/o.csv")"
+    ;;
+  check_reports_continuity_of_good_ride)
+    [[ -f $usc/splines/goodRide.sp ]] || { echo "goodRide.sp not found: skipped"; exit 77; }
+    "$vkspline" check "$usc/splines/goodRide.sp" --basis catmull-rom >"$work/out" || fail "check"
+    cat "$work/out"
+    grep -q 'continuity: C1 (not C2' "$work/out" || fail "catmull-rom goodRide should be C1, not C2"
+    "$vkspline" check "$usc/splines/goodRide.sp" --basis bspline >"$work/out" || fail "check"
+    grep -q 'continuity: C2' "$work/out" || fail "bspline should be C2: $(cat "$work/out")"
+    "$vkspline" check "$usc/splines/goodRide.sp" --basis natural >"$work/out" || fail "check"
+    grep -q 'continuity: C2' "$work/out" || fail "natural should be C2: $(cat "$work/out")"
+    ;;
+  bad_input_exits_with_a_clear_error)
+    "$vkspline" sample "$work/missing.sp" 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "missing file: exit $rc"
+    grep -q 'missing.sp' "$work/err" || fail "missing file: $(cat "$work/err")"
+    printf '3 0\n0 0 0\n1 0 0\n2 0 0\n' >"$work/three.sp"
+    "$vkspline" sample "$work/three.sp" 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "three points: exit $rc"
+    grep -q 'at least 4' "$work/err" || fail "three points: $(cat "$work/err")"
+    printf '4 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n' >"$work/four.sp"
+    "$vkspline" sample "$work/four.sp" --basis nurbz 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "bad basis: exit $rc"
+    grep -q 'catmull-rom' "$work/err" || fail "bad basis should list the names: $(cat "$work/err")"
+    "$vkspline" sample "$work/four.sp" --out "$work/no/such/dir/x.csv" 2>"$work/err"; rc=$?
+    ((rc != 0)) || fail "unwritable output accepted"
+    grep -q 'cannot write' "$work/err" || fail "unwritable output: $(cat "$work/err")"
+    "$vkspline" sample "$work/four.sp" --closed --open 2>"$work/err"; rc=$?
+    ((rc != 0)) || fail "--closed --open accepted"
+    ;;
+  every_command_has_help)
+    for command in "" sample check; do
+      "$vkspline" $command --help >"$work/help" || fail "$command --help"
+      grep -q -i 'usage' "$work/help" || fail "$command --help prints no usage"
+    done
+    "$vkspline" sample --help | grep -q -- '--per-segment' || fail "sample help lacks --per-segment"
+    ;;
+  writes_svg_picture)
+    "$vkspline" sample "$source_dir/tracks/showcase.json" -n 4 --out "$work/s.csv" \
+      --svg "$work/s.svg" 2>"$work/err" || fail "$(cat "$work/err")"
+    grep -q '<svg' "$work/s.svg" || fail "no svg element"
+    (($(grep -c '<circle' "$work/s.svg") >= 3 * 10)) || fail "control points missing from the picture"
+    grep -q "s.svg" "$work/err" || fail "does not say where the picture went"
+    ;;
+  bin_format_matches_csv)
+    printf '5 0\n0 0 0\n1 2 0\n2 1 3\n3 1 1\n4 0 1\n' >"$work/t.sp"
+    "$vkspline" sample "$work/t.sp" -n 3 --out "$work/t.csv" || fail "csv"
+    "$vkspline" sample "$work/t.sp" -n 3 --format bin --out "$work/t.bin" || fail "bin"
+    rows=$(($(wc -l <"$work/t.csv") - 1))
+    bytes=$(stat -c %s "$work/t.bin")
+    ((bytes == rows * 24)) || fail "bin has $bytes bytes for $rows rows (24 per row expected)"
+    # The first row's x (float32) equals the CSV's x.
+    x_bin=$(od -A n -t f4 -N 4 "$work/t.bin" | tr -d ' ')
+    x_csv=$(sed -n 2p "$work/t.csv" | cut -d, -f4)
+    awk -v a="$x_bin" -v b="$x_csv" 'BEGIN { exit !(a - b < 1e-6 && b - a < 1e-6) }' ||
+      fail "bin x $x_bin != csv x $x_csv"
+    ;;
+  *) fail "unknown test $test_name" ;;
+esac
+echo "PASS: $test_name"
