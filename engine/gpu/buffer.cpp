@@ -1,0 +1,83 @@
+#include "gpu/buffer.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "gpu/context.hpp"
+#include "gpu/error.hpp"
+
+namespace vks::gpu {
+
+Buffer::Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use)
+    : device_(context.device()), size_(size) {
+  VkBufferCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+  create.size = size;
+  create.usage = usage;
+  create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateBuffer(device_, &create, nullptr, &buffer));
+  buffer_ = UniqueBuffer(device_, buffer);
+
+  VkMemoryRequirements requirements{};
+  vkGetBufferMemoryRequirements(device_, buffer, &requirements);
+  VkMemoryPropertyFlags flags = 0;
+  memory_ = allocate_memory(context, requirements, use, &flags);
+  VKS_CHECK(vkBindBufferMemory(device_, buffer, memory_.get(), 0));
+  coherent_ = (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
+  if (use != MemoryUse::DeviceLocal) {
+    void* mapped = nullptr;
+    VKS_CHECK(vkMapMemory(device_, memory_.get(), 0, VK_WHOLE_SIZE, 0, &mapped));
+    mapped_ = static_cast<std::byte*>(mapped);
+  }
+}
+
+void Buffer::flush_host_writes() const {
+  if (coherent_ || mapped_ == nullptr) return;
+  VkMappedMemoryRange range{};
+  range.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE;
+  range.memory = memory_.get();
+  range.size = VK_WHOLE_SIZE;
+  VKS_CHECK(vkFlushMappedMemoryRanges(device_, 1, &range));
+}
+
+void Buffer::invalidate_for_host_reads() const {
+  if (coherent_ || mapped_ == nullptr) return;
+  VkMappedMemoryRange range{};
+  range.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE;
+  range.memory = memory_.get();
+  range.size = VK_WHOLE_SIZE;
+  VKS_CHECK(vkInvalidateMappedMemoryRanges(device_, 1, &range));
+}
+
+Buffer upload_device_local(Context& context, std::span<const std::byte> bytes,
+                           VkBufferUsageFlags usage) {
+  constexpr VkDeviceSize kStagingBytes = VkDeviceSize{64} << 20;
+  const VkDeviceSize size = std::max<VkDeviceSize>(bytes.size(), 16);
+  Buffer device(context, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::DeviceLocal);
+  const VkDeviceSize staging_size = std::min<VkDeviceSize>(size, kStagingBytes);
+  Buffer staging(context, staging_size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+
+  for (VkDeviceSize offset = 0; offset < bytes.size(); offset += staging_size) {
+    const VkDeviceSize piece = std::min<VkDeviceSize>(staging_size, bytes.size() - offset);
+    std::memcpy(staging.mapped(), bytes.data() + offset, piece);
+    staging.flush_host_writes();
+    // The submission makes the host writes available to the transfer; the barrier makes the
+    // copy visible to every later compute-shader read of the buffer.
+    context.submit_and_wait([&](VkCommandBuffer commands) {
+      const VkBufferCopy copy{0, offset, piece};
+      vkCmdCopyBuffer(commands, staging.get(), device.get(), 1, &copy);
+      VkMemoryBarrier barrier{};
+      barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+      barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+      barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0,
+                           nullptr);
+    });
+    context.count_upload(piece);
+  }
+  return device;
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,76 @@
+#include "gpu/commands.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "gpu/context.hpp"
+#include "gpu/error.hpp"
+
+namespace vks::gpu {
+
+CommandBuffer::CommandBuffer(Context& context) : context_(&context) {
+  VkCommandBufferAllocateInfo allocate{};
+  allocate.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+  allocate.commandPool = context.command_pool();
+  allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  allocate.commandBufferCount = 1;
+  VKS_CHECK(vkAllocateCommandBuffers(context.device(), &allocate, &buffer_));
+  VkFenceCreateInfo fence{};
+  fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+  VkFence handle = VK_NULL_HANDLE;
+  const VkResult result = vkCreateFence(context.device(), &fence, nullptr, &handle);
+  if (result != VK_SUCCESS) {
+    vkFreeCommandBuffers(context.device(), context.command_pool(), 1, &buffer_);
+    throw_vulkan_error(result, "vkCreateFence", __FILE__, __LINE__);
+  }
+  fence_ = UniqueFence(context.device(), handle);
+}
+
+CommandBuffer::CommandBuffer(CommandBuffer&& other) noexcept
+    : context_(other.context_),
+      buffer_(std::exchange(other.buffer_, VK_NULL_HANDLE)),
+      fence_(std::move(other.fence_)),
+      pending_(std::exchange(other.pending_, false)) {}
+
+CommandBuffer::~CommandBuffer() {
+  if (buffer_ == VK_NULL_HANDLE) return;
+  if (pending_) {
+    // A destructor cannot throw; a lost device makes the wait return at once anyway.
+    VkFence fence = fence_.get();
+    vkWaitForFences(context_->device(), 1, &fence, VK_TRUE,
+                    std::numeric_limits<std::uint64_t>::max());
+  }
+  vkFreeCommandBuffers(context_->device(), context_->command_pool(), 1, &buffer_);
+}
+
+void CommandBuffer::begin() {
+  wait();
+  VKS_CHECK(vkResetCommandBuffer(buffer_, 0));
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VKS_CHECK(vkBeginCommandBuffer(buffer_, &begin));
+}
+
+void CommandBuffer::submit() {
+  VKS_CHECK(vkEndCommandBuffer(buffer_));
+  VkFence fence = fence_.get();
+  VKS_CHECK(vkResetFences(context_->device(), 1, &fence));
+  VkSubmitInfo submit{};
+  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &buffer_;
+  VKS_CHECK(vkQueueSubmit(context_->queue(), 1, &submit, fence));
+  pending_ = true;
+}
+
+void CommandBuffer::wait() {
+  if (!pending_) return;
+  VkFence fence = fence_.get();
+  VKS_CHECK(vkWaitForFences(context_->device(), 1, &fence, VK_TRUE,
+                            std::numeric_limits<std::uint64_t>::max()));
+  pending_ = false;
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,38 @@
+// One primary command buffer with its own fence, for submit-and-wait or double buffering.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include "gpu/unique.hpp"
+
+namespace vks::gpu {
+
+class Context;
+
+class CommandBuffer {
+ public:
+  explicit CommandBuffer(Context& context);
+  // Waits for a pending submission first, so nothing it uses is freed while in flight.
+  ~CommandBuffer();
+  CommandBuffer(const CommandBuffer&) = delete;
+  CommandBuffer& operator=(const CommandBuffer&) = delete;
+  CommandBuffer(CommandBuffer&& other) noexcept;
+  CommandBuffer& operator=(CommandBuffer&&) = delete;
+
+  VkCommandBuffer get() const { return buffer_; }
+  // Resets and begins recording (one-time submit). Waits for the previous submission.
+  void begin();
+  // Ends recording and submits to the context's queue, signalling the fence.
+  void submit();
+  // Blocks until the last submission has completed (no-op if none is pending).
+  void wait();
+  bool pending() const { return pending_; }
+
+ private:
+  Context* context_;
+  VkCommandBuffer buffer_ = VK_NULL_HANDLE;
+  UniqueFence fence_;
+  bool pending_ = false;
+};
+
+}  // namespace vks::gpu

@@ -1,0 +1,437 @@
+#include "gpu/context.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "gpu/commands.hpp"
+#include "gpu/error.hpp"
+
+namespace vks::gpu {
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+constexpr const char* kInstallDriver =
+    "install a Vulkan driver and the loader (Debian: apt-get install mesa-vulkan-drivers "
+    "libvulkan1; mesa-vulkan-drivers provides the lavapipe CPU device)";
+
+std::vector<VkPhysicalDevice> enumerate_devices(VkInstance instance) {
+  std::uint32_t count = 0;
+  VKS_CHECK(vkEnumeratePhysicalDevices(instance, &count, nullptr));
+  std::vector<VkPhysicalDevice> devices(count);
+  if (count > 0) VKS_CHECK(vkEnumeratePhysicalDevices(instance, &count, devices.data()));
+  devices.resize(count);
+  return devices;
+}
+
+// The first queue family that can dispatch compute, preferring one that writes timestamps.
+std::optional<std::uint32_t> compute_family(VkPhysicalDevice device, bool* timestamps) {
+  std::uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
+  std::optional<std::uint32_t> any;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) continue;
+    if (families[i].timestampValidBits > 0) {
+      if (timestamps) *timestamps = true;
+      return i;
+    }
+    if (!any) any = i;
+  }
+  if (timestamps) *timestamps = false;
+  return any;
+}
+
+DeviceInfo query_device(VkPhysicalDevice device, std::uint32_t index) {
+  VkPhysicalDeviceDriverProperties driver{};
+  driver.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES;
+  VkPhysicalDeviceProperties2 properties{};
+  properties.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+  VkPhysicalDeviceProperties basic{};
+  vkGetPhysicalDeviceProperties(device, &basic);
+  // Driver properties are core in 1.2; a 1.0/1.1 device may not fill them.
+  const bool has_driver_properties = basic.apiVersion >= VK_API_VERSION_1_2;
+  if (has_driver_properties) properties.pNext = &driver;
+  vkGetPhysicalDeviceProperties2(device, &properties);
+  const VkPhysicalDeviceProperties& p = properties.properties;
+  const VkPhysicalDeviceLimits& limits = p.limits;
+
+  DeviceInfo info;
+  info.index = index;
+  info.name = p.deviceName;
+  info.type = p.deviceType;
+  if (has_driver_properties) {
+    info.driver = std::string(driver.driverName);
+    if (driver.driverInfo[0] != '\0') {
+      info.driver += ' ';  // append piecewise: GCC 12 -Wrestrict misfires on "x" + string
+      info.driver += driver.driverInfo;
+    }
+  } else {
+    info.driver = "driver version " + std::to_string(p.driverVersion);
+  }
+  info.api_version = p.apiVersion;
+  info.max_storage_buffer_range = limits.maxStorageBufferRange;
+  std::copy_n(limits.maxComputeWorkGroupSize, 3, info.max_compute_work_group_size.begin());
+  std::copy_n(limits.maxComputeWorkGroupCount, 3, info.max_compute_work_group_count.begin());
+  info.max_compute_work_group_invocations = limits.maxComputeWorkGroupInvocations;
+  info.max_tessellation_generation_level = limits.maxTessellationGenerationLevel;
+  info.max_push_constants_size = limits.maxPushConstantsSize;
+  info.timestamp_period = limits.timestampPeriod;
+  bool timestamps = false;
+  info.has_compute_queue = compute_family(device, &timestamps).has_value();
+  info.compute_timestamps = timestamps && limits.timestampPeriod > 0.0f;
+
+  VkPhysicalDeviceMemoryProperties memory{};
+  vkGetPhysicalDeviceMemoryProperties(device, &memory);
+  for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
+    info.heaps.push_back({memory.memoryHeaps[h].size,
+                          (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0});
+  }
+  return info;
+}
+
+std::string device_list(const std::vector<DeviceInfo>& infos) {
+  std::string out;
+  for (const DeviceInfo& info : infos) {
+    out += "\n  [" + std::to_string(info.index) + "] " + info.name + " (" +
+           device_type_name(info.type) + ", Vulkan " + api_version_string(info.api_version) + ")";
+  }
+  return out;
+}
+
+bool has_layer(const char* name) {
+  std::uint32_t count = 0;
+  VKS_CHECK(vkEnumerateInstanceLayerProperties(&count, nullptr));
+  std::vector<VkLayerProperties> layers(count);
+  if (count > 0) VKS_CHECK(vkEnumerateInstanceLayerProperties(&count, layers.data()));
+  return std::any_of(layers.begin(), layers.begin() + count, [&](const VkLayerProperties& l) {
+    return std::strcmp(l.layerName, name) == 0;
+  });
+}
+
+// Creates an instance; maps "no driver" to NoDeviceError with the packages to install.
+VkInstance create_instance(const std::vector<const char*>& layers,
+                           const std::vector<const char*>& extensions, const void* next) {
+  VkApplicationInfo app{};
+  app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
+  app.pApplicationName = "vkspline";
+  app.pEngineName = "vkspline";
+  app.apiVersion = VK_API_VERSION_1_2;
+  VkInstanceCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
+  create.pNext = next;
+  create.pApplicationInfo = &app;
+  create.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
+  create.ppEnabledLayerNames = layers.data();
+  create.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+  create.ppEnabledExtensionNames = extensions.data();
+  VkInstance instance = VK_NULL_HANDLE;
+  const VkResult result = vkCreateInstance(&create, nullptr, &instance);
+  if (result == VK_ERROR_INCOMPATIBLE_DRIVER) {
+    throw NoDeviceError(result, "vkCreateInstance: no Vulkan driver (ICD) is installed: " +
+                                    std::string(kInstallDriver));
+  }
+  if (result != VK_SUCCESS) throw_vulkan_error(result, "vkCreateInstance", __FILE__, __LINE__);
+  return instance;
+}
+
+// VKSPLINE_DEVICE, if set.
+std::optional<std::uint32_t> device_from_environment() {
+  const char* text = std::getenv("VKSPLINE_DEVICE");
+  if (text == nullptr || *text == '\0') return std::nullopt;
+  std::uint32_t value = 0;
+  const char* end = text + std::strlen(text);
+  const auto [ptr, ec] = std::from_chars(text, end, value);
+  if (ec != std::errc() || ptr != end) {
+    throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
+                        "VKSPLINE_DEVICE='" + std::string(text) +
+                            "' is not a device index (see `vkspline info` for the list)");
+  }
+  return value;
+}
+
+}  // namespace
+
+bool DeviceInfo::usable() const {
+  return api_version >= VK_API_VERSION_1_2 && has_compute_queue;
+}
+
+std::string device_type_name(VkPhysicalDeviceType type) {
+  switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "cpu";
+    default:
+      return "other";
+  }
+}
+
+std::string api_version_string(std::uint32_t version) {
+  return std::to_string(VK_API_VERSION_MAJOR(version)) + "." +
+         std::to_string(VK_API_VERSION_MINOR(version)) + "." +
+         std::to_string(VK_API_VERSION_PATCH(version));
+}
+
+std::string format_device_info(const DeviceInfo& info) {
+  std::ostringstream out;
+  auto triple = [](const std::array<std::uint32_t, 3>& v) {
+    return std::to_string(v[0]) + " x " + std::to_string(v[1]) + " x " + std::to_string(v[2]);
+  };
+  out << "[" << info.index << "] " << info.name << "\n"
+      << "  type:                          " << device_type_name(info.type) << "\n"
+      << "  driver:                        " << info.driver << "\n"
+      << "  Vulkan API:                    " << api_version_string(info.api_version)
+      << (info.usable() ? "" : "  (unusable: vkspline needs Vulkan 1.2 and a compute queue)")
+      << "\n"
+      << "  maxStorageBufferRange:         " << info.max_storage_buffer_range << " bytes ("
+      << info.max_storage_buffer_range / (1024 * 1024) << " MiB)\n"
+      << "  maxComputeWorkGroupSize:       " << triple(info.max_compute_work_group_size) << "\n"
+      << "  maxComputeWorkGroupInvocations: " << info.max_compute_work_group_invocations << "\n"
+      << "  maxComputeWorkGroupCount:      " << triple(info.max_compute_work_group_count) << "\n"
+      << "  maxTessellationGenerationLevel: " << info.max_tessellation_generation_level << "\n"
+      << "  maxPushConstantsSize:          " << info.max_push_constants_size << " bytes\n"
+      << "  timestamps:                    " << (info.compute_timestamps ? "yes" : "no")
+      << ", period " << info.timestamp_period << " ns\n";
+  for (std::size_t h = 0; h < info.heaps.size(); ++h) {
+    out << "  memory heap " << h << ":                 " << info.heaps[h].size / (1024 * 1024)
+        << " MiB" << (info.heaps[h].device_local ? ", device local" : "") << "\n";
+  }
+  return out.str();
+}
+
+std::vector<DeviceInfo> describe_devices() {
+  VkInstance instance = create_instance({}, {}, nullptr);
+  std::vector<DeviceInfo> infos;
+  try {
+    const auto devices = enumerate_devices(instance);
+    for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(query_device(devices[i], i));
+  } catch (...) {
+    vkDestroyInstance(instance, nullptr);
+    throw;
+  }
+  vkDestroyInstance(instance, nullptr);
+  return infos;
+}
+
+// Messages arrive on whatever thread the driver or layer runs; a mutex guards the list.
+struct Context::ValidationLog {
+  mutable std::mutex mutex;
+  std::vector<std::string> messages;
+  bool print = true;
+  std::function<void(const std::string&)> hook;
+
+  static VKAPI_ATTR VkBool32 VKAPI_CALL callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                 VkDebugUtilsMessageTypeFlagsEXT,
+                                                 const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                 void* user) {
+    // The loader reports its own layer handling through the same messenger; those are not
+    // validation findings (LAVAPIPE.md).
+    if (data->pMessageIdName != nullptr &&
+        std::strcmp(data->pMessageIdName, "Loader Message") == 0) {
+      return VK_FALSE;
+    }
+    auto* log = static_cast<ValidationLog*>(user);
+    std::string text =
+        (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error" : "warning";
+    text += " [" + std::string(data->pMessageIdName ? data->pMessageIdName : "?") + "] " +
+            (data->pMessage ? data->pMessage : "");
+    std::lock_guard lock(log->mutex);
+    if (log->print) std::cerr << "vulkan validation: " << text << "\n";
+    if (log->hook) log->hook(text);
+    log->messages.push_back(std::move(text));
+    return VK_FALSE;  // never abort the call: the test decides
+  }
+};
+
+Context::Context(const ContextOptions& options)
+    : log_(std::make_unique<ValidationLog>()), validation_(options.validation) {
+  log_->print = options.print_validation_messages;
+  log_->hook = options.on_validation_message;
+  try {
+    std::vector<const char*> layers;
+    std::vector<const char*> extensions;
+    VkDebugUtilsMessengerCreateInfoEXT messenger{};
+    messenger.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+    messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                                VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                            VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                            VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    messenger.pfnUserCallback = &ValidationLog::callback;
+    messenger.pUserData = log_.get();
+    // Validation layer 1.3.239 predates VK_EXT_layer_settings: synchronization validation is
+    // switched on through VK_EXT_validation_features (which the layer itself provides).
+    const VkValidationFeatureEnableEXT enables[] = {
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{};
+    features.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT;
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+    const void* next = nullptr;
+    if (validation_) {
+      if (!has_layer(kValidationLayer)) {
+        throw VulkanError(VK_ERROR_LAYER_NOT_PRESENT,
+                          std::string(kValidationLayer) +
+                              " was requested but is not installed (Debian: apt-get install "
+                              "vulkan-validationlayers)");
+      }
+      layers.push_back(kValidationLayer);
+      extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+      extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+      // The messenger in pNext also catches messages of vkCreateInstance/vkDestroyInstance.
+      features.pNext = &messenger;
+      next = &features;
+    }
+    instance_ = create_instance(layers, extensions, next);
+
+    if (validation_) {
+      auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+          vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+      if (create_messenger == nullptr) {
+        throw VulkanError(VK_ERROR_EXTENSION_NOT_PRESENT, "vkCreateDebugUtilsMessengerEXT missing");
+      }
+      VKS_CHECK(create_messenger(instance_, &messenger, nullptr, &messenger_));
+    }
+
+    const auto devices = enumerate_devices(instance_);
+    if (devices.empty()) {
+      throw NoDeviceError(
+          VK_ERROR_INITIALIZATION_FAILED,
+          "the Vulkan loader found no physical device: " + std::string(kInstallDriver));
+    }
+    std::vector<DeviceInfo> infos;
+    for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(query_device(devices[i], i));
+
+    std::optional<std::uint32_t> index = options.device_index;
+    std::string why;
+    if (index) {
+      why = "requested by ContextOptions::device_index";
+    } else if ((index = device_from_environment())) {
+      why = "requested by VKSPLINE_DEVICE";
+    }
+    if (index) {
+      if (*index >= infos.size()) {
+        throw NoDeviceError(
+            VK_ERROR_INITIALIZATION_FAILED,
+            "Vulkan device " + std::to_string(*index) + " was " + why + ", but there " +
+                (infos.size() == 1 ? "is 1 device"
+                                   : "are " + std::to_string(infos.size()) + " devices") +
+                ":" + device_list(infos));
+      }
+      if (!infos[*index].usable()) {
+        throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
+                            "Vulkan device " + std::to_string(*index) + " (" + infos[*index].name +
+                                ") lacks Vulkan 1.2 or a compute queue");
+      }
+    } else {
+      for (VkPhysicalDeviceType wanted :
+           {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU}) {
+        for (const DeviceInfo& info : infos) {
+          if (!index && info.type == wanted && info.usable()) {
+            index = info.index;
+            why = "the first " + device_type_name(wanted);
+          }
+        }
+      }
+      for (const DeviceInfo& info : infos) {
+        if (!index && info.usable()) {
+          index = info.index;
+          why = "the first usable device (no discrete or integrated GPU)";
+        }
+      }
+      if (!index) {
+        throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
+                            "no Vulkan device offers Vulkan 1.2 and a compute queue:" +
+                                device_list(infos) + "\n" + kInstallDriver);
+      }
+    }
+    info_ = infos[*index];
+    physical_device_ = devices[*index];
+    selection_ = "device " + std::to_string(*index) + " (" + info_.name + ", " +
+                 device_type_name(info_.type) + "), " + why;
+    VkPhysicalDeviceProperties properties{};
+    vkGetPhysicalDeviceProperties(physical_device_, &properties);
+    limits_ = properties.limits;
+    vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+
+    queue_family_ = *compute_family(physical_device_, nullptr);
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo queue{};
+    queue.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
+    queue.queueFamilyIndex = queue_family_;
+    queue.queueCount = 1;
+    queue.pQueuePriorities = &priority;
+    VkDeviceCreateInfo device{};
+    device.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+    device.queueCreateInfoCount = 1;
+    device.pQueueCreateInfos = &queue;
+    VKS_CHECK(vkCreateDevice(physical_device_, &device, nullptr, &device_));
+    vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+
+    VkCommandPoolCreateInfo pool{};
+    pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool.queueFamilyIndex = queue_family_;
+    VKS_CHECK(vkCreateCommandPool(device_, &pool, nullptr, &command_pool_));
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+Context::~Context() {
+  destroy();
+}
+
+void Context::destroy() noexcept {
+  if (device_ != VK_NULL_HANDLE) {
+    vkDeviceWaitIdle(device_);
+    if (command_pool_ != VK_NULL_HANDLE) vkDestroyCommandPool(device_, command_pool_, nullptr);
+    vkDestroyDevice(device_, nullptr);
+  }
+  command_pool_ = VK_NULL_HANDLE;
+  device_ = VK_NULL_HANDLE;
+  if (messenger_ != VK_NULL_HANDLE) {
+    auto destroy_messenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+    if (destroy_messenger != nullptr) destroy_messenger(instance_, messenger_, nullptr);
+    messenger_ = VK_NULL_HANDLE;
+  }
+  if (instance_ != VK_NULL_HANDLE) vkDestroyInstance(instance_, nullptr);
+  instance_ = VK_NULL_HANDLE;
+}
+
+std::size_t Context::validation_message_count() const {
+  std::lock_guard lock(log_->mutex);
+  return log_->messages.size();
+}
+
+std::vector<std::string> Context::validation_messages() const {
+  std::lock_guard lock(log_->mutex);
+  return log_->messages;
+}
+
+void Context::clear_validation_messages() {
+  std::lock_guard lock(log_->mutex);
+  log_->messages.clear();
+}
+
+void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record) {
+  CommandBuffer commands(*this);
+  commands.begin();
+  record(commands.get());
+  commands.submit();
+  commands.wait();
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,130 @@
+// The headless Vulkan context: instance (optionally with validation), the chosen physical
+// device, a logical device with one compute queue, and a command pool for that queue.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vks::gpu {
+
+struct ContextOptions {
+  // The Khronos validation layer with synchronization validation (VK_EXT_validation_features)
+  // and a debug-utils messenger that records every warning and error. Needs the Debian
+  // package vulkan-validationlayers.
+  bool validation = false;
+  // Echo recorded validation messages to stderr as they arrive.
+  bool print_validation_messages = true;
+  // Also called with each recorded message (from the thread that reports it), including
+  // those of the context's own destruction, which the message list cannot show afterwards.
+  std::function<void(const std::string&)> on_validation_message;
+  // The physical device to use (the index in describe_devices()). Unset: the environment
+  // variable VKSPLINE_DEVICE if set, else the first discrete GPU, else the first integrated
+  // GPU, else the first usable device.
+  std::optional<std::uint32_t> device_index;
+};
+
+struct MemoryHeapInfo {
+  VkDeviceSize size = 0;
+  bool device_local = false;
+};
+
+// What `vkspline info` prints about one physical device.
+struct DeviceInfo {
+  std::uint32_t index = 0;
+  std::string name;
+  VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+  std::string driver;             // driver name and info (Vulkan 1.2 driver properties)
+  std::uint32_t api_version = 0;  // VK_MAKE_API_VERSION form
+  std::uint64_t max_storage_buffer_range = 0;  // bytes
+  std::array<std::uint32_t, 3> max_compute_work_group_size{};
+  std::uint32_t max_compute_work_group_invocations = 0;
+  std::array<std::uint32_t, 3> max_compute_work_group_count{};
+  std::uint32_t max_tessellation_generation_level = 0;
+  std::uint32_t max_push_constants_size = 0;
+  float timestamp_period = 0.0f;    // nanoseconds per timestamp tick
+  bool compute_timestamps = false;  // the chosen compute queue family writes timestamps
+  bool has_compute_queue = false;
+  std::vector<MemoryHeapInfo> heaps;
+
+  // The engine needs Vulkan 1.2 and a compute queue.
+  bool usable() const;
+};
+
+std::string device_type_name(VkPhysicalDeviceType type);  // "discrete GPU", "cpu", ...
+std::string api_version_string(std::uint32_t version);    // "1.3.230"
+// Several lines describing the device, for `vkspline info`.
+std::string format_device_info(const DeviceInfo& info);
+
+// Every physical device the loader reports, in enumeration order. Creates (and destroys) its
+// own instance without validation. Throws NoDeviceError when no driver is installed.
+std::vector<DeviceInfo> describe_devices();
+
+class Context {
+ public:
+  // Throws NoDeviceError (no driver, no device, bad index, unusable device; the message
+  // names the fix) or VulkanError.
+  explicit Context(const ContextOptions& options = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  Context(Context&&) = delete;
+  Context& operator=(Context&&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physical_device() const { return physical_device_; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  std::uint32_t queue_family() const { return queue_family_; }
+  VkCommandPool command_pool() const { return command_pool_; }
+
+  const DeviceInfo& device_info() const { return info_; }
+  // Which device was chosen and why, e.g. "device 0 (llvmpipe ...), the first device: no
+  // discrete or integrated GPU".
+  const std::string& selection() const { return selection_; }
+  const VkPhysicalDeviceLimits& limits() const { return limits_; }
+  const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
+
+  // Validation messages (warnings and errors; the loader's own "Loader Message"s excluded)
+  // recorded since creation or the last clear. Always 0 without validation.
+  bool validation_enabled() const { return validation_; }
+  std::size_t validation_message_count() const;
+  std::vector<std::string> validation_messages() const;
+  void clear_validation_messages();
+
+  // Bytes copied from the host into device buffers through staging (not push constants).
+  std::uint64_t bytes_uploaded() const { return bytes_uploaded_.load(); }
+  void count_upload(std::uint64_t bytes) { bytes_uploaded_ += bytes; }
+
+  // Records a command buffer with `record`, submits it to the queue and waits for it.
+  void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+ private:
+  struct ValidationLog;
+
+  std::unique_ptr<ValidationLog> log_;
+  bool validation_ = false;
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  std::uint32_t queue_family_ = 0;
+  VkCommandPool command_pool_ = VK_NULL_HANDLE;
+  DeviceInfo info_;
+  std::string selection_;
+  VkPhysicalDeviceLimits limits_{};
+  VkPhysicalDeviceMemoryProperties memory_{};
+  std::atomic<std::uint64_t> bytes_uploaded_{0};
+
+  void destroy() noexcept;
+};
+
+}  // namespace vks::gpu

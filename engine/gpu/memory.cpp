@@ -1,0 +1,86 @@
+#include "gpu/memory.hpp"
+
+#include <string>
+
+#include "gpu/context.hpp"
+#include "gpu/error.hpp"
+
+namespace vks::gpu {
+namespace {
+
+constexpr VkMemoryPropertyFlags kDeviceLocal = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+constexpr VkMemoryPropertyFlags kHostVisible = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
+constexpr VkMemoryPropertyFlags kHostCoherent = VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+constexpr VkMemoryPropertyFlags kHostCached = VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
+constexpr VkMemoryPropertyFlags kUnwanted =
+    VK_MEMORY_PROPERTY_PROTECTED_BIT | VK_MEMORY_PROPERTY_LAZILY_ALLOCATED_BIT;
+
+// Higher is better; negative is unusable.
+int score(VkMemoryPropertyFlags flags, MemoryUse use) {
+  if (flags & kUnwanted) return -1;
+  switch (use) {
+    case MemoryUse::DeviceLocal:
+      // Prefer device-local memory that is not also host-visible: on discrete GPUs that is the
+      // big VRAM heap, not the small BAR window.
+      return ((flags & kDeviceLocal) ? 4 : 0) + ((flags & kHostVisible) ? 0 : 1);
+    case MemoryUse::Upload:
+      if (!(flags & kHostVisible)) return -1;
+      // Coherent saves flushes; system memory (not device-local) leaves VRAM to the GPU.
+      return ((flags & kHostCoherent) ? 4 : 0) + ((flags & kDeviceLocal) ? 0 : 1);
+    case MemoryUse::Readback:
+      if (!(flags & kHostVisible)) return -1;
+      // Uncached reads of write-combined memory are many times slower.
+      return ((flags & kHostCached) ? 4 : 0) + ((flags & kHostCoherent) ? 1 : 0);
+  }
+  return -1;
+}
+
+const char* use_name(MemoryUse use) {
+  switch (use) {
+    case MemoryUse::DeviceLocal:
+      return "device-local";
+    case MemoryUse::Upload:
+      return "upload";
+    case MemoryUse::Readback:
+      return "readback";
+  }
+  return "?";
+}
+
+}  // namespace
+
+MemoryTypeChoice choose_memory_type(const VkPhysicalDeviceMemoryProperties& memory,
+                                    std::uint32_t type_bits, MemoryUse use) {
+  int best = -1;
+  MemoryTypeChoice choice;
+  for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+    if ((type_bits & (1u << i)) == 0) continue;
+    const int s = score(memory.memoryTypes[i].propertyFlags, use);
+    if (s > best) {
+      best = s;
+      choice = {i, memory.memoryTypes[i].propertyFlags};
+    }
+  }
+  if (best < 0) {
+    throw VulkanError(VK_ERROR_FEATURE_NOT_PRESENT,
+                      std::string("no memory type suits a ") + use_name(use) +
+                          " buffer (allowed type bits " + std::to_string(type_bits) + ")");
+  }
+  return choice;
+}
+
+UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requirements,
+                             MemoryUse use, VkMemoryPropertyFlags* flags_out) {
+  const MemoryTypeChoice type =
+      choose_memory_type(context.memory_properties(), requirements.memoryTypeBits, use);
+  VkMemoryAllocateInfo allocate{};
+  allocate.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+  allocate.allocationSize = requirements.size;
+  allocate.memoryTypeIndex = type.index;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VKS_CHECK(vkAllocateMemory(context.device(), &allocate, nullptr, &memory));
+  if (flags_out != nullptr) *flags_out = type.flags;
+  return UniqueMemory(context.device(), memory);
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,38 @@
+#include "gpu/resident_curve.hpp"
+
+#include <cmath>
+#include <glm/vec4.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "gpu/context.hpp"
+
+namespace vks::gpu {
+
+ResidentCurve::ResidentCurve(Context& context, std::span<const Vec3> points)
+    : context_(&context), point_count_(points.size()) {
+  if (points.empty()) throw SplineError("a resident curve needs at least one control point");
+  const VkDeviceSize bytes = points.size() * sizeof(glm::vec4);
+  if (bytes > context.limits().maxStorageBufferRange) {
+    throw std::length_error(std::to_string(points.size()) + " control points need " +
+                            std::to_string(bytes) +
+                            " bytes, more than this device's "
+                            "maxStorageBufferRange of " +
+                            std::to_string(context.limits().maxStorageBufferRange));
+  }
+  std::vector<glm::vec4> packed(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    packed[i] = glm::vec4(glm::vec3(points[i]), 0.0f);
+    if (!std::isfinite(packed[i].x) || !std::isfinite(packed[i].y) || !std::isfinite(packed[i].z)) {
+      throw SplineError("control point " + std::to_string(i) +
+                        " has a coordinate that is not a finite float32");
+    }
+  }
+  points_ = upload_device_local(context, std::as_bytes(std::span(packed)),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  uploaded_bytes_ = bytes;
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,13 @@
+# The compute shaders, compiled to SPIR-V and embedded (see cmake/VksEmbedShaders.cmake).
+# Consumers link vkspline_shaders and include "spirv/<name>_comp.h"; shared/ holds the
+# header that both C++ and GLSL include.
+include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
+
+vks_embed_shaders(vkspline_shaders
+  SOURCES
+    evaluate.comp
+    natural_tangents.comp
+    write_only.comp
+  INCLUDE_DIRS
+    ${CMAKE_CURRENT_SOURCE_DIR}/shared)
+target_include_directories(vkspline_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/shared)

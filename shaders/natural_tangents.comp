@@ -1,0 +1,107 @@
+#version 460
+// The natural cubic's tangents, solved on the GPU from the resident control points.
+//
+// Reads:  points[n]        (vec4, xyz = p_i)
+//         recip_pivot[]    (VKS_NATURAL_PIVOT_TABLES x VKS_NATURAL_WINDOW_ROWS floats)
+// Writes: source[2n]       p0, D0, p1, D1, ... (the interleaved gather source of Natural)
+//
+// The system (uniform knots): open curves have rows [2 1], [1 4 1] ..., [1 2] and right-hand
+// sides 3(p_1 - p_0), 3(p_i+1 - p_i-1) ..., 3(p_n-1 - p_n-2); closed curves the cyclic
+// [1 4 1] with indices mod n. Written as one rule: rhs_i = 3 (p(i+1) - p(i-1)) where p()
+// clamps (open) or wraps (closed) its index.
+//
+// Why a local window works: the matrix is strictly diagonally dominant, so its inverse decays
+// geometrically away from the diagonal. Each invocation owns VKS_NATURAL_RUN consecutive
+// tangents and solves only the rows [first - W, last + W] (W = VKS_NATURAL_HALF_WINDOW),
+// clipped to the true ends of an open curve (those rows keep their true diagonal 2) and
+// unrolled modulo n on a closed curve (the window may wrap onto itself any number of times:
+// the cyclic solution is the periodic solution of the infinite [1 4 1] system, and a window
+// of that system is what we solve, so small closed curves need no special case).
+//
+// Truncation: dropping the couplings to x_lo-1 and x_hi+1 changes the window solution by
+// A_W^-1 (x_lo-1 e_lo + x_hi+1 e_hi). |A_W^-1| is the inverse of the M-matrix with the same
+// diagonal and negated off-diagonals; solving its columns from the far end gives ratios
+// rho_k = 1/(4 - rho_k+1) <= 7/26 (rho starts at <= 1/2 on the last row, then 2/7, 7/26,
+// 26/97 ... -> 2 - sqrt 3), so |A_W^-1|_{i,lo} <= (7/26)^(i - lo + 1). An owned row is at
+// least W rows from a truncated edge, so its truncation error is at most
+// (7/26)^(W+1) (|x_lo-1| + |x_hi+1|). With W = 32 that factor is 1.6e-19 = 2^-62.4: about
+// 2^-38 of a float rounding unit of the largest tangent, so the window answer equals the
+// full solve to float precision even where the local tangents are 1e10 times smaller than
+// the largest (W = 12 would already reach 2^-24). docs/GPU_ERROR_BOUND.md carries the
+// rounding analysis that the tests check.
+//
+// Arithmetic: Thomas' algorithm without a single division. The pivots m_0 = b_first,
+// m_k = 4 - 1/m_k-1 (last open row: 2 - 1/m_k-1) depend only on where the window starts and
+// ends, so the host computes their reciprocals once in double (recip_pivot); the forward
+// pass is y_k = (rhs_k - y_k-1) / m_k and the back pass x_k = y_k - x_k+1 / m_k.
+#extension GL_GOOGLE_include_directive : require
+#include "spline_layout.h"
+
+layout(local_size_x = VKS_WORKGROUP_SIZE) in;
+
+layout(std430, set = 0, binding = VKS_NATURAL_BINDING_POINTS) readonly buffer Points {
+  vec4 points[];
+};
+layout(std430, set = 0, binding = VKS_NATURAL_BINDING_SOURCE) writeonly buffer Source {
+  vec4 source[];
+};
+layout(std430, set = 0, binding = VKS_NATURAL_BINDING_PIVOTS) readonly buffer Pivots {
+  float recip_pivot[];
+};
+layout(push_constant) uniform Push { NaturalPush pc; };
+
+const int kRun = VKS_NATURAL_RUN;
+const int kHalfWindow = VKS_NATURAL_HALF_WINDOW;
+const int kWindowRows = VKS_NATURAL_WINDOW_ROWS;
+
+vec3 point_at(int i) {
+  const int n = int(pc.point_count);
+  if (pc.closed != 0u) {
+    i %= n;  // GLSL int % of a negative left operand is undefined: fix the sign ourselves
+    if (i < 0) i += n;
+  } else {
+    i = clamp(i, 0, n - 1);
+  }
+  return points[i].xyz;
+}
+
+void main() {
+  const int n = int(pc.point_count);
+  const bool closed = pc.closed != 0u;
+  const int first = int(gl_GlobalInvocationID.x) * kRun;
+  if (first >= n) return;
+  const int last = min(first + kRun, n) - 1;
+
+  int lo = first - kHalfWindow;
+  int hi = last + kHalfWindow;
+  if (!closed) {
+    lo = max(lo, 0);
+    hi = min(hi, n - 1);
+  }
+  const int rows = hi - lo + 1;
+  const bool true_start = !closed && lo == 0;
+  const bool true_end = !closed && hi == n - 1;
+  const int table = true_start ? 1 : 0;
+
+  // Forward elimination; y holds the whole window for the back substitution.
+  vec3 y[kWindowRows];
+  vec3 prev = vec3(0.0);
+  for (int k = 0; k < rows; ++k) {
+    const int row = lo + k;
+    const vec3 rhs = 3.0 * (point_at(row + 1) - point_at(row - 1));
+    const int t = (k == rows - 1 && true_end) ? table + VKS_NATURAL_PIVOT_END : table;
+    prev = (rhs - prev) * recip_pivot[t * kWindowRows + k];
+    y[k] = prev;
+  }
+
+  // Back substitution: the super-diagonal of U is 1/m_k, the same reciprocal.
+  vec3 x = y[rows - 1];
+  for (int k = rows - 1; k >= 0; --k) {
+    if (k < rows - 1) x = y[k] - recip_pivot[table * kWindowRows + k] * x;
+    const int row = lo + k;
+    if (row >= first && row <= last) {
+      source[2 * row] = vec4(point_at(row), 0.0);
+      source[2 * row + 1] = vec4(x, 0.0);
+    }
+  }
+}
