@@ -151,6 +151,28 @@ def natural_closed():
     return points
 
 
+def nurbs_circle_9():
+    """The standard exact circle (The NURBS Book, chapter 7): degree 2, nine points on the square
+    around the unit circle, four quarter arcs with corner weights cos 45 = sqrt(2)/2."""
+    c = math.sqrt(0.5)
+    points = [(1, 0, 0), (1, 1, 0), (0, 1, 0), (-1, 1, 0), (-1, 0, 0), (-1, -1, 0), (0, -1, 0),
+              (1, -1, 0), (1, 0, 0)]
+    weights = [1, c, 1, c, 1, c, 1, c, 1]
+    knots = [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1]
+    return points, weights, knots
+
+
+def nurbs_circle_7():
+    """The exact circle on the circumscribed triangle (The NURBS Book, chapter 7): degree 2, three
+    120-degree arcs with corner weights cos 60 = 1/2."""
+    r3 = math.sqrt(3.0)
+    points = [(1, 0, 0), (1, r3, 0), (-0.5, r3 / 2, 0), (-2, 0, 0), (-0.5, -r3 / 2, 0),
+              (1, -r3, 0), (1, 0, 0)]
+    weights = [1, 0.5, 1, 0.5, 1, 0.5, 1]
+    knots = [0, 0, 0, 1 / 3, 1 / 3, 2 / 3, 2 / 3, 1, 1, 1]
+    return points, weights, knots
+
+
 def number(v):
     """Integral values as 1.0 like the engine's writer; repr is the shortest round-trip form."""
     return repr(float(v))
@@ -166,6 +188,12 @@ def write(filename, name, curves):
         if c["basis"] == "catmull-rom":
             lines.append('      "tension": %s,' % number(c.get("tension", 0.5)))
         lines.append('      "closed": %s,' % ("true" if c["closed"] else "false"))
+        if "degree" in c:
+            lines.append('      "degree": %d,' % c["degree"])
+        if "knots" in c:
+            lines.append('      "knots": [%s],' % ", ".join(number(k) for k in c["knots"]))
+        if "weights" in c:
+            lines.append('      "weights": [%s],' % ", ".join(number(w) for w in c["weights"]))
         lines.append('      "points": [')
         pts = c["points"]
         for k, p in enumerate(pts):
@@ -190,6 +218,12 @@ def main():
           [{"name": "wave", "basis": "hermite", "closed": False, "points": hermite_wave()}])
     write("natural_closed.json", "natural closed ring",
           [{"name": "ring", "basis": "natural", "closed": True, "points": natural_closed()}])
+    for filename, name, (circle, weights, knots) in (
+            ("nurbs_circle.json", "nurbs circle", nurbs_circle_9()),
+            ("nurbs_circle_7.json", "nurbs circle, 7 points", nurbs_circle_7())):
+        write(filename, name, [{"name": "unit circle", "basis": "nurbs", "closed": False,
+                                "degree": 2, "knots": knots, "weights": weights,
+                                "points": circle}])
     xs, ys, zs = zip(*points)
     print("showcase: %d points, %.0f m long, x %.0f..%.0f, y %.0f..%.0f, z %.0f..%.0f"
           % (len(points), total, min(xs), max(xs), min(ys), max(ys), min(zs), max(zs)))

@@ -36,6 +36,7 @@ struct TessellateOptions {
   std::uint32_t max_depth = 20;
   std::string backend = "cpu";
   std::string out;
+  int device = -1;  // GPU backend: device index, -1 = automatic
 };
 int run_tessellate(const TessellateOptions& options);
 

@@ -2,9 +2,11 @@
 # Vulkan (tests/core/core_has_no_vulkan checks the sources).
 add_library(engine_core STATIC
   basis.cpp
+  catmull_rom_param.cpp
   continuity.cpp
   conversion.cpp
   lagrange.cpp
+  nurbs.cpp
   reference.cpp
   spline.cpp
   subdivision.cpp

@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/catmull_rom_param.hpp"
 #include "core/error.hpp"
 #include "core/track.hpp"
 
@@ -532,6 +533,59 @@ Track load_any(const fs::path& path, const LoadOptions& options, LoadContext& co
   return parse_list_in_context(text, file, options, context);
 }
 
+// nlohmann writes doubles in a form that parses back to the same bits (and -0.0 as "-0.0");
+// invalid UTF-8 in names is replaced rather than thrown on.
+std::string json_value(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// ---- NURBS ---------------------------------------------------------------------------------
+
+constexpr std::string_view kNurbsBasisName = "nurbs";
+// make_periodic_nurbs's minimum: fewer points enclose nothing.
+constexpr std::size_t kMinClosedNurbsPoints = 3;
+
+std::string_view knot_form_name(KnotForm form) {
+  switch (form) {
+    case KnotForm::Clamped:
+      return "clamped";
+    case KnotForm::Uniform:
+      return "uniform";
+    case KnotForm::Periodic:
+      return "periodic";
+    case KnotForm::Explicit:
+      break;
+  }
+  return "explicit";
+}
+
+// The curve a "basis": "nurbs" Curve describes; SplineError when it cannot form one.
+NurbsCurve build_nurbs(const Curve& curve) {
+  const NurbsParams& params = *curve.nurbs;
+  const int p = params.degree;
+  const std::size_t n = curve.points.size();
+  if (curve.spec.closed) {
+    if (params.knots == KnotForm::Clamped || params.knots == KnotForm::Uniform) {
+      throw SplineError("a closed NURBS has periodic knots, not \"" +
+                        std::string(knot_form_name(params.knots)) + "\"");
+    }
+    if (params.knots == KnotForm::Explicit) {
+      // An empty list would read as make_periodic_nurbs's uniform default.
+      if (auto error = periodic_knots_error(p, n, curve.knots)) throw SplineError(*error);
+      return make_periodic_nurbs(p, curve.points, curve.weights, curve.knots);
+    }
+    return make_periodic_nurbs(p, curve.points, curve.weights);
+  }
+  if (params.knots == KnotForm::Periodic) {
+    throw SplineError("periodic knots need a closed curve (\"closed\": true)");
+  }
+  if (auto error = nurbs_degree_error(p, n)) throw SplineError(*error);
+  std::vector<double> knots = params.knots == KnotForm::Explicit  ? curve.knots
+                              : params.knots == KnotForm::Clamped ? clamped_knots(p, n)
+                                                                  : uniform_knots(p, n);
+  return NurbsCurve(p, curve.points, curve.weights, std::move(knots));
+}
+
 // ---- JSON ---------------------------------------------------------------------------------
 
 std::string escape_pointer_token(std::string_view key) {
@@ -819,20 +873,30 @@ class JsonTrackReader {
       curve.name = string_at(*name, pointer + "/name", prefix + "\"name\"");
       prefix = "curve " + std::to_string(index + 1) + " (" + quote(curve.name) + "): ";
     }
-    check_keys(object, pointer, "in " + prefix.substr(0, prefix.size() - 2),
-               {"name", "basis", "tension", "closed", "points", "degree", "knots", "weights"});
+    check_keys(
+        object, pointer, "in " + prefix.substr(0, prefix.size() - 2),
+        {"name", "basis", "tension", "closed", "alpha", "points", "degree", "knots", "weights"});
 
     if (const Json* basis = find(object, "basis")) {
       const std::string name = string_at(*basis, pointer + "/basis", prefix + "\"basis\"");
-      const std::optional<BasisType> parsed = parse_basis(name);
-      if (!parsed) {
-        fail(pointer + "/basis",
-             prefix + "unknown basis " + quote(name) + " (valid: " + basis_name_list() + ")");
+      if (lower(name) == kNurbsBasisName) {
+        curve.nurbs = NurbsParams{};
+      } else {
+        const std::optional<BasisType> parsed = parse_basis(name);
+        if (!parsed) {
+          fail(pointer + "/basis", prefix + "unknown basis " + quote(name) +
+                                       " (valid: " + basis_name_list() + ", " +
+                                       std::string(kNurbsBasisName) + ")");
+        }
+        curve.spec.basis = *parsed;
       }
-      curve.spec.basis = *parsed;
       curve.spec_from_file = true;
     }
     if (const Json* tension = find(object, "tension")) {
+      if (curve.nurbs) {
+        fail(pointer + "/tension",
+             prefix + "\"tension\" has no meaning for a NURBS curve (it is Catmull-Rom's)");
+      }
       curve.spec.tension = number_at(*tension, pointer + "/tension", prefix + "\"tension\"");
     }
     if (const Json* closed = find(object, "closed")) {
@@ -843,9 +907,37 @@ class JsonTrackReader {
       curve.spec.closed = closed->get<bool>();
     }
     if (const Json* degree = find(object, "degree")) {
-      if (!degree->is_number_integer() || degree->get<std::int64_t>() != 3) {
+      const bool integer = degree->is_number_integer();
+      // A huge unsigned value reads back negative here, which the range check refuses.
+      const std::int64_t value = integer ? degree->get<std::int64_t>() : 0;
+      if (curve.nurbs) {
+        if (!integer || value < 1 || value > kMaxNurbsDegree) {
+          fail(pointer + "/degree", prefix + "\"degree\" must be a whole number from 1 to " +
+                                        std::to_string(kMaxNurbsDegree) + ", got " +
+                                        describe(*degree));
+        }
+        curve.nurbs->degree = static_cast<int>(value);
+      } else if (!integer || value != 3) {
         fail(pointer + "/degree",
-             prefix + "\"degree\" must be 3 (every basis here is cubic), got " + describe(*degree));
+             prefix + "\"degree\" must be 3 (every uniform basis is cubic; \"basis\": \"" +
+                 std::string(kNurbsBasisName) + "\" takes 1 to " + std::to_string(kMaxNurbsDegree) +
+                 "), got " + describe(*degree));
+      }
+    }
+    if (const Json* alpha = find(object, "alpha")) {
+      const std::string at = pointer + "/alpha";
+      if (curve.nurbs || curve.spec.basis != BasisType::CatmullRom) {
+        fail(at, prefix + "\"alpha\" is for catmull-rom curves only");
+      }
+      curve.alpha = number_at(*alpha, at, prefix + "\"alpha\"");
+      if (!(curve.alpha >= 0.0 && curve.alpha <= 1.0)) {
+        fail(at,
+             prefix + "\"alpha\" must be from 0 (uniform) to 1 (chordal), got " + describe(*alpha));
+      }
+      if (curve.alpha > 0.0 && curve.spec.tension != kDefaultTension) {
+        fail(at, prefix + "\"alpha\" " + describe(*alpha) +
+                     " has no tension: \"tension\" must be absent or 0.5, got " +
+                     json_value(curve.spec.tension));
       }
     }
 
@@ -878,9 +970,27 @@ class JsonTrackReader {
       curve.points.push_back(to_z_up(p, up));
     }
 
-    if (find(object, "knots") != nullptr) {
+    if (const Json* form = find(object, "knots");
+        form != nullptr && curve.nurbs && form->is_string()) {
       const std::string at = pointer + "/knots";
-      const Json& knots = array_at(object, "knots", at, prefix, "of non-decreasing numbers");
+      const std::string name = lower(form->get<std::string>());
+      if (name == "clamped") {
+        curve.nurbs->knots = KnotForm::Clamped;
+      } else if (name == "uniform") {
+        curve.nurbs->knots = KnotForm::Uniform;
+      } else if (name == "periodic") {
+        curve.nurbs->knots = KnotForm::Periodic;
+      } else {
+        fail(at, prefix + "unknown \"knots\" " + describe(*form) +
+                     " (valid: \"clamped\", \"uniform\", \"periodic\" or an array of numbers)");
+      }
+    } else if (form != nullptr) {
+      const std::string at = pointer + "/knots";
+      const Json& knots =
+          array_at(object, "knots", at, prefix,
+                   curve.nurbs ? "of non-decreasing numbers, or \"clamped\", \"uniform\" or "
+                                 "\"periodic\""
+                               : "of non-decreasing numbers");
       curve.knots.reserve(knots.size());
       for (std::size_t k = 0; k < knots.size(); ++k) {
         const std::string where = prefix + "knot " + std::to_string(k + 1);
@@ -891,8 +1001,15 @@ class JsonTrackReader {
         }
         curve.knots.push_back(knot);
       }
-      warnings.push_back({file_, lines_.line(at),
-                          prefix + "\"knots\" are kept but not used: every basis here is uniform"});
+      if (curve.nurbs) {
+        curve.nurbs->knots = KnotForm::Explicit;
+      } else {
+        warnings.push_back(
+            {file_, lines_.line(at),
+             prefix + "\"knots\" are kept but not used: every basis here is uniform"});
+      }
+    } else if (curve.nurbs && curve.spec.closed) {
+      curve.nurbs->knots = KnotForm::Periodic;
     }
     if (find(object, "weights") != nullptr) {
       const std::string at = pointer + "/weights";
@@ -910,16 +1027,65 @@ class JsonTrackReader {
         }
         curve.weights.push_back(weight);
       }
-      warnings.push_back(
-          {file_, lines_.line(at),
-           prefix + "\"weights\" are kept but not used: every basis here is polynomial"});
+      if (!curve.nurbs) {
+        warnings.push_back(
+            {file_, lines_.line(at),
+             prefix + "\"weights\" are kept but not used: every basis here is polynomial"});
+      }
     }
 
-    warn_repeats(
-        curve.points, curve.spec, file_, prefix,
-        [&](std::size_t i) { return lines_.line(points_pointer + "/" + std::to_string(i)); },
-        warnings);
+    if (curve.nurbs) {
+      // Repeated control points are legal in a NURBS (they shape corners): no warning.
+      check_nurbs(curve, pointer, prefix);
+    } else {
+      warn_repeats(
+          curve.points, curve.spec, file_, prefix,
+          [&](std::size_t i) { return lines_.line(points_pointer + "/" + std::to_string(i)); },
+          warnings);
+    }
     return curve;
+  }
+
+  // The checks that need the whole curve, each at the line of the key to change.
+  void check_nurbs(const Curve& curve, const std::string& pointer,
+                   const std::string& prefix) const {
+    const NurbsParams& nurbs = *curve.nurbs;
+    const std::size_t n = curve.points.size();
+    const std::string knots_at = pointer + "/knots";
+    if (curve.spec.closed) {
+      if (n < kMinClosedNurbsPoints) {
+        fail(pointer + "/points", prefix + "a closed NURBS needs at least " +
+                                      std::to_string(kMinClosedNurbsPoints) +
+                                      " control points, got " + std::to_string(n));
+      }
+      if (nurbs.knots == KnotForm::Clamped || nurbs.knots == KnotForm::Uniform) {
+        fail(knots_at, prefix + "a closed NURBS has periodic knots: use \"periodic\" or the " +
+                           std::to_string(n + 1) + " knots around the loop");
+      }
+      if (nurbs.knots == KnotForm::Explicit) {
+        if (auto error = periodic_knots_error(nurbs.degree, n, curve.knots)) {
+          fail(knots_at, prefix + "\"knots\": " + *error);
+        }
+      }
+    } else {
+      if (auto error = nurbs_degree_error(nurbs.degree, n)) {
+        fail(pointer + "/degree", prefix + *error);
+      }
+      if (nurbs.knots == KnotForm::Periodic) {
+        fail(knots_at, prefix + "\"knots\": \"periodic\" needs \"closed\": true");
+      }
+      if (nurbs.knots == KnotForm::Explicit) {
+        if (auto error = knots_error(nurbs.degree, n, curve.knots)) {
+          fail(knots_at, prefix + "\"knots\": " + *error);
+        }
+      }
+    }
+    // Whatever the checks above do not name (none known) still fails here, not later.
+    try {
+      (void)build_nurbs(curve);
+    } catch (const SplineError& error) {
+      fail(pointer, prefix + error.what());
+    }
   }
 
   const std::string& file_;
@@ -960,12 +1126,6 @@ Track parse_json_impl(std::string_view text, const std::string& file, const Load
 
 // ---- Writing ------------------------------------------------------------------------------
 
-// nlohmann writes doubles in a form that parses back to the same bits (and -0.0 as "-0.0");
-// invalid UTF-8 in names is replaced rather than thrown on.
-std::string json_value(const Json& value) {
-  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
 }  // namespace
 
 Curve parse_sp(std::string_view text, const std::string& file, const LoadOptions& options) {
@@ -993,8 +1153,46 @@ Track load_track(const std::filesystem::path& path, const LoadOptions& options) 
 }
 
 Spline make_spline(const Curve& curve, const CurveSpec& spec) {
+  if (curve.nurbs) {
+    throw TrackError(curve.file, curve.line,
+                     "curve " + quote(curve.name) + " is a NURBS of degree " +
+                         std::to_string(curve.nurbs->degree) +
+                         ": build it with make_nurbs (a uniform Spline cannot represent it)");
+  }
+  if (spec.basis == BasisType::CatmullRom && curve.alpha != 0.0) {
+    throw TrackError(curve.file, curve.line,
+                     "curve " + quote(curve.name) + " is a Catmull-Rom curve with alpha " +
+                         json_value(curve.alpha) +
+                         ": build it with make_catmull_rom (a uniform Spline would draw another "
+                         "curve)");
+  }
   try {
     return Spline(curve.points, spec);
+  } catch (const SplineError& error) {
+    throw TrackError(curve.file, curve.line, "curve " + quote(curve.name) + ": " + error.what());
+  }
+}
+
+NurbsCurve make_nurbs(const Curve& curve) {
+  if (!curve.nurbs) {
+    throw TrackError(curve.file, curve.line,
+                     "curve " + quote(curve.name) + " is not a NURBS (\"basis\": \"" +
+                         std::string(kNurbsBasisName) + "\")");
+  }
+  try {
+    return build_nurbs(curve);
+  } catch (const SplineError& error) {
+    throw TrackError(curve.file, curve.line, "curve " + quote(curve.name) + ": " + error.what());
+  }
+}
+
+std::vector<Segment> make_catmull_rom(const Curve& curve) {
+  if (curve.nurbs || curve.spec.basis != BasisType::CatmullRom) {
+    throw TrackError(curve.file, curve.line,
+                     "curve " + quote(curve.name) + " is not a catmull-rom curve");
+  }
+  try {
+    return catmull_rom_segments(curve.points, curve.alpha, curve.spec.closed);
   } catch (const SplineError& error) {
     throw TrackError(curve.file, curve.line, "curve " + quote(curve.name) + ": " + error.what());
   }
@@ -1024,22 +1222,43 @@ std::string to_json(const Track& track) {
     out += "    {\n";
     out += "      \"name\": " + json_value(curve.name) + ",\n";
     const CurveSpec& spec = curve.spec;
-    // Only what the file said (or what differs from the defaults) is written, so that loading
-    // the output gives back the same spec and the same spec_from_file.
-    if (curve.spec_from_file) {
+    const auto refuse = [&](const std::string& why) {
+      throw TrackError(curve.file, curve.line,
+                       "cannot write curve " + quote(curve.name) + ": " + why);
+    };
+    if (curve.nurbs) {
+      // Validated whole, since a file load_track refuses is no use.
+      try {
+        (void)build_nurbs(curve);
+      } catch (const SplineError& error) {
+        refuse(error.what());
+      }
+      out += "      \"basis\": " + json_value(std::string(kNurbsBasisName)) + ",\n";
+    } else if (curve.spec_from_file) {
+      // Only what the file said (or what differs from the defaults) is written, so that loading
+      // the output gives back the same spec and the same spec_from_file.
       out += "      \"basis\": " + json_value(std::string(basis_name(spec.basis))) + ",\n";
     }
-    if ((curve.spec_from_file && spec.basis == BasisType::CatmullRom) ||
-        spec.tension != kDefaultTension) {
+    if (!curve.nurbs && ((curve.spec_from_file && spec.basis == BasisType::CatmullRom) ||
+                         spec.tension != kDefaultTension)) {
       if (!std::isfinite(spec.tension)) {
         throw TrackError(curve.file, curve.line,
                          "curve " + quote(curve.name) + ": the tension is not finite");
       }
       out += "      \"tension\": " + json_value(spec.tension) + ",\n";
     }
-    if (curve.spec_from_file || spec.closed) {
+    if (curve.alpha != 0.0) {
+      if (curve.nurbs || spec.basis != BasisType::CatmullRom) {
+        refuse("alpha is for Catmull-Rom only");
+      }
+      if (!(curve.alpha >= 0.0 && curve.alpha <= 1.0)) refuse("alpha is not in [0, 1]");
+      if (spec.tension != kDefaultTension) refuse("a curve with alpha has no tension");
+      out += "      \"alpha\": " + json_value(curve.alpha) + ",\n";
+    }
+    if (curve.nurbs || curve.spec_from_file || spec.closed) {
       out += std::string("      \"closed\": ") + (spec.closed ? "true" : "false") + ",\n";
     }
+    if (curve.nurbs) out += "      \"degree\": " + std::to_string(curve.nurbs->degree) + ",\n";
     const auto list = [&](const std::vector<double>& values, const char* what) {
       std::string line = "[";
       for (std::size_t k = 0; k < values.size(); ++k) {
@@ -1052,7 +1271,12 @@ std::string to_json(const Track& track) {
       }
       return line + "]";
     };
-    if (!curve.knots.empty()) out += "      \"knots\": " + list(curve.knots, "knot") + ",\n";
+    if (curve.nurbs && curve.nurbs->knots != KnotForm::Explicit) {
+      out +=
+          "      \"knots\": " + json_value(std::string(knot_form_name(curve.nurbs->knots))) + ",\n";
+    } else if (!curve.knots.empty() || curve.nurbs) {
+      out += "      \"knots\": " + list(curve.knots, "knot") + ",\n";
+    }
     if (!curve.weights.empty()) {
       out += "      \"weights\": " + list(curve.weights, "weight") + ",\n";
     }

@@ -639,8 +639,9 @@ TEST(TrackIo, json_rejects_wrong_types_at_their_lines) {
 
 TEST(TrackIo, json_rejects_unknown_basis_listing_the_valid_names) {
   EXPECT_TRACK_ERROR(
-      json_of(track_with_curve("{\"name\": \"c\", \"points\": [[0,0,0]],\n\"basis\": \"nurbs\"}")),
-      "t.json", 3, "unknown basis 'nurbs'", "(valid: " + vks::basis_name_list() + ")");
+      json_of(
+          track_with_curve("{\"name\": \"c\", \"points\": [[0,0,0]],\n\"basis\": \"t-spline\"}")),
+      "t.json", 3, "unknown basis 't-spline'", "(valid: " + vks::basis_name_list() + ", nurbs)");
   // Basis names are case-insensitive.
   const vks::Track track =
       json_of(track_with_curve("{\"basis\": \"Catmull-Rom\", \"points\": [[0,0,0]]}"));
@@ -656,6 +657,191 @@ TEST(TrackIo, json_rejects_bad_degree_knots_and_weights) {
                      "t.json", 3, "\"weights\" has 2 values for 1 point");
   EXPECT_TRACK_ERROR(json_of(track_with_curve("{\"points\": [[0,0,0]], \"weights\": [\n-1]}")),
                      "t.json", 3, "weight 1 must be positive, got -1");
+}
+
+// ---- NURBS and parameterized Catmull-Rom in JSON -----------------------------------------------
+
+TEST(TrackIo, json_reads_nurbs_degree_knots_weights_and_their_defaults) {
+  const vks::Track track = json_of(track_with_curve(
+      "{\"name\": \"arc\", \"basis\": \"NURBS\", \"degree\": 2, \"knots\": [0, 0, 0, 1, 2, 2, 2],\n"
+      " \"weights\": [1, 0.5, 2, 1], \"points\": [[0,0,0], [1,0,0], [1,1,0], [2,1,0]]},\n"
+      "{\"basis\": \"nurbs\", \"points\": [[0,0,0], [1,0,0], [1,1,0], [0,1,0], [0,2,0]]},\n"
+      "{\"basis\": \"nurbs\", \"degree\": 4, \"knots\": \"uniform\",\n"
+      " \"points\": [[0,0,0], [1,0,0], [1,1,0], [0,1,0], [0,2,0]]},\n"
+      "{\"basis\": \"nurbs\", \"closed\": true, \"points\": [[0,0,0], [1,0,0], [1,1,0]]},\n"
+      "{\"basis\": \"nurbs\", \"closed\": true, \"degree\": 1, \"knots\": [0, 1, 3, 4],\n"
+      " \"points\": [[0,0,0], [1,0,0], [1,1,0]]}"));
+  EXPECT_TRUE(track.warnings.empty()) << track.warnings.front().message;  // knots, weights used
+  ASSERT_EQ(track.curves.size(), 5u);
+  const vks::Curve& arc = track.curves[0];
+  ASSERT_TRUE(arc.nurbs.has_value());
+  EXPECT_TRUE(arc.spec_from_file);
+  EXPECT_EQ(arc.nurbs->degree, 2);
+  EXPECT_EQ(arc.nurbs->knots, vks::KnotForm::Explicit);
+  EXPECT_EQ(arc.knots, (std::vector<double>{0, 0, 0, 1, 2, 2, 2}));
+  EXPECT_EQ(arc.weights, (std::vector<double>{1, 0.5, 2, 1}));
+  const vks::NurbsCurve a = vks::make_nurbs(arc);
+  EXPECT_TRUE(a.rational());
+  EXPECT_EQ(a.span_count(), 2u);
+  // Defaults: degree 3, clamped knots, unit weights.
+  const vks::Curve& plain = track.curves[1];
+  EXPECT_EQ(plain.nurbs->degree, 3);
+  EXPECT_EQ(plain.nurbs->knots, vks::KnotForm::Clamped);
+  const vks::NurbsCurve b = vks::make_nurbs(plain);
+  EXPECT_EQ(std::vector<double>(b.knots().begin(), b.knots().end()), vks::clamped_knots(3, 5));
+  EXPECT_FALSE(b.rational());
+  EXPECT_EQ(vks::make_nurbs(track.curves[2]).t_min(), 0.0);
+  EXPECT_EQ(vks::make_nurbs(track.curves[2]).knots().front(), -4.0);  // u_i = i - p
+  // Closed: periodic knots by default, or the n + 1 given around the loop.
+  EXPECT_EQ(track.curves[3].nurbs->knots, vks::KnotForm::Periodic);
+  const vks::NurbsCurve ring = vks::make_nurbs(track.curves[3]);
+  EXPECT_EQ(ring.point_count(), 6u);  // 3 points, 3 wrapped
+  EXPECT_EQ(ring.t_max(), 3.0);
+  const vks::NurbsCurve triangle = vks::make_nurbs(track.curves[4]);
+  EXPECT_EQ(triangle.t_max(), 4.0);
+  EXPECT_EQ(triangle.position(3.0), vks::Vec3(1, 1, 0));  // degree 1 passes through its points
+  EXPECT_EQ(triangle.position(3.5), vks::Vec3(0.5, 0.5, 0));
+}
+
+TEST(TrackIo, json_nurbs_and_alpha_round_trip_through_to_json) {
+  vks::Track track;
+  track.name = "non-uniform";
+  vks::Curve open;
+  open.name = "quartic";
+  open.nurbs = vks::NurbsParams{4, vks::KnotForm::Explicit};
+  open.spec_from_file = true;
+  open.points = {{0, 0, 0}, {1, 0, 0.1}, {1, 1, 0.2}, {0, 1, 0.3}, {0, 2, 1.0 / 3.0}, {1, 3, 0}};
+  open.knots = {0, 0, 0, 0, 0, 0.1, 0.7, 0.7, 0.7, 0.7, 0.7};
+  open.weights = {1, 1e-3, 2.5, 1e3, 0.1, 1};
+  track.curves.push_back(open);
+  vks::Curve closed;
+  closed.name = "loop";
+  closed.nurbs = vks::NurbsParams{2, vks::KnotForm::Periodic};
+  closed.spec_from_file = true;
+  closed.spec.closed = true;
+  closed.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  track.curves.push_back(closed);
+  vks::Curve uniform = closed;
+  uniform.name = "uniform";
+  uniform.spec.closed = false;
+  uniform.nurbs = vks::NurbsParams{3, vks::KnotForm::Uniform};
+  track.curves.push_back(uniform);
+  vks::Curve centripetal;
+  centripetal.name = "centripetal";
+  centripetal.spec_from_file = true;
+  centripetal.alpha = 0.5;
+  centripetal.points = {{0, 0, 0}, {1, 1, 0}, {1.1, 1, 0}, {2, 0, 0}};
+  track.curves.push_back(centripetal);
+
+  const std::string text = vks::to_json(track);
+  const vks::Track back = json_of(text);
+  EXPECT_TRUE(back.warnings.empty());
+  ASSERT_EQ(back.curves.size(), track.curves.size());
+  for (std::size_t c = 0; c < track.curves.size(); ++c) {
+    const vks::Curve& a = track.curves[c];
+    const vks::Curve& b = back.curves[c];
+    SCOPED_TRACE(a.name);
+    EXPECT_EQ(b.points, a.points);
+    EXPECT_EQ(b.knots, a.knots);
+    EXPECT_EQ(b.weights, a.weights);
+    EXPECT_EQ(b.spec.closed, a.spec.closed);
+    EXPECT_EQ(b.alpha, a.alpha);
+    ASSERT_EQ(b.nurbs.has_value(), a.nurbs.has_value());
+    if (a.nurbs) {
+      EXPECT_EQ(b.nurbs->degree, a.nurbs->degree);
+      EXPECT_EQ(b.nurbs->knots, a.nurbs->knots);
+      const vks::NurbsCurve x = vks::make_nurbs(a);
+      const vks::NurbsCurve y = vks::make_nurbs(b);
+      for (int i = 0; i <= 20; ++i) {
+        const double t = x.t_min() + (x.t_max() - x.t_min()) * i / 20.0;
+        EXPECT_EQ(x.position(t), y.position(t));
+      }
+    }
+  }
+  EXPECT_NE(text.find("\"knots\": \"periodic\""), std::string::npos);
+  EXPECT_NE(text.find("\"alpha\": 0.5"), std::string::npos);
+  EXPECT_EQ(vks::to_json(back), text);  // a fixed point
+  // to_json refuses a NURBS that load_track would refuse.
+  track.curves[0].knots.pop_back();
+  EXPECT_TRACK_ERROR(vks::to_json(track), "", 0, "cannot write curve 'quartic'", "needs 11 knots");
+}
+
+TEST(TrackIo, json_nurbs_rejects_bad_degree_knots_and_weights_at_their_lines) {
+  const std::string four = "\"points\": [[0,0,0], [1,0,0], [1,1,0], [0,1,0]]";
+  const auto nurbs = [&](const std::string& rest) {
+    return json_of(track_with_curve("{\"basis\": \"nurbs\", " + four + ",\n" + rest + "}"));
+  };
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 0"), "t.json", 3,
+                     "\"degree\" must be a whole number from 1 to 7, got 0");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 8"), "t.json", 3, "from 1 to 7, got 8");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 2.5"), "t.json", 3, "got 2.5");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": \"3\""), "t.json", 3, "got '3'");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 18446744073709551615"), "t.json", 3, "from 1 to 7");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 4"), "t.json", 3,
+                     "degree 4 needs at least 5 control points, got 4");
+  EXPECT_TRACK_ERROR(
+      nurbs("\"knots\": [0, 0, 0, 0, 1, 1, 1]"), "t.json", 3,
+      "\"knots\": a degree-3 curve with 4 control points needs 8 knots (n + p + 1), got 7");
+  EXPECT_TRACK_ERROR(nurbs("\"knots\": [0, 0, 0,\n 0.5, 0.2, 1, 1, 1]"), "t.json", 4,
+                     "knot 5 is smaller than knot 4");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 1, \"knots\": [0, 0, 0, 1, 1, 1]"), "t.json", 3,
+                     "knot 0 appears 3 times", "at most 2 (p + 1)");
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 1, \"knots\": [0, 0, 0.5, 0.5, 1, 1]"), "t.json", 3,
+                     "knot 0.5 appears 2 times", "inside the range", "breaks the curve apart");
+  EXPECT_TRACK_ERROR(nurbs("\"knots\": [0, 0, 0, 0, 0, 0, 0, 0]"), "t.json", 3, "range",
+                     "is empty");
+  EXPECT_TRACK_ERROR(nurbs("\"knots\": \"periodic\""), "t.json", 3,
+                     "\"knots\": \"periodic\" needs \"closed\": true");
+  EXPECT_TRACK_ERROR(nurbs("\"knots\": \"bumpy\""), "t.json", 3, "unknown \"knots\" 'bumpy'",
+                     "clamped", "uniform", "periodic");
+  EXPECT_TRACK_ERROR(nurbs("\"knots\": 3"), "t.json", 3, "\"knots\" must be an array");
+  EXPECT_TRACK_ERROR(nurbs("\"closed\": true, \"knots\": \"clamped\""), "t.json", 3,
+                     "a closed NURBS has periodic knots", "the 5 knots around the loop");
+  EXPECT_TRACK_ERROR(nurbs("\"closed\": true, \"knots\": [0, 1, 2]"), "t.json", 3,
+                     "closed curve with 4 control points needs 5 knots");
+  EXPECT_TRACK_ERROR(nurbs("\"closed\": true, \"degree\": 1, \"knots\": [0, 0, 1, 2, 2]"), "t.json",
+                     3, "at the seam", "at most 1");
+  EXPECT_TRACK_ERROR(
+      json_of(track_with_curve(
+          "{\"basis\": \"nurbs\", \"closed\": true,\n\"points\": [[0,0,0], [1,0,0]]}")),
+      "t.json", 3, "a closed NURBS needs at least 3 control points, got 2");
+  EXPECT_TRACK_ERROR(nurbs("\"weights\": [1, 1, 0, 1]"), "t.json", 3,
+                     "weight 3 must be positive, got 0");
+  EXPECT_TRACK_ERROR(nurbs("\"weights\": [1, 1,\n -2, 1]"), "t.json", 4,
+                     "weight 3 must be positive, got -2");
+  EXPECT_TRACK_ERROR(nurbs("\"weights\": [1, 1]"), "t.json", 3,
+                     "\"weights\" has 2 values for 4 points");
+  EXPECT_TRACK_ERROR(nurbs("\"tension\": 0.5"), "t.json", 3,
+                     "\"tension\" has no meaning for a NURBS");
+  // The uniform bases stay cubic, and say where other degrees go.
+  EXPECT_TRACK_ERROR(
+      json_of(track_with_curve("{\"basis\": \"bspline\", " + four + ",\n\"degree\": 2}")), "t.json",
+      3, "\"degree\" must be 3", "\"basis\": \"nurbs\" takes 1 to 7", "got 2");
+}
+
+TEST(TrackIo, json_catmull_rom_alpha_is_read_and_checked) {
+  const std::string four = "\"points\": [[0,0,0], [1,1,0], [1.1,1,0], [2,0,0]]";
+  const vks::Track track = json_of(track_with_curve(
+      "{\"basis\": \"catmull-rom\", \"alpha\": 0.5, " + four + "},\n{\"alpha\": 1, " + four + "}"));
+  EXPECT_EQ(track.curves[0].alpha, 0.5);
+  EXPECT_EQ(track.curves[1].alpha, 1.0);  // the default basis is Catmull-Rom
+  const std::vector<vks::Segment> segments = vks::make_catmull_rom(track.curves[0]);
+  ASSERT_EQ(segments.size(), 1u);
+  EXPECT_EQ(segments[0][0], vks::Vec3(1, 1, 0));
+  const auto curve = [&](const std::string& rest) {
+    return json_of(track_with_curve("{" + four + ",\n" + rest + "}"));
+  };
+  EXPECT_TRACK_ERROR(curve("\"alpha\": 1.5"), "t.json", 3,
+                     "\"alpha\" must be from 0 (uniform) to 1 (chordal), got 1.5");
+  EXPECT_TRACK_ERROR(curve("\"alpha\": -0.5"), "t.json", 3, "got -0.5");
+  EXPECT_TRACK_ERROR(curve("\"alpha\": \"half\""), "t.json", 3, "\"alpha\" must be a number");
+  EXPECT_TRACK_ERROR(curve("\"basis\": \"bspline\", \"alpha\": 0.5"), "t.json", 3,
+                     "\"alpha\" is for catmull-rom curves only");
+  EXPECT_TRACK_ERROR(curve("\"basis\": \"nurbs\", \"alpha\": 0.5"), "t.json", 3,
+                     "catmull-rom curves only");
+  EXPECT_TRACK_ERROR(curve("\"tension\": 0.3, \"alpha\": 0.5"), "t.json", 3, "has no tension",
+                     "must be absent or 0.5, got 0.3");
+  EXPECT_NO_THROW(curve("\"tension\": 0.3, \"alpha\": 0"));  // alpha 0 is the uniform curve
 }
 
 TEST(TrackIo, json_deep_nesting_is_rejected_without_crashing) {
@@ -731,6 +917,28 @@ TEST(TrackIo, make_spline_rejects_non_finite_tension) {
                      "tension");
 }
 
+TEST(TrackIo, make_spline_refuses_nurbs_and_parameterized_catmull_rom) {
+  vks::Curve c = curve_of(5);
+  c.nurbs = vks::NurbsParams{2, vks::KnotForm::Clamped};
+  EXPECT_TRACK_ERROR(vks::make_spline(c, c.spec), "tracks/x.json", 12,
+                     "curve 'short' is a NURBS of degree 2", "make_nurbs");
+  EXPECT_EQ(vks::make_nurbs(c).span_count(), 3u);
+  vks::Curve d = curve_of(5);
+  d.alpha = 0.5;
+  EXPECT_TRACK_ERROR(vks::make_spline(d, d.spec), "tracks/x.json", 12, "alpha 0.5",
+                     "make_catmull_rom");
+  EXPECT_EQ(vks::make_catmull_rom(d).size(), 2u);
+  // Read as another basis, the alpha does not matter.
+  EXPECT_NO_THROW(vks::make_spline(d, {vks::BasisType::BSpline, 0.5, false}));
+  EXPECT_TRACK_ERROR(vks::make_nurbs(d), "tracks/x.json", 12, "is not a NURBS");
+  vks::Curve e = curve_of(3);
+  EXPECT_TRACK_ERROR(vks::make_catmull_rom(e), "tracks/x.json", 12, "at least 4 control points");
+  vks::Curve f = curve_of(3);
+  f.nurbs = vks::NurbsParams{3, vks::KnotForm::Clamped};
+  EXPECT_TRACK_ERROR(vks::make_nurbs(f), "tracks/x.json", 12,
+                     "degree 3 needs at least 4 control points");
+}
+
 // ---- The bundled tracks ----------------------------------------------------------------------
 
 TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
@@ -744,11 +952,15 @@ TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
     ASSERT_FALSE(track.curves.empty());
     for (const vks::Curve& curve : track.curves) {
       EXPECT_TRUE(curve.spec_from_file);
-      EXPECT_GT(vks::make_spline(curve, curve.spec).segment_count(), 0u);
+      if (curve.nurbs) {
+        EXPECT_GT(vks::make_nurbs(curve).span_count(), 0u);
+      } else {
+        EXPECT_GT(vks::make_spline(curve, curve.spec).segment_count(), 0u);
+      }
     }
   }
-  for (const char* name :
-       {"showcase.json", "bezier_s.json", "hermite_wave.json", "natural_closed.json"}) {
+  for (const char* name : {"showcase.json", "bezier_s.json", "hermite_wave.json",
+                           "natural_closed.json", "nurbs_circle.json", "nurbs_circle_7.json"}) {
     EXPECT_TRUE(found.count(name)) << name;
   }
 }
@@ -756,8 +968,8 @@ TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
 TEST(TrackIo, bundled_tracks_are_in_the_form_to_json_writes) {
   // tracks/generate.py writes the writer's layout, so regenerating a track with the engine
   // (load, to_json) changes nothing.
-  for (const char* name :
-       {"showcase.json", "bezier_s.json", "hermite_wave.json", "natural_closed.json"}) {
+  for (const char* name : {"showcase.json", "bezier_s.json", "hermite_wave.json",
+                           "natural_closed.json", "nurbs_circle.json", "nurbs_circle_7.json"}) {
     SCOPED_TRACE(name);
     std::ifstream in(kBundled / name, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
