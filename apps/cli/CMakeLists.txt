@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED)
 add_executable(vkspline
   main.cpp
   check_command.cpp
+  info_command.cpp
   sample_command.cpp
   sample_writer.cpp
   svg_plot.cpp

@@ -19,6 +19,7 @@ struct SampleOptions {
   std::string format = "csv";
   std::string svg;     // empty: no picture
   int device = -1;     // GPU backend: device index, -1 = automatic
+  bool validation = false;  // GPU backend: the Khronos validation layer; a message fails
 };
 int run_sample(const SampleOptions& options);
 
@@ -39,5 +40,10 @@ struct TessellateOptions {
   int device = -1;  // GPU backend: device index, -1 = automatic
 };
 int run_tessellate(const TessellateOptions& options);
+
+struct InfoOptions {
+  int device = -1;
+};
+int run_info(const InfoOptions& options);
 
 }  // namespace vks::cli

@@ -46,8 +46,14 @@ int main(int argc, char** argv) {
                          "end of an open curve")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  sample_cmd->add_option("--backend", sample.backend, "Evaluator: cpu (the double reference)")
+  sample_cmd->add_option("--backend", sample.backend,
+                         "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
       ->capture_default_str();
+  sample_cmd->add_option("--device", sample.device,
+                         "GPU backend: the Vulkan device index from 'vkspline info' (default: "
+                         "$VKSPLINE_DEVICE, else the first GPU)");
+  sample_cmd->add_flag("--validation", sample.validation,
+                       "GPU backend: enable the Khronos validation layer; any message fails");
   sample_cmd->add_option("--out,-o", sample.out, "Output file (default: standard output)");
   sample_cmd->add_option("--format", sample.format,
                          "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
@@ -83,9 +89,16 @@ int main(int argc, char** argv) {
                              "Recursion depth limit (--recursive)")
       ->capture_default_str()
       ->check(CLI::Range(0, 40));
-  tessellate_cmd->add_option("--backend", tessellate.backend, "Subdivider: cpu")
+  tessellate_cmd->add_option("--backend", tessellate.backend, "Subdivider: cpu or gpu")
       ->capture_default_str();
+  tessellate_cmd->add_option("--device", tessellate.device,
+                             "GPU backend: the Vulkan device index from 'vkspline info'");
   tessellate_cmd->add_option("--out,-o", tessellate.out, "Output file (default: standard output)");
+
+  vks::cli::InfoOptions info;
+  CLI::App* info_cmd = app.add_subcommand(
+      "info", "List the Vulkan devices, their limits that matter here, and the one chosen");
+  info_cmd->add_option("--device", info.device, "The device index to choose");
 
   try {
     app.parse(argc, argv);
@@ -97,6 +110,7 @@ int main(int argc, char** argv) {
     if (*sample_cmd) return vks::cli::run_sample(sample);
     if (*check_cmd) return vks::cli::run_check(check);
     if (*tessellate_cmd) return vks::cli::run_tessellate(tessellate);
+    if (*info_cmd) return vks::cli::run_info(info);
   } catch (const vks::TrackError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

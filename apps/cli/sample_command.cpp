@@ -6,6 +6,11 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#ifdef VKSPLINE_HAVE_GPU
+#include "gpu/context.hpp"
+#include "gpu/evaluator.hpp"
+#include "gpu/resident_curve.hpp"
+#endif
 #include "core/reference.hpp"
 #include "sample_writer.hpp"
 #include "svg_plot.hpp"
@@ -14,9 +19,8 @@ namespace vks::cli {
 namespace {
 
 // Rows of one curve: N per segment, plus the end point u = 1 of an open curve.
-std::uint64_t row_count(const Spline& spline, std::size_t per_segment) {
-  return static_cast<std::uint64_t>(spline.segment_count()) * per_segment +
-         (spline.spec().closed ? 0 : 1);
+std::uint64_t row_count(std::size_t segments, bool closed, std::size_t per_segment) {
+  return static_cast<std::uint64_t>(segments) * per_segment + (closed ? 0 : 1);
 }
 
 // Progress on stderr for long runs, only when stderr is a terminal, at most every 0.5 s.
@@ -48,48 +52,78 @@ SampleFormat parse_format(const std::string& name) {
   throw std::invalid_argument("unknown format '" + name + "'; expected csv or bin");
 }
 
-void sample_cpu(const LoadedTrack& loaded, std::size_t per_segment, SampleWriter& writer,
-                Progress& progress) {
+void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segment,
+                SampleWriter& writer, Progress& progress) {
   const double n = static_cast<double>(per_segment);
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
-    const ReferenceEvaluator ref(spline);
-    for (std::size_t k = 0; k < ref.segment_count(); ++k) {
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const ReferenceCurve& curve = curves[c];
+    for (std::size_t k = 0; k < curve.segment_count(); ++k) {
       for (std::size_t j = 0; j < per_segment; ++j) {
         const double u = static_cast<double>(j) / n;
-        const CurvePoint point = ref.at(k, u);
+        const CurvePoint point = curve.at(k, u);
         writer.row(c, k, u, point.position, point.d1);
       }
       progress.update(writer.rows());
     }
-    if (!spline.spec().closed) {
-      const std::size_t last = ref.segment_count() - 1;
-      const CurvePoint point = ref.at(last, 1.0);
+    if (!curve.closed) {
+      const std::size_t last = curve.segment_count() - 1;
+      const CurvePoint point = curve.at(last, 1.0);
       writer.row(c, last, 1.0, point.position, point.d1);
     }
   }
 }
 
-void write_picture(const LoadedTrack& loaded, const std::string& path, const std::string& title) {
+#ifdef VKSPLINE_HAVE_GPU
+// The same rows from the GPU evaluator: the points go to the device once per curve, the
+// rows stream back chunk by chunk, in the CPU's order, as float32.
+void sample_gpu(const LoadedTrack& loaded, const SampleOptions& options, SampleWriter& writer,
+                Progress& progress) {
+  gpu::ContextOptions context_options;
+  if (options.device >= 0) context_options.device_index = static_cast<std::uint32_t>(options.device);
+  context_options.validation = options.validation;
+  gpu::Context context(context_options);
+  std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
+  gpu::Evaluator evaluator(context);
+  const auto per_segment = static_cast<std::uint32_t>(options.per_segment);
+  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
+    const Spline& spline = loaded.curves[c].spline;
+    const gpu::ResidentCurve resident(context, spline.points());
+    const gpu::SampleGrid grid{spline.segment_count(), per_segment, spline.spec().closed};
+    evaluator.sample(resident, spline.spec(), per_segment,
+                     [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
+                       for (std::size_t i = 0; i < rows.size(); ++i) {
+                         const std::uint64_t row = first + i;
+                         writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position,
+                                    rows[i].derivative);
+                       }
+                       progress.update(writer.rows());
+                     });
+  }
+  if (context.validation_message_count() > 0) {
+    throw std::runtime_error(std::to_string(context.validation_message_count()) +
+                             " Vulkan validation message(s); see above");
+  }
+}
+#endif
+
+void write_picture(const std::vector<ReferenceCurve>& curves, const std::string& path,
+                   const std::string& title) {
   std::vector<PlotCurve> plots;
-  for (const LoadedCurve& loaded_curve : loaded.curves) {
-    const Spline& spline = loaded_curve.spline;
-    const ReferenceEvaluator ref(spline);
+  for (const ReferenceCurve& curve : curves) {
     PlotCurve plot;
-    plot.label = loaded_curve.curve->name + " (" + std::string(basis_name(spline.spec().basis)) +
-                 (spline.spec().closed ? ", closed" : ", open") + ", " +
-                 std::to_string(spline.segment_count()) + " segments)";
-    plot.control_points.assign(spline.points().begin(), spline.points().end());
+    plot.label = curve.name + " (" + curve.description + ", " +
+                 std::to_string(curve.segment_count()) + " segments)";
+    plot.control_points = curve.control_points;
     // Enough points that the picture is smooth, few enough that it stays small.
     const std::size_t per_segment =
-        std::clamp<std::size_t>(20000 / std::max<std::size_t>(spline.segment_count(), 1), 2, 32);
-    for (std::size_t k = 0; k < ref.segment_count(); ++k) {
+        std::clamp<std::size_t>(20000 / std::max<std::size_t>(curve.segment_count(), 1), 2, 32);
+    for (std::size_t k = 0; k < curve.segment_count(); ++k) {
       for (std::size_t j = 0; j < per_segment; ++j) {
         plot.samples.push_back(
-            ref.at(k, static_cast<double>(j) / static_cast<double>(per_segment)).position);
+            curve.at(k, static_cast<double>(j) / static_cast<double>(per_segment)).position);
       }
     }
-    plot.samples.push_back(ref.at(ref.segment_count() - 1, 1.0).position);
+    plot.samples.push_back(curve.at(curve.segment_count() - 1, 1.0).position);
     plots.push_back(std::move(plot));
   }
   write_svg(path, title, plots);
@@ -99,33 +133,53 @@ void write_picture(const LoadedTrack& loaded, const std::string& path, const std
 
 int run_sample(const SampleOptions& options) {
   if (options.per_segment == 0) throw std::invalid_argument("--per-segment must be at least 1");
-  const SampleFormat format = parse_format(options.format);
-  if (options.backend != "cpu") {
-    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu");
+  if (options.per_segment > (std::size_t{1} << 24)) {
+    throw std::invalid_argument("--per-segment must be at most 16777216 (2^24)");
   }
+  const SampleFormat format = parse_format(options.format);
+  const bool gpu = options.backend == "gpu";
+  if (!gpu && options.backend != "cpu") {
+    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu or gpu");
+  }
+#ifndef VKSPLINE_HAVE_GPU
+  if (gpu) throw std::invalid_argument("this vkspline was built without the GPU backend");
+#endif
   if (format == SampleFormat::Bin && (options.out.empty() || options.out == "-") &&
       isatty(STDOUT_FILENO)) {
     throw std::invalid_argument("--format bin writes binary: give --out FILE");
   }
-  const LoadedTrack loaded = load_curves(options.curve);
-
+  // Everything is loaded and checked before the output file is created, so a bad track
+  // leaves no half-written file behind.
+  const LoadedReferenceTrack reference = load_reference_curves(options.curve);
   std::uint64_t total = 0;
-  for (const LoadedCurve& curve : loaded.curves) total += row_count(curve.spline, options.per_segment);
+  for (const ReferenceCurve& curve : reference.curves) {
+    total += row_count(curve.segment_count(), curve.closed, options.per_segment);
+  }
   Progress progress(total);
-  SampleWriter writer(options.out, format);
-  sample_cpu(loaded, options.per_segment, writer, progress);
-  writer.finish();
+  if (gpu) {
+#ifdef VKSPLINE_HAVE_GPU
+    const LoadedTrack loaded = load_curves(options.curve);
+    SampleWriter writer(options.out, format);
+    sample_gpu(loaded, options, writer, progress);
+    writer.finish();
+#endif
+  } else {
+    SampleWriter writer(options.out, format);
+    sample_cpu(reference.curves, options.per_segment, writer, progress);
+    writer.finish();
+  }
   progress.done();
 
   const bool to_stdout = options.out.empty() || options.out == "-";
   std::fprintf(stderr, "%s: %zu curve(s), %llu rows (%zu per segment, backend %s)%s%s\n",
-               options.curve.track.c_str(), loaded.curves.size(),
-               static_cast<unsigned long long>(writer.rows()), options.per_segment,
+               options.curve.track.c_str(), reference.curves.size(),
+               static_cast<unsigned long long>(total), options.per_segment,
                options.backend.c_str(), to_stdout ? "" : " written to ",
                to_stdout ? "" : options.out.c_str());
   if (!options.svg.empty()) {
-    const std::string title = (loaded.track.name.empty() ? options.curve.track : loaded.track.name);
-    write_picture(loaded, options.svg, title);
+    const std::string title =
+        reference.track.name.empty() ? options.curve.track : reference.track.name;
+    write_picture(reference.curves, options.svg, title);
     std::fprintf(stderr, "picture of the curve and its control points written to %s\n",
                  options.svg.c_str());
   }

@@ -21,17 +21,71 @@ CurveSpec resolve_spec(const Curve& curve, const CurveOptions& options) {
   return spec;
 }
 
-LoadedTrack load_curves(const CurveOptions& options) {
+namespace {
+
+Track load_reporting_warnings(const CurveOptions& options) {
   LoadOptions load_options;
   load_options.classic_up = options.y_up ? UpAxis::Y : UpAxis::Z;
-  LoadedTrack loaded{load_track(options.track, load_options), {}};
-  for (const TrackWarning& warning : loaded.track.warnings) {
+  Track track = load_track(options.track, load_options);
+  for (const TrackWarning& warning : track.warnings) {
     std::fprintf(stderr, "warning: %s:%zu: %s\n", warning.file.c_str(), warning.line,
                  warning.message.c_str());
   }
+  return track;
+}
+
+}  // namespace
+
+LoadedTrack load_curves(const CurveOptions& options) {
+  LoadedTrack loaded{load_reporting_warnings(options), {}};
   loaded.curves.reserve(loaded.track.curves.size());
   for (const Curve& curve : loaded.track.curves) {
     loaded.curves.push_back({&curve, make_spline(curve, resolve_spec(curve, options))});
+  }
+  return loaded;
+}
+
+ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& options) {
+  ReferenceCurve out;
+  out.name = curve.name;
+  out.control_points = curve.points;
+  if (curve.nurbs && options.basis.empty()) {
+    NurbsCurve nurbs = make_nurbs(curve);
+    out.closed = curve.spec.closed;
+    out.description = "nurbs degree " + std::to_string(nurbs.degree()) +
+                      (out.closed ? ", periodic" : ", open");
+    out.rational_ = bezier_pieces(nurbs);
+    return out;
+  }
+  if (curve.alpha > 0.0 && options.basis.empty() && !options.tension) {
+    Curve adjusted = curve;
+    adjusted.spec.closed = resolve_spec(curve, options).closed;
+    out.closed = adjusted.spec.closed;
+    out.description = "catmull-rom alpha " + std::to_string(curve.alpha) +
+                      (out.closed ? ", closed" : ", open");
+    out.polynomial_ = make_catmull_rom(adjusted);
+    return out;
+  }
+  // A uniform cubic; options naming a basis read any curve's points as that basis.
+  Curve uniform = curve;
+  uniform.nurbs.reset();
+  uniform.alpha = 0.0;
+  const Spline spline = make_spline(uniform, resolve_spec(curve, options));
+  out.closed = spline.spec().closed;
+  out.description = std::string(basis_name(spline.spec().basis)) + (out.closed ? ", closed" : ", open");
+  for (std::size_t k = 0; k < spline.segment_count(); ++k) out.polynomial_.push_back(spline.bezier(k));
+  return out;
+}
+
+CurvePoint ReferenceCurve::at(std::size_t segment, double u) const {
+  if (!polynomial_.empty()) return de_casteljau(polynomial_[segment], u);
+  return rational_de_casteljau(rational_[segment].points, u);
+}
+
+LoadedReferenceTrack load_reference_curves(const CurveOptions& options) {
+  LoadedReferenceTrack loaded{load_reporting_warnings(options), {}};
+  for (const Curve& curve : loaded.track.curves) {
+    loaded.curves.push_back(ReferenceCurve::from(curve, options));
   }
   return loaded;
 }

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/nurbs.hpp"
+#include "core/reference.hpp"
 #include "core/spline.hpp"
 #include "core/track.hpp"
 
@@ -31,9 +33,37 @@ struct LoadedTrack {
   std::vector<LoadedCurve> curves;
 };
 
-// Loads the track and builds every curve's spline. Throws TrackError (file, line, what was
-// expected) or std::invalid_argument for a bad option. Warnings go to stderr.
+// Loads the track and builds every curve's spline: the uniform cubics, which every path of
+// the engine evaluates. Throws TrackError (file, line, what was expected; also for a NURBS or
+// parameterized Catmull-Rom curve) or std::invalid_argument for a bad option. Warnings go to
+// stderr.
 LoadedTrack load_curves(const CurveOptions& options);
+
+// Any curve the core reads, as the CPU reference evaluates it: pieces k = 0..count-1 with
+// u in [0, 1] each. Uniform cubics and parameterized Catmull-Rom curves are polynomial
+// Bezier segments; a NURBS is its rational Bezier pieces (one per non-empty knot span).
+class ReferenceCurve {
+ public:
+  std::string name;
+  std::string description;  // "catmull-rom, open" / "nurbs degree 2, periodic"
+  bool closed = false;
+  std::vector<Vec3> control_points;
+
+  std::size_t segment_count() const { return polynomial_.empty() ? rational_.size() : polynomial_.size(); }
+  CurvePoint at(std::size_t segment, double u) const;
+
+  static ReferenceCurve from(const Curve& curve, const CurveOptions& options);
+
+ private:
+  std::vector<Segment> polynomial_;
+  std::vector<BezierPiece> rational_;
+};
+
+struct LoadedReferenceTrack {
+  Track track;
+  std::vector<ReferenceCurve> curves;
+};
+LoadedReferenceTrack load_reference_curves(const CurveOptions& options);
 
 // The spec a curve is read with under these options.
 CurveSpec resolve_spec(const Curve& curve, const CurveOptions& options);

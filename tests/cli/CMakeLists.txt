@@ -7,7 +7,10 @@ foreach(name
     bad_input_exits_with_a_clear_error
     every_command_has_help
     writes_svg_picture
-    bin_format_matches_csv)
+    bin_format_matches_csv
+    gpu_backend_gives_the_cpu_rows
+    info_lists_devices_and_the_chosen_one
+    samples_nurbs_circle_on_the_circle)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS})

@@ -113,6 +113,51 @@ case $test_name in
     awk -v a="$x_bin" -v b="$x_csv" 'BEGIN { exit !(a - b < 1e-6 && b - a < 1e-6) }' ||
       fail "bin x $x_bin != csv x $x_csv"
     ;;
+  gpu_backend_gives_the_cpu_rows)
+    # Same rows in the same order; values within float32 evaluation error (the derived bound
+    # is checked sample by sample in gpu_tests; here a scale-relative 1e-5 suffices).
+    if ! "$vkspline" info >"$work/info" 2>&1; then
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+      echo "no Vulkan device: skipped"; exit 77
+    fi
+    tracks=("$source_dir/tracks/showcase.json")
+    [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp" "$usc/splines/circle.sp")
+    for track in "${tracks[@]}"; do
+      for basis in catmull-rom bspline natural; do
+        "$vkspline" sample "$track" --basis $basis -n 5 --out "$work/c.csv" 2>/dev/null || fail "cpu $track"
+        "$vkspline" sample "$track" --basis $basis -n 5 --backend gpu --validation \
+          --out "$work/g.csv" 2>"$work/err" || fail "gpu $track $basis: $(cat "$work/err")"
+        cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
+        cmp -s "$work/ck" "$work/gk" || fail "$track $basis: GPU rows differ from CPU rows"
+        paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$track $basis" '
+          NR == 1 { next }
+          { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a } 
+            for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
+          END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
+                exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$track $basis: values differ"
+      done
+    done
+    ;;
+  info_lists_devices_and_the_chosen_one)
+    if ! "$vkspline" info >"$work/info" 2>&1; then
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+      grep -q 'mesa-vulkan-drivers' "$work/info" || fail "no-device error names no package: $(cat "$work/info")"
+      echo "no Vulkan device: skipped"; exit 77
+    fi
+    for key in maxStorageBufferRange maxComputeWorkGroupSize maxTessellationGenerationLevel timestamps chosen:; do
+      grep -q "$key" "$work/info" || fail "info lacks $key"
+    done
+    "$vkspline" info --device 99 >"$work/info" 2>&1 && fail "--device 99 accepted"
+    grep -q -i 'device' "$work/info" || fail "bad device index: $(cat "$work/info")"
+    ;;
+  samples_nurbs_circle_on_the_circle)
+    "$vkspline" sample "$source_dir/tracks/nurbs_circle.json" -n 16 --out "$work/n.csv" || fail "nurbs"
+    # Every sample of the exact NURBS circle lies on the unit circle.
+    awk -F, 'NR > 1 { r = sqrt($4 * $4 + $5 * $5); d = r - 1; d = d < 0 ? -d : d; if (d > w) w = d }
+             END { printf "worst | |p| - 1 | = %.3g\n", w; exit !(w < 1e-12) }' "$work/n.csv" ||
+      fail "nurbs circle samples leave the circle"
+    (($(wc -l <"$work/n.csv") == 1 + 4 * 16 + 1)) || fail "nurbs circle: 4 spans of 16 rows and the end row expected"
+    ;;
   *) fail "unknown test $test_name" ;;
 esac
 echo "PASS: $test_name"
