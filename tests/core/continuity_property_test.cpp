@@ -18,14 +18,10 @@
 // it because the Bezier points contain D/3.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <glm/geometric.hpp>
-#include <limits>
 #include <numbers>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,64 +30,10 @@
 #include "core/continuity.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string str(const Vec3& v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
-  return out.str();
-}
-
-double max_abs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-template <typename Range>
-double max_abs_of(const Range& r) {
-  double m = 0.0;
-  for (const Vec3& v : r) m = std::max(m, max_abs(v));
-  return m;
-}
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n, double scale, Vec3 offset) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = offset + scale * Vec3(x, y, z);
-  }
-  return out;
-}
-
-std::size_t valid_count(BasisType basis, bool closed, std::size_t want) {
-  switch (basis) {
-    case BasisType::Bezier: {
-      std::size_t m = std::max<std::size_t>(1, (want + 1) / 3);
-      return closed ? 3 * m : 3 * m + 1;
-    }
-    case BasisType::Hermite:
-      return std::max<std::size_t>(4, want + (want % 2));
-    case BasisType::Natural:
-      return std::max<std::size_t>(closed ? 3 : 2, want);
-    default:
-      return std::max<std::size_t>(closed ? 3 : 4, want);
-  }
-}
-
-struct Scenario {
-  std::uint32_t seed;
-  std::size_t want;
-  double scale;
-  Vec3 offset;
-};
 
 std::vector<Scenario> scenarios() {
   std::vector<Scenario> out;
@@ -101,30 +43,6 @@ std::vector<Scenario> scenarios() {
   }
   out.push_back({seed++, 9, 1.0, Vec3(-500.0, 250.0, 1000.0)});
   return out;
-}
-
-class Tally {
- public:
-  void check(bool ok, const std::function<std::string()>& describe) {
-    ++checks_;
-    if (ok) return;
-    if (failures_ < 6) ADD_FAILURE() << describe();
-    ++failures_;
-  }
-  void finish() const {
-    EXPECT_EQ(failures_, 0u) << failures_ << " of " << checks_ << " checks failed";
-    EXPECT_GT(checks_, 0u);
-  }
-
- private:
-  std::size_t checks_ = 0;
-  std::size_t failures_ = 0;
-};
-
-double reference_magnitude(const vks::ReferenceEvaluator& ref) {
-  double m = 0.0;
-  for (std::size_t k = 0; k < ref.segment_count(); ++k) m = std::max(m, max_abs_of(ref.bezier(k)));
-  return m;
 }
 
 struct Case {
@@ -161,13 +79,6 @@ void check_joints(Tally& tally, const vks::Spline& spline, int order, const std:
       });
     }
   }
-}
-
-std::string label(BasisType basis, bool closed, std::size_t n, double scale, double s) {
-  std::ostringstream out;
-  out << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n << " scale=" << scale
-      << " tension=" << s;
-  return out.str();
 }
 
 }  // namespace
@@ -399,3 +310,5 @@ TEST(Continuity, summary_names_the_measured_continuity) {
   EXPECT_TRUE(one.joints.empty());
   EXPECT_EQ(one.summary().rfind("one segment", 0), 0u) << one.summary();
 }
+
+}  // namespace vks::test

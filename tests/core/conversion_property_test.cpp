@@ -23,9 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <glm/matrix.hpp>
-#include <limits>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -37,42 +35,10 @@
 #include "core/reference.hpp"
 #include "core/spline.hpp"
 #include "core/tridiagonal.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string str(const Vec3& v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
-  return out.str();
-}
-
-double max_abs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-template <typename Range>
-double max_abs_of(const Range& r) {
-  double m = 0.0;
-  for (const Vec3& v : r) m = std::max(m, max_abs(v));
-  return m;
-}
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n, double scale, Vec3 offset) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = offset + scale * Vec3(x, y, z);
-  }
-  return out;
-}
 
 Segment random_segment(std::mt19937& rng, double scale) {
   std::uniform_real_distribution<double> coord(-1.0, 1.0);
@@ -86,50 +52,6 @@ Segment random_segment(std::mt19937& rng, double scale) {
   return s;
 }
 
-std::size_t valid_count(BasisType basis, bool closed, std::size_t want) {
-  switch (basis) {
-    case BasisType::Bezier: {
-      std::size_t m = std::max<std::size_t>(1, (want + 1) / 3);
-      return closed ? 3 * m : 3 * m + 1;
-    }
-    case BasisType::Hermite:
-      return std::max<std::size_t>(4, want + (want % 2));
-    case BasisType::Natural:
-      return std::max<std::size_t>(closed ? 3 : 2, want);
-    default:
-      return std::max<std::size_t>(closed ? 3 : 4, want);
-  }
-}
-
-class Tally {
- public:
-  void check(bool ok, const std::function<std::string()>& describe) {
-    ++checks_;
-    if (ok) return;
-    if (failures_ < 6) ADD_FAILURE() << describe();
-    ++failures_;
-  }
-  void finish() const {
-    EXPECT_EQ(failures_, 0u) << failures_ << " of " << checks_ << " checks failed";
-    EXPECT_GT(checks_, 0u);
-  }
-
- private:
-  std::size_t checks_ = 0;
-  std::size_t failures_ = 0;
-};
-
-void check_near(Tally& tally, const Vec3& actual, const Vec3& expected, double tol,
-                const std::string& what) {
-  const double d = max_abs(actual - expected);
-  tally.check(d <= tol, [&] {
-    std::ostringstream out;
-    out << what << ": got " << str(actual) << ", want " << str(expected) << ", |diff|_inf " << d
-        << " > tol " << tol;
-    return out.str();
-  });
-}
-
 // max_i sum_j |M_ij| max|G_j|: the magnitude of the rows of M . G's rounding error.
 double product_magnitude(const glm::dmat4& m, const Segment& g) {
   double out = 0.0;
@@ -139,15 +61,6 @@ double product_magnitude(const glm::dmat4& m, const Segment& g) {
     out = std::max(out, row);
   }
   return out;
-}
-
-// sum_ij |B_ij| max|G_j|: the magnitude the Horner evaluation's error scales with.
-double matrix_magnitude(const glm::dmat4& b, const Segment& g) {
-  double m = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) m += std::abs(b[j][i]) * max_abs(g[static_cast<std::size_t>(j)]);
-  }
-  return m;
 }
 
 double inf_norm(const glm::dmat4& m) {
@@ -188,6 +101,28 @@ std::string label(const Case& c) {
   return out.str();
 }
 
+// 20 random segments G at each of three scales, drawn from rng, go through round_trip
+// (G -> the `form` -> G, nullopt where from_<form> refuses): each must come back within
+// 64 eps kappa |G|.
+template <typename RoundTrip>
+void check_round_trips(Tally& tally, std::mt19937& rng, const Case& c, double kappa,
+                       const std::string& form, const RoundTrip& round_trip) {
+  for (double scale : {1e-4, 1.0, 1e6}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Segment g = random_segment(rng, scale);
+      const std::optional<Segment> back = round_trip(g);
+      tally.check(back.has_value(),
+                  [&] { return label(c) + ": from_" + form + " returned nullopt"; });
+      if (!back) continue;
+      const double tol = 64.0 * kEps * kappa * max_abs_of(g);
+      for (std::size_t r = 0; r < 4; ++r) {
+        check_near(tally, (*back)[r], g[r], tol,
+                   label(c) + " " + form + " round trip row " + std::to_string(r));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // GIVEN the Bezier matrix, THEN its inverse is the known matrix of Bezier points of the power
@@ -208,20 +143,8 @@ TEST(Conversion, to_bezier_then_from_bezier_round_trips) {
     const glm::dmat4 b = vks::basis_matrix(c.basis, c.tension);
     const glm::dmat4 p = bezier_inverse_rows() * b;  // G -> Z
     tally.check(std::abs(glm::determinant(b)) > 0.0, [&] { return label(c) + " has a zero determinant"; });
-    const double kappa = condition(p);
-    for (double scale : {1e-4, 1.0, 1e6}) {
-      for (int trial = 0; trial < 20; ++trial) {
-        const Segment g = random_segment(rng, scale);
-        const Segment z = vks::to_bezier(b, g);
-        const std::optional<Segment> back = vks::from_bezier(b, z);
-        tally.check(back.has_value(), [&] { return label(c) + ": from_bezier returned nullopt"; });
-        if (!back) continue;
-        const double tol = 64.0 * kEps * kappa * max_abs_of(g);
-        for (std::size_t r = 0; r < 4; ++r) {
-          check_near(tally, (*back)[r], g[r], tol, label(c) + " bezier round trip row " + std::to_string(r));
-        }
-      }
-    }
+    check_round_trips(tally, rng, c, condition(p), "bezier",
+                      [&](const Segment& g) { return vks::from_bezier(b, vks::to_bezier(b, g)); });
   }
   tally.finish();
 }
@@ -231,19 +154,8 @@ TEST(Conversion, to_power_then_from_power_round_trips) {
   std::mt19937 rng(12);
   for (const Case& c : kInvertibleCases) {
     const glm::dmat4 b = vks::basis_matrix(c.basis, c.tension);
-    const double kappa = condition(b);
-    for (double scale : {1e-4, 1.0, 1e6}) {
-      for (int trial = 0; trial < 20; ++trial) {
-        const Segment g = random_segment(rng, scale);
-        const std::optional<Segment> back = vks::from_power(b, vks::to_power(b, g));
-        tally.check(back.has_value(), [&] { return label(c) + ": from_power returned nullopt"; });
-        if (!back) continue;
-        const double tol = 64.0 * kEps * kappa * max_abs_of(g);
-        for (std::size_t r = 0; r < 4; ++r) {
-          check_near(tally, (*back)[r], g[r], tol, label(c) + " power round trip row " + std::to_string(r));
-        }
-      }
-    }
+    check_round_trips(tally, rng, c, condition(b), "power",
+                      [&](const Segment& g) { return vks::from_power(b, vks::to_power(b, g)); });
   }
   tally.finish();
 }
@@ -545,3 +457,5 @@ TEST(Conversion, at_global_agrees_with_at_and_clamps) {
   }
   tally.finish();
 }
+
+}  // namespace vks::test

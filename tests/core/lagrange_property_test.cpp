@@ -27,35 +27,10 @@
 #include "core/lagrange.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-double max_abs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-template <typename Range>
-double max_abs_of(const Range& r) {
-  double m = 0.0;
-  for (const Vec3& v : r) m = std::max(m, max_abs(v));
-  return m;
-}
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n, double scale, Vec3 offset) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = offset + scale * Vec3(x, y, z);
-  }
-  return out;
-}
 
 // Runge's function 1 / (1 + 25 x^2) sampled at n equispaced x in [-1, 1], as the curve
 // (scale x, scale f(x), 0) + offset.
@@ -227,3 +202,5 @@ TEST(Lagrange, lagrange_is_global_where_catmull_rom_bspline_and_bezier_are_local
   EXPECT_GT(far_d, 0.0) << "the natural spline is global";
   EXPECT_LT(far_d, 1e-3 * near_d) << "the influence 8 segments away should have decayed";
 }
+
+}  // namespace vks::test

@@ -21,11 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <glm/vec4.hpp>
-#include <limits>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -33,107 +29,10 @@
 #include "core/conversion.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string str(const Vec3& v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
-  return out.str();
-}
-
-double max_abs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-template <typename Range>
-double max_abs_of(const Range& r) {
-  double m = 0.0;
-  for (const Vec3& v : r) m = std::max(m, max_abs(v));
-  return m;
-}
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n, double scale, Vec3 offset) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = offset + scale * Vec3(x, y, z);
-  }
-  return out;
-}
-
-std::size_t valid_count(BasisType basis, bool closed, std::size_t want) {
-  switch (basis) {
-    case BasisType::Bezier: {
-      std::size_t m = std::max<std::size_t>(1, (want + 1) / 3);
-      return closed ? 3 * m : 3 * m + 1;
-    }
-    case BasisType::Hermite:
-      return std::max<std::size_t>(4, want + (want % 2));
-    case BasisType::Natural:
-      return std::max<std::size_t>(closed ? 3 : 2, want);
-    default:
-      return std::max<std::size_t>(closed ? 3 : 4, want);
-  }
-}
-
-class Tally {
- public:
-  void check(bool ok, const std::function<std::string()>& describe) {
-    ++checks_;
-    if (ok) return;
-    if (failures_ < 6) ADD_FAILURE() << describe();
-    ++failures_;
-  }
-  void finish() const {
-    EXPECT_EQ(failures_, 0u) << failures_ << " of " << checks_ << " checks failed";
-    EXPECT_GT(checks_, 0u);
-  }
-
- private:
-  std::size_t checks_ = 0;
-  std::size_t failures_ = 0;
-};
-
-void check_near(Tally& tally, const Vec3& actual, const Vec3& expected, double tol,
-                const std::string& what) {
-  const double d = max_abs(actual - expected);
-  tally.check(d <= tol, [&] {
-    std::ostringstream out;
-    out << what << ": got " << str(actual) << ", want " << str(expected) << ", |diff|_inf " << d
-        << " > tol " << tol;
-    return out.str();
-  });
-}
-
-double matrix_magnitude(const glm::dmat4& b, const Segment& g) {
-  double m = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) m += std::abs(b[j][i]) * max_abs(g[static_cast<std::size_t>(j)]);
-  }
-  return m;
-}
-
-double reference_magnitude(const vks::ReferenceEvaluator& ref) {
-  double m = 0.0;
-  for (std::size_t k = 0; k < ref.segment_count(); ++k) m = std::max(m, max_abs_of(ref.bezier(k)));
-  return m;
-}
-
-struct Scenario {
-  std::uint32_t seed;
-  std::size_t want;
-  double scale;
-  Vec3 offset;
-};
 
 std::vector<Scenario> scenarios() {
   std::vector<Scenario> out;
@@ -143,23 +42,6 @@ std::vector<Scenario> scenarios() {
   }
   out.push_back({seed++, 10, 1.0, Vec3(300.0, -100.0, 50.0)});
   return out;
-}
-
-// u samples in [0, 1]: a grid with both ends and seeded random values.
-std::vector<double> u_samples(std::uint32_t seed) {
-  std::vector<double> out;
-  for (int i = 0; i <= 10; ++i) out.push_back(i / 10.0);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> dist(0.0, 1.0);
-  for (int i = 0; i < 10; ++i) out.push_back(dist(rng));
-  return out;
-}
-
-std::string label(BasisType basis, bool closed, std::size_t n, double scale, double s) {
-  std::ostringstream out;
-  out << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n << " scale=" << scale
-      << " tension=" << s;
-  return out.str();
 }
 
 // The oracle for any basis' segment k at u, from its definition and GLM where GLM has one.
@@ -194,6 +76,26 @@ double oracle_magnitude(const vks::Spline& spline) {
   double m = max_abs_of(spline.points()) * std::max(1.0, 3.0 * std::abs(spline.spec().tension));
   if (spline.spec().basis == BasisType::Natural) m = std::max(m, max_abs_of(spline.natural_tangents()));
   return m;
+}
+
+// Segment by segment, the reference and the matrix form U . B . G of `spline` against
+// oracle_position at the u samples of u_seed. `what` names the curve.
+void check_against_oracle(Tally& tally, const vks::Spline& spline, const glm::dmat4& b,
+                          const std::string& what, std::uint32_t u_seed) {
+  const vks::ReferenceEvaluator ref(spline);
+  for (std::size_t k = 0; k < ref.segment_count(); ++k) {
+    const Segment g = spline.geometry(k);
+    const double tol = 64.0 * kEps *
+                       std::max({reference_magnitude(ref), matrix_magnitude(b, g),
+                                 oracle_magnitude(spline)});
+    const std::string seg = what + " seg " + std::to_string(k);
+    for (double u : u_samples(u_seed)) {
+      const Vec3 want = oracle_position(spline, k, u);
+      check_near(tally, ref.at(k, u).position, want, tol, seg + " ref u=" + std::to_string(u));
+      check_near(tally, vks::evaluate_matrix_form(b, g, u).position, want, tol,
+                 seg + " matrix u=" + std::to_string(u));
+    }
+  }
 }
 
 constexpr double kTensions[] = {0.25, 0.5, 1.0, 2.0, -0.5};
@@ -302,20 +204,8 @@ TEST(Oracle, catmull_rom_of_any_tension_matches_glm_hermite) {
       for (double s : kTensions) {
         const std::size_t n = valid_count(BasisType::CatmullRom, closed, sc.want);
         const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {BasisType::CatmullRom, s, closed});
-        const vks::ReferenceEvaluator ref(spline);
-        const glm::dmat4 b = vks::basis_matrix(BasisType::CatmullRom, s);
-        for (std::size_t k = 0; k < ref.segment_count(); ++k) {
-          const Segment g = spline.geometry(k);
-          const double tol = 64.0 * kEps *
-                             std::max({reference_magnitude(ref), matrix_magnitude(b, g), oracle_magnitude(spline)});
-          const std::string what = label(BasisType::CatmullRom, closed, n, sc.scale, s) + " seg " + std::to_string(k);
-          for (double u : u_samples(sc.seed + 3)) {
-            const Vec3 want = oracle_position(spline, k, u);
-            check_near(tally, ref.at(k, u).position, want, tol, what + " ref u=" + std::to_string(u));
-            check_near(tally, vks::evaluate_matrix_form(b, g, u).position, want, tol,
-                       what + " matrix u=" + std::to_string(u));
-          }
-        }
+        check_against_oracle(tally, spline, vks::basis_matrix(BasisType::CatmullRom, s),
+                             label(BasisType::CatmullRom, closed, n, sc.scale, s), sc.seed + 3);
       }
     }
   }
@@ -332,20 +222,8 @@ TEST(Oracle, every_basis_matches_its_independent_oracle) {
       for (bool closed : {false, true}) {
         const std::size_t n = valid_count(basis, closed, sc.want);
         const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {basis, 0.5, closed});
-        const vks::ReferenceEvaluator ref(spline);
-        const glm::dmat4 b = vks::basis_matrix(basis);
-        for (std::size_t k = 0; k < ref.segment_count(); ++k) {
-          const Segment g = spline.geometry(k);
-          const double tol =
-              64.0 * kEps * std::max({reference_magnitude(ref), matrix_magnitude(b, g), oracle_magnitude(spline)});
-          const std::string what = label(basis, closed, n, sc.scale, 0.0) + " seg " + std::to_string(k);
-          for (double u : u_samples(sc.seed + 5)) {
-            const Vec3 want = oracle_position(spline, k, u);
-            check_near(tally, ref.at(k, u).position, want, tol, what + " ref u=" + std::to_string(u));
-            check_near(tally, vks::evaluate_matrix_form(b, g, u).position, want, tol,
-                       what + " matrix u=" + std::to_string(u));
-          }
-        }
+        check_against_oracle(tally, spline, vks::basis_matrix(basis),
+                             label(basis, closed, n, sc.scale, 0.0), sc.seed + 5);
       }
     }
   }
@@ -504,3 +382,5 @@ TEST(Oracle, de_casteljau_derivatives_and_curvature_match_their_formulas) {
   // This control polygon crosses itself symmetrically: p'(1/2) = 3/4 (b3 + b2 - b1 - b0) = 0.
   EXPECT_EQ(vks::curvature(vks::de_casteljau(cusp, 0.5)), 0.0);
 }
+
+}  // namespace vks::test

@@ -18,7 +18,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <random>
@@ -30,75 +29,10 @@
 #include "core/conversion.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-std::string str(const Vec3& v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
-  return out.str();
-}
-
-double max_abs(const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-template <typename Range>
-double max_abs_of(const Range& r) {
-  double m = 0.0;
-  for (const Vec3& v : r) m = std::max(m, max_abs(v));
-  return m;
-}
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n, double scale, Vec3 offset) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = offset + scale * Vec3(x, y, z);
-  }
-  return out;
-}
-
-std::size_t valid_count(BasisType basis, bool closed, std::size_t want) {
-  switch (basis) {
-    case BasisType::Bezier: {
-      std::size_t m = std::max<std::size_t>(1, (want + 1) / 3);
-      return closed ? 3 * m : 3 * m + 1;
-    }
-    case BasisType::Hermite:
-      return std::max<std::size_t>(4, want + (want % 2));
-    case BasisType::Natural:
-      return std::max<std::size_t>(closed ? 3 : 2, want);
-    default:
-      return std::max<std::size_t>(closed ? 3 : 4, want);
-  }
-}
-
-class Tally {
- public:
-  void check(bool ok, const std::function<std::string()>& describe) {
-    ++checks_;
-    if (ok) return;
-    if (failures_ < 6) ADD_FAILURE() << describe();
-    ++failures_;
-  }
-  void finish() const {
-    EXPECT_EQ(failures_, 0u) << failures_ << " of " << checks_ << " checks failed";
-    EXPECT_GT(checks_, 0u);
-  }
-
- private:
-  std::size_t checks_ = 0;
-  std::size_t failures_ = 0;
-};
 
 // The weights U . B at u: w_j = sum_i U_i B_ij (GLM: B_ij is m[j][i]).
 std::array<double, 4> weights(const glm::dmat4& b, double u) {
@@ -116,24 +50,6 @@ double abs_sum(const glm::dmat4& b) {
     for (int j = 0; j < 4; ++j) s += std::abs(b[j][i]);
   }
   return s;
-}
-
-double matrix_magnitude(const glm::dmat4& b, const Segment& g) {
-  double m = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) m += std::abs(b[j][i]) * max_abs(g[static_cast<std::size_t>(j)]);
-  }
-  return m;
-}
-
-// u samples: a uniform grid including both ends, plus seeded random ones.
-std::vector<double> u_samples(std::uint32_t seed, std::size_t grid, std::size_t random) {
-  std::vector<double> out;
-  for (std::size_t i = 0; i <= grid; ++i) out.push_back(static_cast<double>(i) / static_cast<double>(grid));
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> dist(0.0, 1.0);
-  for (std::size_t i = 0; i < random; ++i) out.push_back(dist(rng));
-  return out;
 }
 
 std::vector<Vec3> random_directions(std::uint32_t seed, std::size_t count) {
@@ -370,3 +286,5 @@ TEST(Partition, curves_commute_with_affine_maps_of_their_points) {
   }
   tally.finish();
 }
+
+}  // namespace vks::test

@@ -15,32 +15,16 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "core/basis.hpp"
 #include "core/error.hpp"
 #include "core/spline.hpp"
+#include "property_support.hpp"
 
+namespace vks::test {
 namespace {
-
-using vks::BasisType;
-using vks::Segment;
-using vks::Vec3;
-
-std::vector<Vec3> random_points(std::uint32_t seed, std::size_t n) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
-  std::vector<Vec3> out(n);
-  for (Vec3& p : out) {
-    const double x = coord(rng);
-    const double y = coord(rng);
-    const double z = coord(rng);
-    p = Vec3(x, y, z);
-  }
-  return out;
-}
 
 // The contract, written out independently of basis.cpp.
 std::size_t expected_min(BasisType basis, bool closed) {
@@ -278,3 +262,5 @@ TEST(Validation, gather_rule_reproduces_geometry_from_the_gather_source) {
     }
   }
 }
+
+}  // namespace vks::test
