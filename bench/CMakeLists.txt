@@ -1,0 +1,33 @@
+# vkspline_bench: Google Benchmark over every evaluation path (docs/BENCHMARKS.md). Not a
+# test: nothing here is added to ctest. Run it with scripts/bench.sh [--quick].
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp)
+if(TARGET engine_gpu)
+  list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp)
+else()
+  list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
+endif()
+add_executable(vkspline_bench ${VKSPLINE_BENCH_SOURCES})
+target_link_libraries(vkspline_bench PRIVATE engine_core benchmark::benchmark Threads::Threads
+                      vkspline_warnings)
+if(TARGET engine_gpu)
+  target_link_libraries(vkspline_bench PRIVATE engine_gpu)
+endif()
+
+# The commit at configure time is only the fallback: the program asks git at run time (or
+# reads VKS_GIT_COMMIT), since a build outlives many commits.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
+                OUTPUT_VARIABLE VKSPLINE_CONFIGURE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT VKSPLINE_CONFIGURE_COMMIT)
+  set(VKSPLINE_CONFIGURE_COMMIT "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" VKSPLINE_BUILD_TYPE_UPPER)
+target_compile_definitions(vkspline_bench PRIVATE
+  VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VKS_CONFIGURE_COMMIT="${VKSPLINE_CONFIGURE_COMMIT}"
+  VKS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  VKS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${VKSPLINE_BUILD_TYPE_UPPER}}"
+  VKS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

@@ -1,0 +1,84 @@
+// vkspline_bench: every evaluation path against the CPU, the device's own write ceiling and
+// an outside peer (docs/BENCHMARKS.md). Google Benchmark flags work as usual; ours:
+//   --quick   the subset that finishes in under two minutes on the 2-core lavapipe machine
+//   --list-plan  print the sizes and bases of the chosen mode and exit
+// Example: vkspline_bench --quick --benchmark_out=out/bench/bench.json
+//          --benchmark_out_format=json
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_support.hpp"
+
+namespace {
+
+// Removes `flag` from argv; true when it was there.
+bool take_flag(int& argc, char** argv, const char* flag) {
+  bool found = false;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], flag) == 0) {
+      found = true;
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+  return found;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace vks::bench;
+  const bool quick = take_flag(argc, argv, "--quick");
+  const bool list_plan = take_flag(argc, argv, "--list-plan");
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+
+  const Plan plan = make_plan(quick);
+  if (list_plan) {
+    std::cout << (quick ? "quick" : "full") << " mode, sizes (segments x samples):";
+    for (const Size& size : plan.sizes) std::cout << " " << size.segments << "x" << size.samples;
+    std::cout << "\nbases swept:";
+    for (vks::BasisType basis : plan.swept_bases) std::cout << " " << vks::basis_name(basis);
+    std::cout << "\n";
+    return 0;
+  }
+
+  benchmark::AddCustomContext("vks_mode", quick ? "quick" : "full");
+  benchmark::AddCustomContext("vks_cpu_model", cpu_model());
+  benchmark::AddCustomContext("vks_cores", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::AddCustomContext("vks_build_type", VKS_BUILD_TYPE);
+  benchmark::AddCustomContext("vks_cxx_flags", VKS_CXX_FLAGS);
+  benchmark::AddCustomContext("vks_compiler", VKS_COMPILER);
+  benchmark::AddCustomContext("vks_git_commit", git_commit());
+
+  const std::string no_gpu = start_gpu();
+  if (no_gpu.empty()) {
+    add_gpu_context();
+  } else {
+    benchmark::AddCustomContext("vks_device", "none: " + no_gpu);
+    std::cerr << "vkspline_bench: no GPU paths: " << no_gpu << "\n";
+  }
+
+  // Size by size, every path beside its ceiling (see register_cpu_paths).
+  for (const Size& size : plan.sizes) {
+    for (vks::BasisType basis : vks::kAllBases) {
+      register_gpu_paths(plan, basis, size);
+      register_cpu_paths(plan, basis, size);
+    }
+  }
+  register_gpu_ratio(plan);
+  register_cpu_ratio(plan);
+
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  release_cpu_curve();
+  stop_gpu();
+  return 0;
+}

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Builds vkspline_bench if needed, runs it and turns the JSON into charts and tables.
+#
+#   scripts/bench.sh [--quick] [--build-dir DIR] [--out DIR] [--plots DIR] [-- bench flags...]
+#
+#   --quick      the subset that finishes in under two minutes on the 2-core lavapipe machine
+#   --build-dir  the CMake build folder (default build/release; configured if missing)
+#   --out        where bench.json, bench.txt and tables.md go (default out/bench)
+#   --plots      where the PNG charts go (default docs/bench)
+#   after --      passed to vkspline_bench (e.g. --benchmark_filter=anchor-regex)
+#
+# Results: out/bench/bench.json (Google Benchmark JSON with the machine in its context),
+# out/bench/tables.md (the markdown tables plot.py prints), docs/bench/*.png.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+quick=()
+build_dir=build/release
+out_dir=out/bench
+plots_dir=docs/bench
+extra=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) quick=(--quick); shift ;;
+    --build-dir) build_dir=$2; shift 2 ;;
+    --out) out_dir=$2; shift 2 ;;
+    --plots) plots_dir=$2; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    *) echo "bench.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+# -j2: the machine has two cores and is shared.
+cmake --build "$build_dir" -j2 --target vkspline_bench
+
+mkdir -p "$out_dir" "$plots_dir"
+bench=$build_dir/bench/vkspline_bench
+echo "bench.sh: running $bench ${quick[*]} (load average: $(cut -d' ' -f1-3 /proc/loadavg))"
+start=$(date +%s)
+"$bench" "${quick[@]}" --benchmark_out="$out_dir/bench.json" --benchmark_out_format=json \
+  "${extra[@]}" | tee "$out_dir/bench.txt"
+echo "bench.sh: benchmarks took $(( $(date +%s) - start )) s"
+
+# Debian's python with python3-matplotlib, not whatever python3 is first on PATH.
+/usr/bin/python3 bench/plot.py "$out_dir/bench.json" --out "$plots_dir" \
+  --markdown "$out_dir/tables.md"
