@@ -7,6 +7,16 @@ vks_embed_shaders(vkspline_shaders
   SOURCES
     evaluate.comp
     natural_tangents.comp
+    scan_add.comp
+    scan_blocks.comp
+    subdivide_count.comp
+    subdivide_emit.comp
+    subdivide_emit_leaves.comp
+    subdivide_expand.comp
+    subdivide_finish.comp
+    subdivide_leaves.comp
+    subdivide_offsets.comp
+    subdivide_split.comp
     write_only.comp
   INCLUDE_DIRS
     ${CMAKE_CURRENT_SOURCE_DIR}/shared)

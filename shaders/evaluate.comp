@@ -22,6 +22,7 @@
 // not the compiler fuses a*b+c and in whatever order it sums the four terms.
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
+#include "uniform_cubic.glsl"
 
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
 layout(constant_id = VKS_SPEC_SAMPLES_PER_INVOCATION) const uint kRun = VKS_SAMPLES_PER_INVOCATION;
@@ -59,12 +60,12 @@ void main() {
   uint row = local_segment * n_samples + j_begin - pc.first_run * kRun;
   for (uint j = j_begin; j < j_end; ++j, ++row) {
     const float u = (j == n_samples) ? 1.0 : float(j) * pc.inv_samples;
-    const vec4 w = ((pc.basis_rows[0] * u + pc.basis_rows[1]) * u + pc.basis_rows[2]) * u +
-                   pc.basis_rows[3];
-    const vec4 dw = ((3.0 * u) * pc.basis_rows[0] + 2.0 * pc.basis_rows[1]) * u +
-                    pc.basis_rows[2];
-    const vec3 p = w.x * g0 + w.y * g1 + w.z * g2 + w.w * g3;
-    const vec3 d = dw.x * g0 + dw.y * g1 + dw.z * g2 + dw.w * g3;
+    const vec4 w = cubic_weights(pc.basis_rows[0], pc.basis_rows[1], pc.basis_rows[2],
+                                 pc.basis_rows[3], u);
+    const vec4 dw = cubic_derivative_weights(pc.basis_rows[0], pc.basis_rows[1],
+                                             pc.basis_rows[2], u);
+    const vec3 p = cubic_combine(w, g0, g1, g2, g3);
+    const vec3 d = cubic_combine(dw, g0, g1, g2, g3);
     samples[row].position[0] = p.x;
     samples[row].position[1] = p.y;
     samples[row].position[2] = p.z;

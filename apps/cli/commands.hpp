@@ -38,6 +38,7 @@ struct TessellateOptions {
   std::string backend = "cpu";
   std::string out;
   int device = -1;  // GPU backend: device index, -1 = automatic
+  bool validation = false;  // GPU backend: the Khronos validation layer; a message fails
 };
 int run_tessellate(const TessellateOptions& options);
 

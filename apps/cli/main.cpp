@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   tessellate_cmd->add_option("--device", tessellate.device,
                              "GPU backend: the Vulkan device index from 'vkspline info'");
+  tessellate_cmd->add_flag("--validation", tessellate.validation,
+                           "GPU backend: enable the Khronos validation layer; any message fails");
   tessellate_cmd->add_option("--out,-o", tessellate.out, "Output file (default: standard output)");
 
   vks::cli::InfoOptions info;

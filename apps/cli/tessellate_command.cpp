@@ -1,17 +1,28 @@
+#include <charconv>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 
 #include "commands.hpp"
 #include "core/reference.hpp"
 #include "core/subdivision.hpp"
 #include "sample_writer.hpp"
 
+#ifdef VKSPLINE_HAVE_GPU
+#include "gpu/context.hpp"
+#include "gpu/resident_curve.hpp"
+#include "gpu/subdivider.hpp"
+#endif
+
 namespace vks::cli {
 namespace {
 
 SubdivisionOptions subdivision_options(const TessellateOptions& options) {
-  const int modes = (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) +
-                    (options.recursive ? 1 : 0);
+  const int modes =
+      (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) + (options.recursive ? 1 : 0);
   if (modes != 1) {
     throw std::invalid_argument("give exactly one of --max-length L, --tolerance T, --recursive L");
   }
@@ -27,37 +38,133 @@ SubdivisionOptions subdivision_options(const TessellateOptions& options) {
     out.length = *options.recursive;
   }
   out.max_depth = options.max_depth;
+  validate(out);  // a bad L or T is refused before the track is read or a file is created
   return out;
 }
+
+// What the run reports on stderr once the rows are out.
+struct Totals {
+  std::size_t at_depth_limit = 0;
+};
+
+// The writer is created only when the first row is ready, and a run that fails afterwards
+// removes the file it started, so an error never leaves a half-written CSV behind.
+class LazyOutput {
+ public:
+  explicit LazyOutput(std::string path) : path_(std::move(path)) {}
+  VertexWriter& get() {
+    if (!writer_) writer_.emplace(path_);
+    return *writer_;
+  }
+  void finish() { get().finish(); }
+  std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
+  bool to_stdout() const { return path_.empty() || path_ == "-"; }
+  void discard() noexcept {
+    const bool created = writer_.has_value();
+    writer_.reset();
+    if (created && !to_stdout()) {
+      std::error_code ignored;
+      std::filesystem::remove(path_, ignored);
+    }
+  }
+
+ private:
+  std::string path_;
+  std::optional<VertexWriter> writer_;
+};
+
+Totals tessellate_cpu(const LoadedTrack& loaded, const SubdivisionOptions& subdivision,
+                      LazyOutput& out) {
+  Totals totals;
+  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
+    const Spline& spline = loaded.curves[c].spline;
+    const ReferenceEvaluator ref(spline);
+    const Subdivision result = subdivide(ref, spline.spec().closed, subdivision);
+    totals.at_depth_limit += result.segments_at_depth_limit;
+    for (const SubdivisionVertex& v : result.vertices) out.get().row(c, v.segment, v.u, v.position);
+  }
+  return totals;
+}
+
+#ifdef VKSPLINE_HAVE_GPU
+// The double whose shortest decimal is the float's: the CSV then shows a GPU u as float32
+// digits ("0.33333334"), not the float widened to double ("0.3333333432674408").
+double shortest(float value) {
+  char text[32];
+  const char* end = std::to_chars(text, text + sizeof(text), value).ptr;
+  double out = value;
+  std::from_chars(text, end, out);
+  return out;
+}
+
+// The same vertices from the GPU subdivider: each curve's points go to the device once, the
+// vertices stream back in the CPU's order as float32 (u included).
+Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& options,
+                      const SubdivisionOptions& subdivision, LazyOutput& out) {
+  gpu::ContextOptions context_options;
+  if (options.device >= 0)
+    context_options.device_index = static_cast<std::uint32_t>(options.device);
+  context_options.validation = options.validation;
+  gpu::Context context(context_options);
+  std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
+  gpu::Subdivider subdivider(context);
+  Totals totals;
+  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
+    const Spline& spline = loaded.curves[c].spline;
+    const gpu::ResidentCurve resident(context, spline.points());
+    const gpu::GpuSubdivisionSummary summary =
+        subdivider.subdivide(resident, spline.spec(), subdivision,
+                             [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
+                               VertexWriter& writer = out.get();
+                               for (const gpu::GpuVertex& v : vertices) {
+                                 writer.row(c, v.segment, shortest(v.u), v.position);
+                               }
+                             });
+    totals.at_depth_limit += summary.segments_at_depth_limit;
+  }
+  if (context.validation_message_count() > 0) {
+    throw std::runtime_error(std::to_string(context.validation_message_count()) +
+                             " Vulkan validation message(s); see above");
+  }
+  return totals;
+}
+#endif
 
 }  // namespace
 
 int run_tessellate(const TessellateOptions& options) {
   const SubdivisionOptions subdivision = subdivision_options(options);
-  if (options.backend != "cpu") {
-    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu");
+  const bool gpu = options.backend == "gpu";
+  if (!gpu && options.backend != "cpu") {
+    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu or gpu");
   }
+#ifndef VKSPLINE_HAVE_GPU
+  if (gpu) throw std::invalid_argument("this vkspline was built without the GPU backend");
+#endif
   const LoadedTrack loaded = load_curves(options.curve);
-  VertexWriter writer(options.out);
-  std::size_t at_limit = 0;
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
-    const ReferenceEvaluator ref(spline);
-    const Subdivision result = subdivide(ref, spline.spec().closed, subdivision);
-    at_limit += result.segments_at_depth_limit;
-    for (const SubdivisionVertex& v : result.vertices) writer.row(c, v.segment, v.u, v.position);
+  LazyOutput out(options.out);
+  Totals totals;
+  try {
+#ifdef VKSPLINE_HAVE_GPU
+    totals = gpu ? tessellate_gpu(loaded, options, subdivision, out)
+                 : tessellate_cpu(loaded, subdivision, out);
+#else
+    totals = tessellate_cpu(loaded, subdivision, out);
+#endif
+    out.finish();
+  } catch (...) {
+    out.discard();
+    throw;
   }
-  writer.finish();
-  const bool to_stdout = options.out.empty() || options.out == "-";
   std::fprintf(stderr, "%s: %zu curve(s), %llu vertices (backend %s)%s%s\n",
                options.curve.track.c_str(), loaded.curves.size(),
-               static_cast<unsigned long long>(writer.rows()), options.backend.c_str(),
-               to_stdout ? "" : " written to ", to_stdout ? "" : options.out.c_str());
-  if (at_limit > 0) {
+               static_cast<unsigned long long>(out.rows()), options.backend.c_str(),
+               out.to_stdout() ? "" : " written to ", out.to_stdout() ? "" : options.out.c_str());
+  if (totals.at_depth_limit > 0) {
     std::fprintf(stderr,
                  "warning: the depth limit %u stopped the recursion in %zu segment(s): their "
                  "lines may be longer than asked (raise --max-depth)\n",
-                 subdivision.max_depth, at_limit);
+                 subdivision.max_depth, totals.at_depth_limit);
   }
   return 0;
 }

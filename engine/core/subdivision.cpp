@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -56,8 +58,8 @@ std::array<double, kSpeedBoundPieces> speed_bounds(const Segment& b) {
   for (int m = 0; m < kSpeedBoundPieces; ++m) {
     const double a = static_cast<double>(m) / kSpeedBoundPieces;
     const double c = static_cast<double>(m + 1) / kSpeedBoundPieces;
-    bounds[static_cast<std::size_t>(m)] =
-        std::max({glm::length(blossom(a, a)), glm::length(blossom(a, c)), glm::length(blossom(c, c))});
+    bounds[static_cast<std::size_t>(m)] = std::max(
+        {glm::length(blossom(a, a)), glm::length(blossom(a, c)), glm::length(blossom(c, c))});
   }
   return bounds;
 }
@@ -86,22 +88,96 @@ double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std
   return 1.0;
 }
 
+double speed_bound_integral(const std::array<double, kSpeedBoundPieces>& bounds, double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  double below = 0.0;
+  for (int m = 0; m < kSpeedBoundPieces; ++m) {
+    const double a = static_cast<double>(m) / kSpeedBoundPieces;
+    const double s = bounds[static_cast<std::size_t>(m)];
+    if (u <= a + 1.0 / kSpeedBoundPieces) return below + s * (u - a);
+    below += s / kSpeedBoundPieces;
+  }
+  return below;
+}
+
 std::uint32_t flatness_count(const Segment& b, double tolerance) {
-  const double m = std::max(glm::length(b[2] - 2.0 * b[1] + b[0]),
-                            glm::length(b[3] - 2.0 * b[2] + b[1]));
+  const double m =
+      std::max(glm::length(b[2] - 2.0 * b[1] + b[0]), glm::length(b[3] - 2.0 * b[2] + b[1]));
   return count_from(std::sqrt(0.75 * m / tolerance));
 }
 
-Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
-                      const SubdivisionOptions& options) {
-  if (options.mode == SubdivisionMode::Flatness) {
-    check_positive(options.tolerance, "the tolerance");
-  } else {
-    check_positive(options.length, "the maximum line length");
+ScreenBound screen_bound(const Segment& b, const ScreenSpace& screen) {
+  const glm::dvec2 half(0.5 * screen.viewport_width, 0.5 * screen.viewport_height);
+  std::array<glm::dvec2, 4> p{};  // A (X_i, Y_i)
+  std::array<double, 4> w{};
+  ScreenBound out;
+  double w_min = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const glm::dvec4 clip = screen.view_projection * glm::dvec4(b[i], 1.0);
+    p[i] = half * glm::dvec2(clip.x, clip.y);
+    w[i] = clip.w;
+    w_min = i == 0 ? w[i] : std::min(w_min, w[i]);
+  }
+  // Not "<=": a NaN w (an overflowing product) must also fall back.
+  if (!(w_min > screen.min_w) || !(w_min > 0.0)) return out;
+  out.in_front = true;
+  const glm::dvec2 q0 = 0.5 * (p[0] / w[0] + p[3] / w[3]);
+  std::array<glm::dvec2, 4> r{};  // P~_i = P_i - q0 W_i
+  for (std::size_t i = 0; i < 4; ++i) r[i] = p[i] - q0 * w[i];
+  double r0 = 0.0, d1p = 0.0, d2p = 0.0, d1w = 0.0, d2w = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) r0 = std::max(r0, glm::length(r[i]));
+  for (std::size_t i = 0; i < 3; ++i) {
+    d1p = std::max(d1p, glm::length(r[i + 1] - r[i]));
+    d1w = std::max(d1w, std::abs(w[i + 1] - w[i]));
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    d2p = std::max(d2p, glm::length(r[i + 2] - 2.0 * r[i + 1] + r[i]));
+    d2w = std::max(d2w, std::abs(w[i + 2] - 2.0 * w[i + 1] + w[i]));
+  }
+  r0 /= w_min;
+  const double r1 = (3.0 * d1p + r0 * 3.0 * d1w) / w_min;
+  out.second_derivative = (6.0 * d2p + 2.0 * r1 * 3.0 * d1w + r0 * 6.0 * d2w) / w_min;
+  return out;
+}
+
+std::uint32_t screen_flatness_count(const ScreenBound& bound, double tolerance) {
+  return count_from(std::sqrt(bound.second_derivative / (8.0 * tolerance)));
+}
+
+void validate(const SubdivisionOptions& options) {
+  switch (options.mode) {
+    case SubdivisionMode::Flatness:
+      check_positive(options.tolerance, "the tolerance");
+      break;
+    case SubdivisionMode::ScreenFlatness: {
+      check_positive(options.tolerance, "the screen tolerance (pixels)");
+      const ScreenSpace& s = options.screen;
+      check_positive(s.viewport_width, "the viewport width");
+      check_positive(s.viewport_height, "the viewport height");
+      check_positive(s.fallback_tolerance, "the fallback tolerance");
+      if (!std::isfinite(s.min_w)) throw std::invalid_argument("min_w must be finite");
+      for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+          if (!std::isfinite(s.view_projection[c][r])) {
+            throw std::invalid_argument("the view-projection matrix must be finite");
+          }
+        }
+      }
+      break;
+    }
+    case SubdivisionMode::Recursive:
+    case SubdivisionMode::MaxLength:
+      check_positive(options.length, "the maximum line length");
+      break;
   }
   if (options.mode == SubdivisionMode::Recursive && options.max_depth > 40) {
     throw std::invalid_argument("the recursion depth limit must be at most 40");
   }
+}
+
+Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
+                      const SubdivisionOptions& options) {
+  validate(options);
   const std::size_t segments = curve.segment_count();
   Subdivision result;
   result.counts.resize(segments);
@@ -119,6 +195,16 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
       case SubdivisionMode::Flatness:
         n = flatness_count(curve.bezier(k), options.tolerance);
         break;
+      case SubdivisionMode::ScreenFlatness: {
+        const ScreenBound bound = screen_bound(curve.bezier(k), options.screen);
+        if (bound.in_front) {
+          n = screen_flatness_count(bound, options.tolerance);
+        } else {
+          n = flatness_count(curve.bezier(k), options.screen.fallback_tolerance);
+          ++result.segments_behind_camera;
+        }
+        break;
+      }
       case SubdivisionMode::Recursive: {
         std::vector<double> breaks;
         bool hit = false;
@@ -152,9 +238,16 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
     for (std::uint32_t i = 0; i < n; ++i) {
       double u = 0.0;
       switch (options.mode) {
-        case SubdivisionMode::MaxLength: u = max_length_break(bounds, n, i); break;
-        case SubdivisionMode::Flatness: u = static_cast<double>(i) / static_cast<double>(n); break;
-        case SubdivisionMode::Recursive: u = recursive_breaks[k][i]; break;
+        case SubdivisionMode::MaxLength:
+          u = max_length_break(bounds, n, i);
+          break;
+        case SubdivisionMode::Flatness:
+        case SubdivisionMode::ScreenFlatness:
+          u = static_cast<double>(i) / static_cast<double>(n);
+          break;
+        case SubdivisionMode::Recursive:
+          u = recursive_breaks[k][i];
+          break;
       }
       result.vertices.push_back({static_cast<std::uint32_t>(k), u, curve.at(k, u).position});
     }

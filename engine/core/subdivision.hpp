@@ -1,12 +1,15 @@
-// Adaptive subdivision of a curve into a polyline: the CPU reference of the three modes.
+// Adaptive subdivision of a curve into a polyline: the CPU reference of the subdivision modes.
 //
 // Each mode decides, per segment, the break points u_0 = 0 < u_1 < ... < u_n-1 < 1; the
 // polyline visits them segment after segment, and an open curve ends with the last
-// segment's u = 1. The GPU path (engine/gpu) computes the same counts and u values.
+// segment's u = 1. The GPU path (gpu::Subdivider) computes the same counts and u values, up
+// to the float32 ambiguity policy of docs/SUBDIVISION.md.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <glm/mat4x4.hpp>
 #include <vector>
 
 #include "core/reference.hpp"
@@ -23,15 +26,34 @@ enum class SubdivisionMode {
   MaxLength,
   // Every chord within `tolerance` of the curve, guaranteed (Wang's formula).
   Flatness,
+  // Every chord within `tolerance` pixels of the curve on the screen of `screen`, guaranteed
+  // where the segment lies in front of the camera (see screen_bound); other segments fall
+  // back to Flatness with screen.fallback_tolerance in curve units.
+  ScreenFlatness,
+};
+
+// Where a curve is seen from, for ScreenFlatness. A point x maps to clip space
+// c = view_projection * (x, 1), then to pixels ((c.x/c.w + 1) W/2, (c.y/c.w + 1) H/2).
+struct ScreenSpace {
+  glm::dmat4 view_projection{1.0};  // GLM (= GLSL) column-major: m[column][row]
+  double viewport_width = 1.0;      // W, pixels (> 0)
+  double viewport_height = 1.0;     // H, pixels (> 0)
+  // A segment counts as in front of the camera when every Bezier control point has clip
+  // w > min_w. 0 is the least the bound needs (w > 0 over the convex hull); a near-plane
+  // distance keeps segments that graze the eye from asking for millions of lines.
+  double min_w = 0.0;
+  // Object-space Flatness tolerance (curve units, > 0) for the segments not in front.
+  double fallback_tolerance = 0.01;
 };
 
 struct SubdivisionOptions {
   SubdivisionMode mode = SubdivisionMode::MaxLength;
-  double length = 1.0;      // Recursive and MaxLength: the maximum line length (curve units)
-  double tolerance = 0.01;  // Flatness: the maximum distance of the curve from a chord
+  double length = 1.0;           // Recursive and MaxLength: the maximum line length (curve units)
+  double tolerance = 0.01;       // Flatness: curve units; ScreenFlatness: pixels
   std::uint32_t max_depth = 20;  // Recursive: levels of splitting at most (2^depth lines)
   // The most vertices one call may produce; more is an error raised before allocating.
   std::uint64_t max_vertices = std::uint64_t{1} << 28;
+  ScreenSpace screen;  // ScreenFlatness only
 };
 
 struct SubdivisionVertex {
@@ -45,12 +67,19 @@ struct Subdivision {
   std::vector<std::uint32_t> counts;  // lines per segment (not counting the final u = 1)
   // Recursive only: segments where the depth limit stopped a split that the test asked for.
   std::size_t segments_at_depth_limit = 0;
+  // ScreenFlatness only: segments not in front of the camera (subdivided by the fallback).
+  std::size_t segments_behind_camera = 0;
 };
 
 // Throws std::invalid_argument for a length or tolerance that is zero, negative or not
-// finite, and std::length_error when the result would exceed max_vertices.
+// finite (and for a bad ScreenSpace in ScreenFlatness mode), and std::length_error when the
+// result would exceed max_vertices.
 Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
                       const SubdivisionOptions& options);
+
+// Throws std::invalid_argument when `options` cannot describe a subdivision (the checks of
+// subdivide(), shared with the GPU path).
+void validate(const SubdivisionOptions& options);
 
 // --- The closed-form bounds, per segment, on the segment's Bezier points b0..b3 ---
 
@@ -68,9 +97,32 @@ std::array<double, kSpeedBoundPieces> speed_bounds(const Segment& bezier);
 std::uint32_t max_length_count(const Segment& bezier, double length);
 double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std::uint32_t n,
                         std::uint32_t i);
+// S(u) itself, the piecewise-linear integral of the bounds (S(0) = 0, S(1) = sum s_m / K).
+double speed_bound_integral(const std::array<double, kSpeedBoundPieces>& bounds, double u);
 
 // Flatness (Wang 1984): n = max(1, ceil(sqrt(3/4 max_i |b_i+2 - 2 b_i+1 + b_i| / T))) uniform
 // steps keep the curve within T of every chord.
 std::uint32_t flatness_count(const Segment& bezier, double tolerance);
+
+// ScreenFlatness. The projected segment is q(u) = A (X, Y)(u) / W(u) + offset, where
+// (X, Y, W) is the clip-space cubic with Bezier points (X_i, Y_i, W_i) = VP (b_i, 1) and
+// A = diag(W/2, H/2): a rational curve. With w_min = min_i W_i > 0, r = q - q0 for any fixed
+// q0, P~_i = A (X_i, Y_i) - q0 W_i (so r = P~ / W, a cubic over a cubic):
+//   |r|   <= R0 = max_i |P~_i| / w_min                        (W >= min_i W_i on [0, 1])
+//   |r'|  <= R1 = (D1P + R0 D1W) / w_min                      (r' = (P~' - r W') / W)
+//   |r''| <= R2 = (D2P + 2 R1 D1W + R0 D2W) / w_min           (r'' = (P~'' - 2 r'W' - r W'')/W)
+// with D1P = 3 max |P~_i+1 - P~_i|, D2P = 6 max |P~_i+2 - 2 P~_i+1 + P~_i| (the hodographs'
+// convex hulls) and D1W, D2W the same on W. On [a, b] the curve is within (b - a)^2 / 8
+// sup |q''| of its chord (the linear interpolant's remainder), so n = ceil(sqrt(R2 / (8 T)))
+// uniform steps keep it within T pixels. For an affine projection (W constant) R2 is
+// 6 max |second difference| / W: exactly Wang's formula on the projected points. q0 is the
+// midpoint of the projected end points, which keeps R0 about half the segment's extent.
+struct ScreenBound {
+  bool in_front = false;           // every W_i > screen.min_w; R2 is meaningless otherwise
+  double second_derivative = 0.0;  // R2, pixels per unit u squared
+};
+ScreenBound screen_bound(const Segment& bezier, const ScreenSpace& screen);
+// max(1, ceil(sqrt(R2 / (8 T)))) for a segment in front; T in pixels.
+std::uint32_t screen_flatness_count(const ScreenBound& bound, double tolerance);
 
 }  // namespace vks

@@ -11,6 +11,8 @@ add_library(engine_gpu STATIC
   natural_solver.cpp
   pipeline.cpp
   resident_curve.cpp
+  scan.cpp
+  subdivider.cpp
   shader_binaries.cpp
 )
 target_include_directories(engine_gpu PUBLIC ${PROJECT_SOURCE_DIR}/engine)

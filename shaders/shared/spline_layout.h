@@ -111,6 +111,279 @@ struct NaturalPush {
   uint pad1;
 };
 
+// ---- Adaptive subdivision (gpu::Subdivider, docs/SUBDIVISION.md) ----
+//
+// Bounded modes (MaxLength, Flatness, ScreenFlatness): count -> scan -> emit.
+//
+//   gather source    (as evaluate.comp: the points, or Natural's p, D list)
+//        |  subdivide_count.comp: per segment, the closed-form count of its Bezier form
+//        v  C . G (C = Mbez^-1 B); entry S (open curves) is 1, the final u = 1 vertex
+//   counts           uint[S + final]
+//        |  scan_blocks.comp / scan_add.comp: exclusive prefix sum in place, multi-level
+//        v  (block scans, a scan of the block sums, add back: separate dispatches)
+//   offsets          uint[S + final]; the scan's total -> subdivide_finish.comp -> header
+//        |  subdivide_emit.comp: each invocation a run of output vertices: the segment by
+//        v  binary search in the offsets, then u and p(u) (the evaluator's weights form)
+//   vertices         GpuVertex[total], in the CPU reference's order
+//
+// Recursive mode, breadth-first: the intervals of level d are (segment, i) = [i, i+1] 2^-d
+// (level 0 is implicit: interval k is segment k).
+//   subdivide_split.comp   level d intervals -> flags uint[n_d] (1: split), scanned in place
+//   subdivide_expand.comp  the split ones -> 2 children each at 2 scan[i], 2 scan[i] + 1
+//   ... until a level splits nothing; then
+//   subdivide_leaves.comp  bottom-up: leaves under each interval (level 0: per segment)
+//   scan of level 0's leaves = each segment's first vertex; subdivide_offsets.comp
+//   top-down: each interval's first vertex; subdivide_emit_leaves.comp writes each leaf.
+
+// Exclusive scan: a workgroup scans a block of VKS_SCAN_BLOCK values (VKS_WORKGROUP_SIZE
+// invocations, VKS_SCAN_ITEMS_PER_INVOCATION consecutive values each). Sums saturate at
+// VKS_SCAN_SATURATED instead of wrapping: saturating addition of non-negative values is
+// still associative, so an overflow anywhere shows as a saturated total.
+#define VKS_SCAN_ITEMS_PER_INVOCATION 4
+#define VKS_SCAN_BLOCK (VKS_WORKGROUP_SIZE * VKS_SCAN_ITEMS_PER_INVOCATION)
+#define VKS_SCAN_SATURATED 0xFFFFFFFFu
+#define VKS_SCAN_BINDING_DATA 0  // uint[count], scanned in place
+#define VKS_SCAN_BINDING_SUMS 1  // uint[blocks]: written by scan_blocks, read by scan_add
+#define VKS_SCAN_BINDING_COUNT 2
+
+struct ScanPush {
+  uint count;        // values at this level
+  uint first_block;  // the dispatch's first block (dispatches are split at the group limit)
+  uint pad0;
+  uint pad1;
+};
+
+// SubdivideParams::mode
+#define VKS_SUBDIVIDE_RECURSIVE 0
+#define VKS_SUBDIVIDE_MAX_LENGTH 1
+#define VKS_SUBDIVIDE_FLATNESS 2
+#define VKS_SUBDIVIDE_SCREEN_FLATNESS 3
+// Pieces of MaxLength's piecewise-constant speed bound (vks::kSpeedBoundPieces).
+#define VKS_SPEED_BOUND_PIECES 8
+
+// Items (segments, intervals, vertices) each invocation of a subdivide_*.comp handles in a
+// row (specialization constant VKS_SPEC_ITEMS_PER_INVOCATION): lavapipe's per-invocation
+// overhead dominates one-item invocations (LAVAPIPE.md).
+#define VKS_ITEMS_PER_INVOCATION 16
+#define VKS_SPEC_ITEMS_PER_INVOCATION 0
+
+// Bindings of the subdivide_*.comp shaders that read the curve (set 0): 0 and 1 always the
+// parameter block and the gather source, then per shader.
+#define VKS_SUBDIVIDE_BINDING_PARAMS 0
+#define VKS_SUBDIVIDE_BINDING_SOURCE 1
+// subdivide_count.comp
+#define VKS_COUNT_BINDING_COUNTS 2
+#define VKS_COUNT_BINDING_HEADER 3
+#define VKS_COUNT_BINDING_COUNT 4
+// subdivide_finish.comp (params, the scan's total, header)
+#define VKS_FINISH_BINDING_TOTAL 1
+#define VKS_FINISH_BINDING_HEADER 2
+#define VKS_FINISH_BINDING_COUNT 3
+// subdivide_emit.comp
+#define VKS_EMIT_BINDING_OFFSETS 2
+#define VKS_EMIT_BINDING_HEADER 3
+#define VKS_EMIT_BINDING_VERTICES 4
+#define VKS_EMIT_BINDING_COUNT 5
+// subdivide_split.comp
+#define VKS_SPLIT_BINDING_INTERVALS 2
+#define VKS_SPLIT_BINDING_FLAGS 3
+#define VKS_SPLIT_BINDING_LIMIT 4
+#define VKS_SPLIT_BINDING_HEADER 5
+#define VKS_SPLIT_BINDING_COUNT 6
+// subdivide_expand.comp, subdivide_leaves.comp, subdivide_offsets.comp: three buffers each,
+// (intervals d, scan d, intervals d+1), (scan d, leaves d, leaves d+1),
+// (scan d, offsets d, leaves d+1 -> offsets d+1)
+#define VKS_TREE_BINDING_COUNT 3
+// subdivide_emit_leaves.comp
+#define VKS_LEAVES_BINDING_INTERVALS 2
+#define VKS_LEAVES_BINDING_SCAN 3
+#define VKS_LEAVES_BINDING_OFFSETS 4
+#define VKS_LEAVES_BINDING_HEADER 5
+#define VKS_LEAVES_BINDING_VERTICES 6
+#define VKS_LEAVES_BINDING_COUNT 7
+
+// One polyline vertex: the segment, u on it and p(u), float32, tightly packed (20 bytes). As
+// a vertex buffer: stride 20, position at offset 8 (VK_FORMAT_R32G32B32_SFLOAT).
+struct GpuVertex {
+  uint segment;
+  float u;
+  float position[3];
+};
+
+// The parameters of one subdivision (a storage buffer the host writes through mapped
+// memory: they exceed the 128 bytes of push constants every device has).
+struct SubdivideParams {
+  vec4 basis_rows[4];       // B row by row, as EvaluatePush: positions in the weights form
+  vec4 bezier_rows[4];      // C = Mbez^-1 B row by row: Bezier point i = sum_r C[i][r] G_r
+  vec4 view_projection[4];  // ScreenFlatness: the columns of the view-projection matrix
+  uvec4 gather_offsets;     // gather rule: G row r = source[(stride*k + offsets[r]) mod n]
+  uint gather_stride;
+  uint source_count;
+  uint segment_count;       // S
+  uint final_vertex;        // 1: open curve, one more vertex (segment S-1, u = 1); 0: closed
+  uint mode;                // VKS_SUBDIVIDE_*
+  uint max_depth;           // Recursive: levels of splitting at most (<= 24: u is exact)
+  uint capacity;            // vertices the output holds (resident) or VKS_SCAN_SATURATED
+  uint pad0;
+  float line_length;        // Recursive, MaxLength: L (curve units)
+  float tolerance;          // Flatness: T (curve units); ScreenFlatness: T (pixels)
+  float fallback_tolerance; // ScreenFlatness: object-space T of segments not in front
+  float min_w;              // ScreenFlatness: in front means every control point's w > min_w
+  float half_width;         // ScreenFlatness: viewport width / 2 (pixels)
+  float half_height;
+  float pad1;
+  float pad2;
+};
+
+// Written by the GPU; the first 16 bytes are a VkDrawIndirectCommand and the next 12 a
+// VkDispatchIndirectCommand (the emit pass over vertex_count), so the buffer serves both.
+struct SubdivideHeader {
+  uint vertex_count;    // min(total, capacity): what a draw of the output may read
+  uint instance_count;  // 1
+  uint first_vertex;    // 0
+  uint first_instance;  // 0
+  uint dispatch_x;      // ceil(vertex_count / (VKS_WORKGROUP_SIZE * items per invocation))
+  uint dispatch_y;      // 1
+  uint dispatch_z;      // 1
+  uint total;           // every vertex of the subdivision (VKS_SCAN_SATURATED: overflow)
+  uint segments_at_depth_limit;  // Recursive (atomic)
+  uint segments_behind_camera;   // ScreenFlatness (atomic)
+  uint pad0;
+  uint pad1;
+};
+
+// Push constants of the subdivide_*.comp shaders (not every field is used by each).
+struct SubdividePush {
+  uint first;        // the first item of this dispatch (dispatches split at the group limit)
+  uint count;        // items of the pass (segments, intervals of level d, chunk vertices)
+  uint level;        // Recursive: d
+  uint split_total;  // Recursive: intervals of level d that split (scan[count] in effect)
+  uint final_entry;  // Recursive level 0: 1 when an open curve's final vertex follows
+  uint chunk_first;  // emit: the output vertex that lands at index 0 of this chunk
+  uint chunk_count;  // emit: vertices this chunk holds
+  uint pad0;
+};
+
+// ---- The tessellation path (engine/gpu/tessellator.*, shaders/tess_*) ----
+//
+//   gather source (as evaluate.comp: the points, or Natural's p, D list)
+//        |
+//        |  tess_count.comp, one invocation per segment, one workgroup per batch: the count
+//        |  n_k (shaders/tess_common.glsl over shared/bounds.glsl), the scan of the n_k + 1
+//        v  capture slots inside the batch, the batch's indirect draw
+//   TessSegment[S], TessBatch[ceil(S / VKS_TESS_BATCH_SEGMENTS)]
+//        |
+//        |  one vkCmdDrawIndirect per batch: tess_gather.vert pulls row r of segment k's G at
+//        |  gl_VertexIndex 4k + r, tess_{curve,tube}.tesc computes n_k again (same code, same
+//        |  data) and sets the levels, tess_{curve,tube}.tese evaluates [u^3 u^2 u 1].B.G
+//        v
+//   TessVertex[] (curves) / TubeVertex[] (tubes): capture mode only; slot s of a batch holds
+//                vertex i of segment k at s = TessSegment[k].slot_offset + i (i = 0..n_k),
+//                tubes (R + 1) records per slot (around index j = 0..R).
+
+// Segments per draw, and invocations of tess_count.comp's workgroup (one workgroup per
+// batch). lavapipe's tessellation cost grows with the square of the patches in one draw
+// (20-100 a draw is its sweet spot, shared/LAVAPIPE.md) and, more steeply, with the vertices
+// of one patch (TessellatorOptions::max_patch_vertices, docs/TESSELLATION.md).
+#define VKS_TESS_BATCH_SEGMENTS 64
+
+// The most lines the tessellator gives one segment (2^24: i / n stays exact in float). A
+// count past it is clamped and reported (CurveCapture::clamped_segments).
+#define VKS_MAX_SEGMENT_COUNT 16777216u
+
+// TessParams::mode.
+#define VKS_TESS_MODE_MAX_LENGTH 0
+#define VKS_TESS_MODE_FLATNESS 1
+#define VKS_TESS_MODE_SCREEN_FLATNESS 2
+// TessParams::frame_mode (tubes).
+#define VKS_TESS_FRAME_UP 0            // tangent and a fixed up vector, with a fallback axis
+#define VKS_TESS_FRAME_KNOT_NORMALS 1  // normals at the knots from the engine (frames[])
+
+// Bindings of every tess_* shader (set 0, storage buffers). The graphics stages see one
+// batch's capture range at VKS_TESS_BINDING_CAPTURE (a descriptor set per batch).
+#define VKS_TESS_BINDING_SOURCE 0    // vec4[]: gather source
+#define VKS_TESS_BINDING_PARAMS 1    // TessParams
+#define VKS_TESS_BINDING_SEGMENTS 2  // TessSegment[S]
+#define VKS_TESS_BINDING_BATCHES 3   // TessBatch[]: also the indirect-draw buffer
+#define VKS_TESS_BINDING_CAPTURE 4   // TessVertex[] / TubeVertex[] of one batch
+#define VKS_TESS_BINDING_PROFILE 5   // vec4[R]: cross-section (xy point, zw normal)
+#define VKS_TESS_BINDING_FRAMES 6    // vec4[]: knot normals (VKS_TESS_FRAME_KNOT_NORMALS)
+#define VKS_TESS_BINDING_COUNT 7
+
+#ifdef __cplusplus
+using mat4 = glm::mat4;
+#endif
+
+// Everything the tessellation passes read besides the points (std430, 384 bytes).
+struct TessParams {
+  vec4 basis_rows[4];     // B row by row, as EvaluatePush::basis_rows
+  vec4 bezier_rows[4];    // Z = M_bezier^-1 B row by row: Bezier point j = sum_r Z[j][r] G_r
+  mat4 screen_view_projection;  // ScreenFlatness: the camera whose pixels the tolerance is in
+  mat4 view_projection;   // rendering: clip = VP (x, 1)
+  uvec4 gather_offsets;   // gather rule, as EvaluatePush
+  vec4 up;                // tubes, VKS_TESS_FRAME_UP: the up vector (xyz)
+  vec4 color;             // rendering: RGBA
+  uint gather_stride;
+  uint source_count;
+  uint segment_count;
+  uint closed;            // 1: segment S-1 ends where segment 0 starts
+  uint mode;              // VKS_TESS_MODE_*
+  float max_length;       // MaxLength: curve units
+  float tolerance;        // Flatness: curve units; ScreenFlatness: pixels
+  float fallback_tolerance;  // ScreenFlatness, segments not in front: Flatness in curve units
+  float screen_half_width;   // ScreenFlatness: half the viewport, pixels
+  float screen_half_height;
+  float min_w;            // ScreenFlatness: in front means every control point's clip w > min_w
+  uint max_level;         // maxTessellationGenerationLevel
+  uint profile_count;     // tubes: R, the cross-section's vertices (3..max_level)
+  uint frame_mode;        // VKS_TESS_FRAME_*
+  uint shared_end_tangent;  // 1: C1 basis; a tube's end ring uses the next segment's start tangent
+  uint tube;              // 1: quad domain, 0: isolines
+  uint piece_lines;       // curves: isolines per patch at most (<= max_level)
+  uint piece_steps;       // tubes: steps along the curve per patch at most (2..max_level)
+  uint pad0;
+  uint pad1;
+};
+
+// Per segment, written by tess_count.comp.
+struct TessSegment {
+  uint count;        // n_k: lines (steps of u) of the segment
+  uint slot_offset;  // first capture slot of the segment inside its batch
+};
+
+// Per batch of VKS_TESS_BATCH_SEGMENTS segments, written by tess_count.comp. The first four
+// fields are the VkDrawIndirectCommand of the batch's draw.
+struct TessBatch {
+  uint vertex_count;    // 4 per segment
+  uint instance_count;  // pieces: the most any segment of the batch needs (> 1 past a patch)
+  uint first_vertex;    // 4 * first segment
+  uint first_instance;  // 0
+  uint slot_count;      // sum of n_k + 1 over the batch's segments
+  uint max_count;       // the largest n_k of the batch
+  uint pad0;
+  uint pad1;
+};
+
+// One captured curve vertex (32 bytes): what the tessellator produced, at the u it used.
+struct TessVertex {
+  uint segment;  // VKS_TESS_UNWRITTEN if no invocation wrote the slot; VKS_TESS_MISMATCH if
+                 // the control shader's count differed from the count pass's
+  float u;
+  float position[3];
+  float derivative[3];  // dp/du
+};
+#define VKS_TESS_UNWRITTEN 0xFFFFFFFFu
+#define VKS_TESS_MISMATCH 0xFFFFFFFEu
+
+// One captured tube vertex (36 bytes).
+struct TubeVertex {
+  uint segment;  // as TessVertex
+  float u;
+  uint around;   // j = 0..R: cross-section vertex j mod R
+  float position[3];
+  float normal[3];
+};
+
 #ifdef __cplusplus
 }  // namespace vks::gpu::layout
 #endif

@@ -17,3 +17,13 @@ foreach(name
   # 77: the course tracks are absent (reported as skipped, never as passed).
   set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# The GPU subdivider through `vkspline tessellate --backend gpu` (exit 77: no device, skipped;
+# under CI=true a missing device fails).
+foreach(name gpu_matches_cpu_on_good_ride gpu_writes_float32_digits gpu_closed_and_natural_curves
+             gpu_bad_options_fail_clearly_and_leave_no_file)
+  add_test(NAME cli_tessellate_${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tessellate_gpu_test.sh ${name}
+                   $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR} ${VKSPLINE_USC_TRACKS})
+  set_tests_properties(cli_tessellate_${name} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,14 +1,16 @@
 // Properties of the CPU reference subdivision, checked independently of the method: chord
 // lengths and distances are measured on the reference curve, densely sampled.
+#include "core/subdivision.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <iostream>
 #include <limits>
 #include <random>
-
-#include "core/subdivision.hpp"
 
 namespace {
 
@@ -84,9 +86,10 @@ TEST(Subdivision, max_length_every_chord_at_most_length) {
         options.length = fraction * extent;
         const auto result = vks::subdivide(ref, c.closed, options);
         double worst = 0.0;
-        for_each_line(result, ref, c.closed, [&](auto, double, double, const Vec3& a, const Vec3& b) {
-          worst = std::max(worst, glm::length(b - a) / options.length);
-        });
+        for_each_line(result, ref, c.closed,
+                      [&](auto, double, double, const Vec3& a, const Vec3& b) {
+                        worst = std::max(worst, glm::length(b - a) / options.length);
+                      });
         // The bound is exact in real arithmetic; rounding of u and p costs ~1e-15 relative.
         EXPECT_LE(worst, 1.0 + 1e-12) << vks::basis_name(c.basis) << " extent " << extent;
       }
@@ -159,12 +162,13 @@ TEST(Subdivision, recursive_lines_at_most_length_unless_depth_limit) {
     options.length = 0.5;
     const auto result = vks::subdivide(ref, c.closed, options);
     EXPECT_EQ(result.segments_at_depth_limit, 0u);
-    for_each_line(result, ref, c.closed, [&](auto, double u0, double u1, const Vec3& a, const Vec3& b) {
-      EXPECT_LE(glm::length(b - a), options.length);
-      // Break points are dyadic: u1 - u0 is a power of two.
-      const double width = u1 - u0;
-      EXPECT_EQ(width, std::exp2(std::round(std::log2(width))));
-    });
+    for_each_line(result, ref, c.closed,
+                  [&](auto, double u0, double u1, const Vec3& a, const Vec3& b) {
+                    EXPECT_LE(glm::length(b - a), options.length);
+                    // Break points are dyadic: u1 - u0 is a power of two.
+                    const double width = u1 - u0;
+                    EXPECT_EQ(width, std::exp2(std::round(std::log2(width))));
+                  });
   }
 }
 
@@ -197,7 +201,8 @@ TEST(Subdivision, recursive_flaw_draws_a_closed_loop_segment_as_one_line) {
 TEST(Subdivision, degenerate_segments_give_minimal_output) {
   const Spline point({{1, 2, 3}, {1, 2, 3}, {1, 2, 3}, {1, 2, 3}}, {BasisType::Bezier, 0.5, false});
   const ReferenceEvaluator ref(point);
-  for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
+  for (auto mode :
+       {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
     SubdivisionOptions options;
     options.mode = mode;
     const auto result = vks::subdivide(ref, false, options);
@@ -215,7 +220,8 @@ TEST(Subdivision, rejects_zero_negative_and_nan_lengths) {
     SubdivisionOptions options;
     options.length = bad;
     options.tolerance = bad;
-    for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
+    for (auto mode :
+         {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
       options.mode = mode;
       EXPECT_THROW(vks::subdivide(ref, false, options), std::invalid_argument);
     }
@@ -248,6 +254,202 @@ TEST(Subdivision, vertices_are_ordered_and_open_curves_end_at_u_one) {
   }
   EXPECT_EQ(result.vertices.back().segment, ref.segment_count() - 1);
   EXPECT_EQ(result.vertices.back().u, 1.0);
+}
+
+// --- Screen-space flatness ---
+
+// Pixel coordinates of x under `screen` (w > 0 assumed).
+glm::dvec2 to_pixels(const vks::ScreenSpace& screen, const Vec3& x) {
+  const glm::dvec4 c = screen.view_projection * glm::dvec4(x, 1.0);
+  return {(c.x / c.w + 1.0) * 0.5 * screen.viewport_width,
+          (c.y / c.w + 1.0) * 0.5 * screen.viewport_height};
+}
+
+double distance_to_chord_2d(const glm::dvec2& q, const glm::dvec2& a, const glm::dvec2& b) {
+  const glm::dvec2 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(q - (a + t * ab));
+}
+
+// A camera at (0, -d, h) looking at the origin, 60 degree vertical field of view.
+vks::ScreenSpace perspective_camera(double distance, double width, double height) {
+  vks::ScreenSpace screen;
+  const glm::dmat4 view =
+      glm::lookAt(glm::dvec3(0.0, -distance, 0.3 * distance), glm::dvec3(0.0), glm::dvec3(0, 0, 1));
+  const glm::dmat4 projection = glm::perspective(glm::radians(60.0), width / height, 0.1, 1e4);
+  screen.view_projection = projection * view;
+  screen.viewport_width = width;
+  screen.viewport_height = height;
+  return screen;
+}
+
+// The worst screen distance (in units of the tolerance) between the curve, sampled densely,
+// and the projected chords, over segments in front of the camera.
+double worst_screen_deviation(const vks::Subdivision& s, const ReferenceEvaluator& ref, bool closed,
+                              const vks::ScreenSpace& screen, double tolerance) {
+  double worst = 0.0;
+  for_each_line(
+      s, ref, closed, [&](std::uint32_t k, double u0, double u1, const Vec3& a, const Vec3& b) {
+        if (!vks::screen_bound(ref.bezier(k), screen).in_front) return;
+        const glm::dvec2 pa = to_pixels(screen, a), pb = to_pixels(screen, b);
+        for (int i = 1; i < 32; ++i) {
+          const glm::dvec2 q = to_pixels(screen, ref.at(k, u0 + (u1 - u0) * i / 32.0).position);
+          worst = std::max(worst, distance_to_chord_2d(q, pa, pb) / tolerance);
+        }
+      });
+  return worst;
+}
+
+TEST(Subdivision, screen_flatness_with_an_affine_projection_is_wang_on_the_projected_points) {
+  // An orthographic camera: w = 1 everywhere, so the bound must reduce to Wang's formula
+  // applied to the projected (pixel) control points.
+  vks::ScreenSpace screen;
+  screen.view_projection = glm::ortho(-12.0, 12.0, -8.0, 8.0, -100.0, 100.0) *
+                           glm::lookAt(glm::dvec3(0, -5, 2), glm::dvec3(0), glm::dvec3(0, 0, 1));
+  screen.viewport_width = 1200;
+  screen.viewport_height = 800;
+  const Spline spline(random_points(12, 5.0, 21), {BasisType::CatmullRom, 0.5, false});
+  const ReferenceEvaluator ref(spline);
+  for (std::size_t k = 0; k < ref.segment_count(); ++k) {
+    vks::Segment projected{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      const glm::dvec2 q = to_pixels(screen, ref.bezier(k)[i]);
+      projected[i] = Vec3(q, 0.0);
+    }
+    const vks::ScreenBound bound = vks::screen_bound(ref.bezier(k), screen);
+    ASSERT_TRUE(bound.in_front);
+    for (double t : {0.1, 0.5, 2.0}) {
+      EXPECT_EQ(vks::screen_flatness_count(bound, t), vks::flatness_count(projected, t))
+          << "segment " << k << " tolerance " << t;
+    }
+  }
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::ScreenFlatness;
+  options.tolerance = 0.25;
+  options.screen = screen;
+  const auto result = vks::subdivide(ref, false, options);
+  const double worst = worst_screen_deviation(result, ref, false, screen, options.tolerance);
+  EXPECT_LE(worst, 1.0 + 1e-9);
+  EXPECT_GT(worst, 0.05);
+  EXPECT_EQ(result.segments_behind_camera, 0u);
+}
+
+TEST(Subdivision, screen_flatness_under_perspective_keeps_every_chord_within_the_pixels) {
+  double overall_min = 1e300, overall_max = 0.0;
+  for (const Case& c : kCases) {
+    for (double distance : {6.0, 15.0, 60.0}) {
+      const Spline spline(random_points(c.n, 3.0, 13), {c.basis, 0.5, c.closed});
+      const ReferenceEvaluator ref(spline);
+      SubdivisionOptions options;
+      options.mode = SubdivisionMode::ScreenFlatness;
+      options.screen = perspective_camera(distance, 1920, 1080);
+      for (double pixels : {2.0, 0.5}) {
+        options.tolerance = pixels;
+        const auto result = vks::subdivide(ref, c.closed, options);
+        EXPECT_EQ(result.segments_behind_camera, 0u);
+        const double worst = worst_screen_deviation(result, ref, c.closed, options.screen, pixels);
+        EXPECT_LE(worst, 1.0 + 1e-9) << vks::basis_name(c.basis) << " distance " << distance;
+        EXPECT_GT(worst, 0.02) << "the perspective bound should not be wildly pessimistic";
+        overall_min = std::min(overall_min, worst);
+        overall_max = std::max(overall_max, worst);
+      }
+    }
+  }
+  // How close the bound comes: 1 would be exact; a smaller worst case is the price of the
+  // rational curve's derivative bound.
+  std::cout << "[ screen   ] worst deviation / tolerance per case: " << overall_min << " .. "
+            << overall_max << "\n";
+}
+
+TEST(Subdivision, screen_flatness_gives_far_curves_fewer_lines) {
+  const Spline spline(random_points(20, 3.0, 17), {BasisType::CatmullRom, 0.5, false});
+  const ReferenceEvaluator ref(spline);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::ScreenFlatness;
+  options.tolerance = 0.5;
+  std::size_t previous = std::numeric_limits<std::size_t>::max();
+  for (double distance : {8.0, 30.0, 120.0}) {
+    options.screen = perspective_camera(distance, 1920, 1080);
+    const std::size_t n = vks::subdivide(ref, false, options).vertices.size();
+    EXPECT_LT(n, previous) << "distance " << distance;
+    previous = n;
+  }
+}
+
+TEST(Subdivision, screen_flatness_falls_back_where_the_hull_reaches_the_camera_plane) {
+  // The camera sits at the origin looking down +y; one segment passes beside and behind it.
+  vks::ScreenSpace screen;
+  screen.view_projection = glm::perspective(glm::radians(60.0), 1.0, 0.1, 100.0) *
+                           glm::lookAt(glm::dvec3(0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1));
+  screen.viewport_width = 1000;
+  screen.viewport_height = 1000;
+  screen.fallback_tolerance = 0.01;
+  const Spline spline(
+      {{-1, 5, 0}, {0, 6, 0}, {1, 5, 0}, {1, 2, 0}, {1, -3, 0}, {0, -4, 0}, {-1, -3, 0}},
+      {BasisType::Bezier, 0.5, false});
+  const ReferenceEvaluator ref(spline);
+  EXPECT_TRUE(vks::screen_bound(ref.bezier(0), screen).in_front);
+  EXPECT_FALSE(vks::screen_bound(ref.bezier(1), screen).in_front);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::ScreenFlatness;
+  options.tolerance = 1.0;
+  options.screen = screen;
+  const auto result = vks::subdivide(ref, false, options);
+  EXPECT_EQ(result.segments_behind_camera, 1u);
+  EXPECT_EQ(result.counts[1], vks::flatness_count(ref.bezier(1), screen.fallback_tolerance));
+  // A near threshold beyond the front segment's nearest control point sends it back too.
+  options.screen.min_w = 5.5;
+  EXPECT_EQ(vks::subdivide(ref, false, options).segments_behind_camera, 2u);
+}
+
+TEST(Subdivision, screen_flatness_rejects_bad_screens) {
+  const Spline spline(random_points(5, 1.0, 1), {});
+  const ReferenceEvaluator ref(spline);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SubdivisionOptions good;
+  good.mode = SubdivisionMode::ScreenFlatness;
+  good.tolerance = 1.0;
+  good.screen = perspective_camera(10.0, 100, 100);
+  EXPECT_NO_THROW(vks::subdivide(ref, false, good));
+  for (int bad = 0; bad < 6; ++bad) {
+    SubdivisionOptions options = good;
+    switch (bad) {
+      case 0:
+        options.tolerance = 0.0;
+        break;
+      case 1:
+        options.screen.viewport_width = -1.0;
+        break;
+      case 2:
+        options.screen.viewport_height = nan;
+        break;
+      case 3:
+        options.screen.fallback_tolerance = 0.0;
+        break;
+      case 4:
+        options.screen.view_projection[2][3] = nan;
+        break;
+      case 5:
+        options.screen.min_w = std::numeric_limits<double>::infinity();
+        break;
+    }
+    EXPECT_THROW(vks::subdivide(ref, false, options), std::invalid_argument) << "case " << bad;
+  }
+}
+
+TEST(Subdivision, speed_bound_integral_inverts_the_break_points) {
+  const Spline spline(random_points(8, 4.0, 9), {});
+  const ReferenceEvaluator ref(spline);
+  for (std::size_t k = 0; k < ref.segment_count(); ++k) {
+    const auto bounds = vks::speed_bounds(ref.bezier(k));
+    const double total = vks::speed_bound_integral(bounds, 1.0);
+    const std::uint32_t n = 37;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const double u = vks::max_length_break(bounds, n, i);
+      EXPECT_NEAR(vks::speed_bound_integral(bounds, u), total * i / n, 1e-12 * total);
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,32 @@
+#version 460
+// Recursive mode: the children of every interval of level d that splits.
+//
+// Reads:  parents[n_d] (level d intervals; level 0 implicit), scan[n_d] (the exclusive scan
+//         of the split flags; split_total its sum)
+// Writes: children[2 split_total]: interval (k, i) -> (k, 2i) at 2 scan, (k, 2i+1) next
+//
+// The scan keeps the children in the parents' order, so level d+1 stays sorted by segment
+// and u, with no sort anywhere.
+#extension GL_GOOGLE_include_directive : require
+#include "spline_layout.h"
+
+layout(local_size_x = VKS_WORKGROUP_SIZE) in;
+layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
+
+layout(std430, set = 0, binding = 0) restrict readonly buffer Parents { uvec2 parents[]; };
+layout(std430, set = 0, binding = 1) restrict readonly buffer Scan { uint scan[]; };
+layout(std430, set = 0, binding = 2) restrict writeonly buffer Children { uvec2 children[]; };
+layout(push_constant) uniform Push { SubdividePush pc; };
+
+void main() {
+  const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
+  const uint end = min(begin + kRun, pc.count);
+  for (uint i = begin; i < end; ++i) {
+    const uint before = scan[i];
+    const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
+    if (after == before) continue;  // a leaf
+    const uvec2 parent = pc.level == 0u ? uvec2(i, 0u) : parents[i];
+    children[2u * before] = uvec2(parent.x, 2u * parent.y);
+    children[2u * before + 1u] = uvec2(parent.x, 2u * parent.y + 1u);
+  }
+}

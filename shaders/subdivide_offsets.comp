@@ -1,0 +1,36 @@
+#version 460
+// Recursive mode, top-down: the first output vertex of every interval of level d+1.
+//
+// Reads:  scan[n_d] (level d's scanned split flags), offsets[n_d] (first vertex of each
+//         level d interval)
+// Updates: below[n_d+1] in place, from the leaves under each level d+1 interval to its first
+//          vertex: the left child starts where its parent does, the right child after the
+//          left child's leaves.
+#extension GL_GOOGLE_include_directive : require
+#include "spline_layout.h"
+
+layout(local_size_x = VKS_WORKGROUP_SIZE) in;
+layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
+
+layout(std430, set = 0, binding = 0) restrict readonly buffer Scan { uint scan[]; };
+layout(std430, set = 0, binding = 1) restrict readonly buffer Offsets { uint offsets[]; };
+layout(std430, set = 0, binding = 2) restrict buffer Below { uint below[]; };
+layout(push_constant) uniform Push { SubdividePush pc; };
+
+uint saturating_add(uint a, uint b) {
+  const uint s = a + b;
+  return s < a ? VKS_SCAN_SATURATED : s;
+}
+
+void main() {
+  const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
+  const uint end = min(begin + kRun, pc.count);
+  for (uint i = begin; i < end; ++i) {
+    const uint before = scan[i];
+    const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
+    if (after == before) continue;
+    const uint left_leaves = below[2u * before];
+    below[2u * before] = offsets[i];
+    below[2u * before + 1u] = saturating_add(offsets[i], left_leaves);
+  }
+}
