@@ -18,6 +18,16 @@ vks_embed_shaders(vkspline_shaders
     subdivide_offsets.comp
     subdivide_split.comp
     write_only.comp
+    # the tessellation path (engine/gpu/tessellator)
+    tess_count.comp
+    tess_gather.vert
+    tess_curve.tesc
+    tess_curve_capture.tese
+    tess_curve_render.tese
+    tess_tube.tesc
+    tess_tube_capture.tese
+    tess_tube_render.tese
+    tess_shade.frag
   INCLUDE_DIRS
     ${CMAKE_CURRENT_SOURCE_DIR}/shared)
 target_include_directories(vkspline_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/shared)

@@ -9,6 +9,7 @@ add_library(engine_core STATIC
   lagrange.cpp
   nurbs.cpp
   reference.cpp
+  ride.cpp
   spline.cpp
   subdivision.cpp
   track_io.cpp

@@ -14,6 +14,7 @@ add_library(engine_gpu STATIC
   scan.cpp
   subdivider.cpp
   shader_binaries.cpp
+  tessellator.cpp
 )
 target_include_directories(engine_gpu PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(engine_gpu

@@ -292,6 +292,8 @@ Context::Context(const ContextOptions& options)
       features.pNext = &messenger;
       next = &features;
     }
+    extensions.insert(extensions.end(), options.instance_extensions.begin(),
+                      options.instance_extensions.end());
     instance_ = create_instance(layers, extensions, next);
 
     if (validation_) {
@@ -365,16 +367,48 @@ Context::Context(const ContextOptions& options)
     vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
 
     queue_family_ = *compute_family(physical_device_, nullptr);
+    if (options.can_present) {
+      // A window needs one queue that computes, draws and presents.
+      std::uint32_t count = 0;
+      vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, nullptr);
+      std::vector<VkQueueFamilyProperties> families(count);
+      vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, families.data());
+      constexpr VkQueueFlags kNeeded = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
+      std::optional<std::uint32_t> family;
+      for (std::uint32_t i = 0; i < count && !family; ++i) {
+        if ((families[i].queueFlags & kNeeded) == kNeeded &&
+            options.can_present(instance_, physical_device_, i)) {
+          family = i;
+        }
+      }
+      if (!family) {
+        throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
+                            "Vulkan device " + std::to_string(*index) + " (" + info_.name +
+                                ") has no queue family that computes, draws and presents to "
+                                "this window (pick another with --device)");
+      }
+      queue_family_ = *family;
+    }
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{};
     queue.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
     queue.queueFamilyIndex = queue_family_;
     queue.queueCount = 1;
     queue.pQueuePriorities = &priority;
+    // Optional features, enabled where the device has them: tessellation shaders and stores
+    // from the vertex-pipeline stages (gpu::Tessellator and its capture mode).
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_device_, &supported);
+    VkPhysicalDeviceFeatures enabled{};
+    enabled.tessellationShader = supported.tessellationShader;
+    enabled.vertexPipelineStoresAndAtomics = supported.vertexPipelineStoresAndAtomics;
     VkDeviceCreateInfo device{};
     device.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     device.queueCreateInfoCount = 1;
     device.pQueueCreateInfos = &queue;
+    device.pEnabledFeatures = &enabled;
+    device.enabledExtensionCount = static_cast<std::uint32_t>(options.device_extensions.size());
+    device.ppEnabledExtensionNames = options.device_extensions.data();
     VKS_CHECK(vkCreateDevice(physical_device_, &device, nullptr, &device_));
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 

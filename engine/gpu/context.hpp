@@ -29,6 +29,14 @@ struct ContextOptions {
   // variable VKSPLINE_DEVICE if set, else the first discrete GPU, else the first integrated
   // GPU, else the first usable device.
   std::optional<std::uint32_t> device_index;
+  // For a window (the coaster demo): instance extensions to enable (GLFW's surface
+  // extensions), device extensions to enable (VK_KHR_swapchain), and a test of whether a queue
+  // family of the chosen device can present to the window. With can_present set, the
+  // context's queue is the first family that does compute, graphics and presentation, and
+  // NoDeviceError says so when there is none.
+  std::vector<const char*> instance_extensions;
+  std::vector<const char*> device_extensions;
+  std::function<bool(VkInstance, VkPhysicalDevice, std::uint32_t family)> can_present;
 };
 
 struct MemoryHeapInfo {

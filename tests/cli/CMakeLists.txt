@@ -8,13 +8,22 @@ foreach(name
     every_command_has_help
     writes_svg_picture
     bin_format_matches_csv
-    gpu_backend_gives_the_cpu_rows
-    info_lists_devices_and_the_chosen_one
     samples_nurbs_circle_on_the_circle)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS})
   # 77: the course tracks are absent (reported as skipped, never as passed).
+  set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
+# The GPU backend through the CLI: only where it is built (the sanitizer build leaves it out).
+if(NOT TARGET engine_gpu)
+  return()
+endif()
+foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_one)
+  add_test(NAME cli_${name}
+           COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
+                   ${VKSPLINE_USC_TRACKS})
   set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 

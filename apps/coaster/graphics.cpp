@@ -1,0 +1,259 @@
+#include "graphics.hpp"
+
+#include <array>
+
+#include "coaster_layout.h"
+#include "gpu/context.hpp"
+#include "gpu/error.hpp"
+#include "gpu/memory.hpp"
+
+namespace vks::coaster {
+
+Image::Image(gpu::Context& context, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage,
+             VkImageAspectFlags aspect)
+    : extent_(extent), format_(format) {
+  const VkDevice device = context.device();
+  VkImageCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
+  create.imageType = VK_IMAGE_TYPE_2D;
+  create.format = format;
+  create.extent = {extent.width, extent.height, 1};
+  create.mipLevels = 1;
+  create.arrayLayers = 1;
+  create.samples = VK_SAMPLE_COUNT_1_BIT;
+  create.tiling = VK_IMAGE_TILING_OPTIMAL;
+  create.usage = usage;
+  create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  create.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  VkImage image = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateImage(device, &create, nullptr, &image));
+  image_ = UniqueImage(device, image);
+
+  VkMemoryRequirements requirements{};
+  vkGetImageMemoryRequirements(device, image, &requirements);
+  memory_ = gpu::allocate_memory(context, requirements, gpu::MemoryUse::DeviceLocal, nullptr);
+  VKS_CHECK(vkBindImageMemory(device, image, memory_.get(), 0));
+  view_ = make_image_view(device, image, format, aspect);
+}
+
+UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,
+                                VkImageAspectFlags aspect) {
+  VkImageViewCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
+  create.image = image;
+  create.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  create.format = format;
+  create.subresourceRange = {aspect, 0, 1, 0, 1};
+  VkImageView view = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateImageView(device, &create, nullptr, &view));
+  return UniqueImageView(device, view);
+}
+
+UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format,
+                                  ColorDestination destination) {
+  const bool readback = destination == ColorDestination::Readback;
+  std::array<VkAttachmentDescription, 2> attachments{};
+  VkAttachmentDescription& color = attachments[0];
+  color.format = color_format;
+  color.samples = VK_SAMPLE_COUNT_1_BIT;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  color.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  color.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  color.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;  // every pixel is redrawn: no need to keep
+  color.finalLayout =
+      readback ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+  VkAttachmentDescription& depth = attachments[1];
+  depth.format = kDepthFormat;
+  depth.samples = VK_SAMPLE_COUNT_1_BIT;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  depth.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  depth.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  depth.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  depth.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+
+  const VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription subpass{};
+  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  subpass.colorAttachmentCount = 1;
+  subpass.pColorAttachments = &color_ref;
+  subpass.pDepthStencilAttachment = &depth_ref;
+
+  std::array<VkSubpassDependency, 2> dependencies{};
+  // In: the previous frame's use of the same attachments (its depth writes, its colour writes,
+  // and for offscreen targets the copy that read the colour) must finish before this frame's
+  // layout transitions and clears. For a swapchain image, the acquire semaphore's wait stage
+  // (colour output) is in the first scope, so the transition waits for the acquire.
+  VkSubpassDependency& in = dependencies[0];
+  in.srcSubpass = VK_SUBPASS_EXTERNAL;
+  in.dstSubpass = 0;
+  in.srcStageMask =
+      VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+      VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | (readback ? VK_PIPELINE_STAGE_TRANSFER_BIT : 0);
+  in.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                    VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                    VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  in.srcAccessMask =
+      VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  in.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT |
+                     VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                     VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  // Out: the colour writes (and the final layout transition) before the readback copy; a
+  // swapchain image is ordered for presentation by the semaphore the submission signals.
+  VkSubpassDependency& out = dependencies[1];
+  out.srcSubpass = 0;
+  out.dstSubpass = VK_SUBPASS_EXTERNAL;
+  out.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  out.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  out.dstStageMask =
+      readback ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT;
+  out.dstAccessMask = readback ? VK_ACCESS_TRANSFER_READ_BIT : 0;
+
+  VkRenderPassCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
+  create.attachmentCount = static_cast<std::uint32_t>(attachments.size());
+  create.pAttachments = attachments.data();
+  create.subpassCount = 1;
+  create.pSubpasses = &subpass;
+  create.dependencyCount = static_cast<std::uint32_t>(dependencies.size());
+  create.pDependencies = dependencies.data();
+  VkRenderPass pass = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
+  return UniqueRenderPass(device, pass);
+}
+
+UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass, VkImageView color,
+                                   VkImageView depth, VkExtent2D extent) {
+  const std::array<VkImageView, 2> views{color, depth};
+  VkFramebufferCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
+  create.renderPass = render_pass;
+  create.attachmentCount = static_cast<std::uint32_t>(views.size());
+  create.pAttachments = views.data();
+  create.width = extent.width;
+  create.height = extent.height;
+  create.layers = 1;
+  VkFramebuffer framebuffer = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateFramebuffer(device, &create, nullptr, &framebuffer));
+  return UniqueFramebuffer(device, framebuffer);
+}
+
+namespace {
+
+gpu::UniqueShaderModule make_module(VkDevice device, std::span<const std::uint32_t> spirv) {
+  VkShaderModuleCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  create.codeSize = spirv.size_bytes();
+  create.pCode = spirv.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateShaderModule(device, &create, nullptr, &module));
+  return gpu::UniqueShaderModule(device, module);
+}
+
+}  // namespace
+
+gpu::UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
+                                           VkRenderPass render_pass,
+                                           const GraphicsPipelineSpec& spec) {
+  const gpu::UniqueShaderModule vertex = make_module(device, spec.vertex_spirv);
+  const gpu::UniqueShaderModule fragment = make_module(device, spec.fragment_spirv);
+  std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
+  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vertex.get();
+  stages[0].pName = "main";
+  stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = fragment.get();
+  stages[1].pName = "main";
+
+  const VkVertexInputBindingDescription binding{0, sizeof(layout::TrackVertex),
+                                                VK_VERTEX_INPUT_RATE_VERTEX};
+  const std::array<VkVertexInputAttributeDescription, 2> attributes{
+      VkVertexInputAttributeDescription{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                        offsetof(layout::TrackVertex, position)},
+      VkVertexInputAttributeDescription{1, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                        offsetof(layout::TrackVertex, normal)}};
+  VkPipelineVertexInputStateCreateInfo input{};
+  input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
+  if (spec.track_vertices) {
+    input.vertexBindingDescriptionCount = 1;
+    input.pVertexBindingDescriptions = &binding;
+    input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
+    input.pVertexAttributeDescriptions = attributes.data();
+  }
+  VkPipelineInputAssemblyStateCreateInfo assembly{};
+  assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
+  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+
+  VkPipelineViewportStateCreateInfo viewport{};
+  viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+
+  VkPipelineRasterizationStateCreateInfo raster{};
+  raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = spec.cull;
+  // The projection flips y for Vulkan's downward framebuffer y, so the image is upright and a
+  // face that winds counter-clockwise as seen (the meshes' outsides) is counter-clockwise in
+  // Vulkan's sense too (its area formula carries the sign for y pointing down).
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+
+  VkPipelineMultisampleStateCreateInfo multisample{};
+  multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+
+  VkPipelineDepthStencilStateCreateInfo depth{};
+  depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
+  depth.depthTestEnable = VK_TRUE;
+  depth.depthWriteEnable = spec.depth_write ? VK_TRUE : VK_FALSE;
+  depth.depthCompareOp = spec.depth_compare;
+
+  VkPipelineColorBlendAttachmentState blend_attachment{};
+  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo blend{};
+  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+  blend.attachmentCount = 1;
+  blend.pAttachments = &blend_attachment;
+
+  const std::array<VkDynamicState, 2> dynamic_states{VK_DYNAMIC_STATE_VIEWPORT,
+                                                     VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{};
+  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+  dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamic_states.size());
+  dynamic.pDynamicStates = dynamic_states.data();
+
+  VkGraphicsPipelineCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
+  create.stageCount = static_cast<std::uint32_t>(stages.size());
+  create.pStages = stages.data();
+  create.pVertexInputState = &input;
+  create.pInputAssemblyState = &assembly;
+  create.pViewportState = &viewport;
+  create.pRasterizationState = &raster;
+  create.pMultisampleState = &multisample;
+  create.pDepthStencilState = &depth;
+  create.pColorBlendState = &blend;
+  create.pDynamicState = &dynamic;
+  create.layout = layout;
+  create.renderPass = render_pass;
+  create.subpass = 0;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &create, nullptr, &pipeline));
+  return gpu::UniquePipeline(device, pipeline);
+}
+
+void set_viewport(VkCommandBuffer commands, VkExtent2D extent) {
+  const VkViewport viewport{
+      0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, extent};
+  vkCmdSetViewport(commands, 0, 1, &viewport);
+  vkCmdSetScissor(commands, 0, 1, &scissor);
+}
+
+}  // namespace vks::coaster

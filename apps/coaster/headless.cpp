@@ -1,0 +1,145 @@
+// The off-screen front end: recorded frames, a screenshot, or the benchmark.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "camera.hpp"
+#include "offscreen.hpp"
+#include "renderer.hpp"
+#include "session.hpp"
+
+namespace vks::coaster {
+namespace {
+
+CameraPose pose_for(const CoasterOptions& options, const Scene& scene, double time) {
+  if (options.camera == CameraMode::Ride) return ride_pose(scene);
+  OrbitCamera orbit;
+  orbit.yaw += 0.15 * time;  // a slow turn round the ride
+  return orbit_pose(scene, orbit);
+}
+
+std::string frame_name(std::uint32_t index, std::uint32_t count) {
+  const int digits = std::max(3, static_cast<int>(std::to_string(count - 1).size()));
+  char name[32];
+  std::snprintf(name, sizeof(name), "%0*u.png", digits, index);
+  return name;
+}
+
+double percentile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  const double rank = p * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (rank - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+}  // namespace
+
+int run_headless(const CoasterOptions& options, Scene& scene) {
+  auto counter = std::make_shared<ValidationCounter>();
+  int status = 0;
+  {
+    gpu::Context context(context_options(options, counter));
+    require_graphics_queue(context);
+    std::cout << "vulkan: " << context.selection() << "\n";
+    const gpu::ResidentCurve curve(context, scene.points());
+    TrackMesh mesh(context);
+    mesh.build(curve, scene);
+    std::cout << describe(mesh) << "\n";
+    const VkExtent2D extent{options.width, options.height};
+    OffscreenTarget target(context, extent);
+    Renderer renderer(context, target.render_pass(), 1);
+    const double aspect = static_cast<double>(extent.width) / extent.height;
+    // Everything from here on: no control points, no geometry, only the uniforms.
+    const std::uint64_t uploaded_at_load = context.bytes_uploaded();
+    const std::uint64_t uniforms_at_load = renderer.uniform_bytes();
+    std::uint64_t frames_rendered = 0;
+
+    if (options.benchmark_seconds > 0.0) {
+      // Rendering only (no readback): the ride advances 1/60 s a frame, so every run draws the
+      // same frames whatever the speed; a few warm-up frames first (pipelines, caches).
+      const double dt = 1.0 / 60.0;
+      double time = 0.0;
+      for (int i = 0; i < 5; ++i, ++frames_rendered) {
+        target.render(renderer, mesh,
+                      prepare_frame(scene, mesh, pose_for(options, scene, time), aspect, time),
+                      false);
+      }
+      std::vector<double> frame_ms;
+      const auto begin = std::chrono::steady_clock::now();
+      auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+      };
+      while (elapsed() < options.benchmark_seconds) {
+        const auto start = std::chrono::steady_clock::now();
+        target.render(renderer, mesh,
+                      prepare_frame(scene, mesh, pose_for(options, scene, time), aspect, time),
+                      false);
+        scene.ride().advance(dt);
+        time += dt;
+        frame_ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
+      }
+      const double total = elapsed();
+      frames_rendered += frame_ms.size();
+      std::printf("benchmark: %ux%u, %zu frames in %.2f s: %.1f frames per second\n", extent.width,
+                  extent.height, frame_ms.size(), total,
+                  static_cast<double>(frame_ms.size()) / total);
+      std::printf("frame time (ms): p50 %.2f  p90 %.2f  p99 %.2f  min %.2f  max %.2f\n",
+                  percentile(frame_ms, 0.5), percentile(frame_ms, 0.9), percentile(frame_ms, 0.99),
+                  *std::min_element(frame_ms.begin(), frame_ms.end()),
+                  *std::max_element(frame_ms.begin(), frame_ms.end()));
+      std::printf("(the median frame time as a rate: %.1f fps)\n",
+                  1000.0 / percentile(frame_ms, 0.5));
+    } else {
+      const std::uint32_t count = options.frames.value_or(1);
+      const bool record = !options.record.empty();
+      if (record) std::filesystem::create_directories(options.record);
+      std::filesystem::path screenshot = options.screenshot;
+      if (!record && screenshot.empty()) screenshot = "coaster.png";
+      const double dt = 1.0 / options.fps;
+      double time = 0.0;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const bool last = i + 1 == count;
+        const bool read = record || (last && !screenshot.empty());
+        target.render(renderer, mesh,
+                      prepare_frame(scene, mesh, pose_for(options, scene, time), aspect, time),
+                      read);
+        if (record) target.write_png(options.record / frame_name(i, count));
+        if (last && !screenshot.empty()) target.write_png(screenshot);
+        ++frames_rendered;
+        if (!last) {
+          scene.ride().advance(dt);
+          time += dt;
+        }
+      }
+      if (record) {
+        std::cout << "frames: " << count << " PNGs in "
+                  << std::filesystem::absolute(options.record).lexically_normal().string() << "/ ("
+                  << frame_name(0, count) << " .. " << frame_name(count - 1, count) << ", "
+                  << extent.width << "x" << extent.height << ", " << options.fps
+                  << " frames per ride-second)\n";
+      }
+      if (!screenshot.empty()) {
+        std::cout << "screenshot: "
+                  << std::filesystem::absolute(screenshot).lexically_normal().string() << "\n";
+      }
+    }
+    const std::uint64_t uploaded = context.bytes_uploaded() - uploaded_at_load;
+    std::cout << "per frame: " << uploaded << " bytes of points or geometry uploaded in "
+              << frames_rendered << " frames; "
+              << (frames_rendered ? (renderer.uniform_bytes() - uniforms_at_load) / frames_rendered
+                                  : 0)
+              << " bytes of uniforms each\n";
+    if (uploaded != 0) status = 1;  // a broken promise: fail loudly
+  }
+  const int validation = validation_status(options, *counter);
+  return status != 0 ? status : validation;
+}
+
+}  // namespace vks::coaster

@@ -1,0 +1,52 @@
+// vkspline_coaster: the roller-coaster demo (see README.md, "The roller-coaster demo").
+#include <iostream>
+
+#include "core/track.hpp"
+#include "gpu/error.hpp"
+#include "options.hpp"
+#include "scene.hpp"
+#include "session.hpp"
+
+int main(int argc, char** argv) {
+  using namespace vks::coaster;
+  int exit_code = 0;
+  const auto options = parse_options(argc, argv, &exit_code);
+  if (!options) return exit_code;
+  try {
+    bool headless = options->headless || !options->record.empty() ||
+                    (!options->screenshot.empty() && !options->window) ||
+                    options->benchmark_seconds > 0.0;
+    if (options->window && !has_display()) {
+      std::cerr << "vkspline_coaster: --window needs a display (DISPLAY or WAYLAND_DISPLAY); "
+                   "run it under xvfb-run for a virtual one\n";
+      return 2;
+    }
+    if (!headless && !has_display()) {
+      std::cout << "no display (DISPLAY and WAYLAND_DISPLAY are unset): rendering off screen\n";
+      headless = true;
+    }
+#ifndef VKS_COASTER_HAVE_WINDOW
+    if (!headless) {
+      std::cout << "this build has no window support (GLFW or Dear ImGui were not found): "
+                   "rendering off screen\n";
+      headless = true;
+    }
+#endif
+    Scene scene(options->scene);
+    scene.ride().set_position(options->start);
+    std::cout << describe(scene) << "\n";
+    return headless ? run_headless(*options, scene) : run_window(*options, scene);
+  } catch (const vks::TrackError& error) {
+    std::cerr << "vkspline_coaster: " << error.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& error) {
+    std::cerr << "vkspline_coaster: " << error.what() << "\n";
+    return 2;
+  } catch (const vks::gpu::NoDeviceError& error) {
+    std::cerr << "vkspline_coaster: no usable Vulkan device: " << error.what() << "\n";
+    return 1;
+  } catch (const std::exception& error) {
+    std::cerr << "vkspline_coaster: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,120 @@
+#include "offscreen.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gpu/context.hpp"
+#include "renderer.hpp"
+#include "track_mesh.hpp"
+
+// stb_image_write, compiled into Debian's libstb (no implementation macro needed here).
+#include <stb/stb_image_write.h>
+
+namespace vks::coaster {
+
+OffscreenTarget::OffscreenTarget(gpu::Context& context, VkExtent2D extent)
+    : context_(&context), extent_(extent), commands_(context) {
+  const std::uint32_t limit = context.limits().maxFramebufferWidth;
+  if (extent.width == 0 || extent.height == 0 || extent.width > limit ||
+      extent.height > context.limits().maxFramebufferHeight) {
+    throw std::invalid_argument("the frame size " + std::to_string(extent.width) + "x" +
+                                std::to_string(extent.height) +
+                                " is not between 1x1 and the device's " + std::to_string(limit) +
+                                "x" + std::to_string(context.limits().maxFramebufferHeight));
+  }
+  color_ = Image(context, extent, kOffscreenColorFormat,
+                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                 VK_IMAGE_ASPECT_COLOR_BIT);
+  // Depth is cleared at the start of every frame and never stored.
+  depth_ = Image(context, extent, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                 VK_IMAGE_ASPECT_DEPTH_BIT);
+  render_pass_ =
+      make_render_pass(context.device(), kOffscreenColorFormat, ColorDestination::Readback);
+  framebuffer_ =
+      make_framebuffer(context.device(), render_pass_.get(), color_.view(), depth_.view(), extent);
+  readback_ = gpu::Buffer(context, VkDeviceSize{extent.width} * extent.height * 4,
+                          VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::Readback);
+}
+
+void OffscreenTarget::render(Renderer& renderer, const TrackMesh& mesh, const FrameRequest& frame,
+                             bool readback) {
+  commands_.wait();  // the previous frame read the uniforms we are about to overwrite
+  renderer.set_uniforms(0, frame.uniforms);
+  commands_.begin();
+  const VkCommandBuffer cb = commands_.get();
+  std::array<VkClearValue, 2> clear{};
+  clear[0].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+  clear[1].depthStencil = {0.0f, 0};  // reverse-Z: 0 is infinitely far
+  VkRenderPassBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
+  begin.renderPass = render_pass_.get();
+  begin.framebuffer = framebuffer_.get();
+  begin.renderArea = {{0, 0}, extent_};
+  begin.clearValueCount = static_cast<std::uint32_t>(clear.size());
+  begin.pClearValues = clear.data();
+  vkCmdBeginRenderPass(cb, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  renderer.draw(cb, 0, extent_, mesh, frame.draws);
+  vkCmdEndRenderPass(cb);
+  if (readback) {
+    // The render pass's final layout is TRANSFER_SRC and its external dependency orders the
+    // colour writes before this copy.
+    // The last frame's copy wrote the same buffer: order this copy's writes after it (the
+    // host's read in between was ordered by the fence wait and this submission).
+    VkBufferMemoryBarrier reuse{};
+    reuse.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
+    reuse.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    reuse.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    reuse.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    reuse.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    reuse.buffer = readback_.get();
+    reuse.size = VK_WHOLE_SIZE;
+    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
+                         nullptr, 1, &reuse, 0, nullptr);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {extent_.width, extent_.height, 1};
+    vkCmdCopyImageToBuffer(cb, color_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(),
+                           1, &copy);
+    VkBufferMemoryBarrier to_host{};
+    to_host.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
+    to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    to_host.buffer = readback_.get();
+    to_host.size = VK_WHOLE_SIZE;
+    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0,
+                         nullptr, 1, &to_host, 0, nullptr);
+  }
+  commands_.submit();
+  commands_.wait();
+  if (readback) readback_.invalidate_for_host_reads();
+}
+
+std::span<const std::uint8_t> OffscreenTarget::pixels() const {
+  return {reinterpret_cast<const std::uint8_t*>(readback_.mapped()),
+          std::size_t{extent_.width} * extent_.height * 4};
+}
+
+void OffscreenTarget::write_png(const std::filesystem::path& file) const {
+  coaster::write_png(file, pixels(), extent_.width, extent_.height);
+}
+
+void write_png(const std::filesystem::path& file, std::span<const std::uint8_t> rgba,
+               std::uint32_t width, std::uint32_t height) {
+  std::vector<std::uint8_t> rgb(std::size_t{width} * height * 3);
+  for (std::size_t i = 0, n = std::size_t{width} * height; i < n; ++i) {
+    rgb[3 * i + 0] = rgba[4 * i + 0];
+    rgb[3 * i + 1] = rgba[4 * i + 1];
+    rgb[3 * i + 2] = rgba[4 * i + 2];
+  }
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  const int ok =
+      stbi_write_png(file.string().c_str(), static_cast<int>(width), static_cast<int>(height), 3,
+                     rgb.data(), static_cast<int>(width * 3));
+  if (ok == 0) throw std::runtime_error("could not write the PNG file " + file.string());
+}
+
+}  // namespace vks::coaster

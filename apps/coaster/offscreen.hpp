@@ -1,0 +1,59 @@
+// Headless frames: a colour and a depth image of a fixed size, the render pass that ends in a
+// copy to host memory, and PNG output.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+
+#include "coaster_layout.h"
+#include "gpu/buffer.hpp"
+#include "gpu/commands.hpp"
+#include "graphics.hpp"
+
+namespace vks::gpu {
+class Context;
+}
+
+namespace vks::coaster {
+
+class Renderer;
+class TrackMesh;
+struct FrameRequest;
+
+class OffscreenTarget {
+ public:
+  // Throws std::invalid_argument for a zero or oversized extent.
+  OffscreenTarget(gpu::Context& context, VkExtent2D extent);
+
+  VkExtent2D extent() const { return extent_; }
+  VkRenderPass render_pass() const { return render_pass_.get(); }
+
+  // Renders one frame with `uniforms` and waits for it. With `readback` the pixels are then in
+  // pixels(); without, only the image is drawn (the benchmark's frame).
+  void render(Renderer& renderer, const TrackMesh& mesh, const FrameRequest& frame, bool readback);
+
+  // The last frame read back: RGBA, 8 bits a channel, sRGB, rows top to bottom, tightly packed.
+  std::span<const std::uint8_t> pixels() const;
+
+  // Writes pixels() as an RGB PNG; throws std::runtime_error naming the file on failure.
+  void write_png(const std::filesystem::path& file) const;
+
+ private:
+  gpu::Context* context_;
+  VkExtent2D extent_;
+  Image color_;
+  Image depth_;
+  UniqueRenderPass render_pass_;
+  UniqueFramebuffer framebuffer_;
+  gpu::Buffer readback_;
+  gpu::CommandBuffer commands_;  // last: destroyed first, after waiting for its work
+};
+
+// Writes RGBA8 pixels (rows top to bottom) as an RGB PNG.
+void write_png(const std::filesystem::path& file, std::span<const std::uint8_t> rgba,
+               std::uint32_t width, std::uint32_t height);
+
+}  // namespace vks::coaster

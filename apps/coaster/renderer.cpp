@@ -1,0 +1,204 @@
+#include "renderer.hpp"
+
+#include <array>
+#include <cstring>
+#include <glm/geometric.hpp>
+
+#include "camera.hpp"
+#include "gpu/context.hpp"
+#include "gpu/error.hpp"
+#include "graphics.hpp"
+#include "scene.hpp"
+#include "spirv/coaster_ground_frag.h"
+#include "spirv/coaster_ground_vert.h"
+#include "spirv/coaster_sky_frag.h"
+#include "spirv/coaster_sky_vert.h"
+#include "spirv/coaster_track_frag.h"
+#include "spirv/coaster_track_vert.h"
+#include "track_mesh.hpp"
+
+namespace vks::coaster {
+
+static_assert(sizeof(layout::FrameUniforms) == 176, "std140: two mat4 and three vec4");
+static_assert(sizeof(layout::TrackVertex) == 32);
+static_assert(sizeof(layout::TrackSample) == 32);
+static_assert(sizeof(layout::TrackPush) == 128, "the guaranteed maxPushConstantsSize");
+static_assert(offsetof(layout::TrackPush, gather_offsets) == 64);
+static_assert(offsetof(layout::TrackPush, pass) == 88);
+static_assert(offsetof(layout::TrackPush, ground_z) == 112);
+
+Renderer::Renderer(gpu::Context& context, VkRenderPass render_pass, std::uint32_t slots)
+    : device_(context.device()) {
+  VkDescriptorSetLayoutBinding binding{};
+  binding.binding = VKS_FRAME_BINDING_UNIFORMS;
+  binding.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  binding.descriptorCount = 1;
+  binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  VkDescriptorSetLayoutCreateInfo set_create{};
+  set_create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  set_create.bindingCount = 1;
+  set_create.pBindings = &binding;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateDescriptorSetLayout(device_, &set_create, nullptr, &set_layout));
+  set_layout_ = gpu::UniqueDescriptorSetLayout(device_, set_layout);
+
+  VkPipelineLayoutCreateInfo layout_create{};
+  layout_create.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  layout_create.setLayoutCount = 1;
+  layout_create.pSetLayouts = &set_layout;
+  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreatePipelineLayout(device_, &layout_create, nullptr, &pipeline_layout));
+  layout_ = gpu::UniquePipelineLayout(device_, pipeline_layout);
+
+  GraphicsPipelineSpec track;
+  track.vertex_spirv = kCoasterTrackVert;
+  track.fragment_spirv = kCoasterTrackFrag;
+  track.track_vertices = true;
+  track.cull = VK_CULL_MODE_BACK_BIT;  // closed tubes and boxes: their insides never show
+  track_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, track);
+
+  GraphicsPipelineSpec ground;
+  ground.vertex_spirv = kCoasterGroundVert;
+  ground.fragment_spirv = kCoasterGroundFrag;
+  ground_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, ground);
+
+  // The sky at depth 0 passes only where nothing was drawn (the depth buffer still holds the
+  // clear value 0); it writes no depth.
+  GraphicsPipelineSpec sky;
+  sky.vertex_spirv = kCoasterSkyVert;
+  sky.fragment_spirv = kCoasterSkyFrag;
+  sky.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+  sky.depth_write = false;
+  sky_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, sky);
+
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slots};
+  VkDescriptorPoolCreateInfo pool_create{};
+  pool_create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  pool_create.maxSets = slots;
+  pool_create.poolSizeCount = 1;
+  pool_create.pPoolSizes = &size;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateDescriptorPool(device_, &pool_create, nullptr, &pool));
+  pool_ = gpu::UniqueDescriptorPool(device_, pool);
+
+  for (std::uint32_t i = 0; i < slots; ++i) {
+    uniforms_.emplace_back(context, sizeof(layout::FrameUniforms),
+                           VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::MemoryUse::Upload);
+    VkDescriptorSetAllocateInfo allocate{};
+    allocate.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    allocate.descriptorPool = pool;
+    allocate.descriptorSetCount = 1;
+    allocate.pSetLayouts = &set_layout;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VKS_CHECK(vkAllocateDescriptorSets(device_, &allocate, &set));
+    const VkDescriptorBufferInfo info{uniforms_.back().get(), 0, sizeof(layout::FrameUniforms)};
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstSet = set;
+    write.dstBinding = VKS_FRAME_BINDING_UNIFORMS;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    write.pBufferInfo = &info;
+    vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
+    sets_.push_back(set);
+  }
+}
+
+void Renderer::set_uniforms(std::uint32_t slot, const layout::FrameUniforms& uniforms) {
+  const gpu::Buffer& buffer = uniforms_.at(slot);
+  std::memcpy(buffer.mapped(), &uniforms, sizeof(uniforms));
+  // A host write before vkQueueSubmit is visible to the submitted work (the submission is an
+  // implicit host-to-device memory dependency) once flushed on non-coherent memory.
+  buffer.flush_host_writes();
+  uniform_bytes_ += sizeof(uniforms);
+}
+
+void Renderer::draw(VkCommandBuffer commands, std::uint32_t slot, VkExtent2D extent,
+                    const TrackMesh& mesh, const std::vector<DrawRange>& draws) const {
+  set_viewport(commands, extent);
+  const VkDescriptorSet set = sets_.at(slot);
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set, 0,
+                          nullptr);
+  // Front to back, so that the depth test spares the ground's and the sky's shaders wherever
+  // the track covers them.
+  if (!draws.empty()) {
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, track_.get());
+    const VkBuffer vertex_buffer = mesh.vertices();
+    const VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(commands, 0, 1, &vertex_buffer, &offset);
+    vkCmdBindIndexBuffer(commands, mesh.indices(), 0, VK_INDEX_TYPE_UINT32);
+    for (const DrawRange& range : draws) {
+      vkCmdDrawIndexed(commands, range.index_count, 1, range.first_index, 0, 0);
+    }
+  }
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_.get());
+  vkCmdDraw(commands, 6, 1, 0, 0);
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_.get());
+  vkCmdDraw(commands, 3, 1, 0, 0);
+}
+
+}  // namespace vks::coaster
+
+namespace vks::coaster {
+namespace {
+
+// The planes of the view frustum from the world-to-clip matrix (Gribb and Hartmann): a point p
+// is inside when dot(plane.xyz, p) + plane.w >= 0 for all of them. With the infinite
+// reverse-Z projection there is no far plane; the near plane is depth <= 1, i.e. z <= w.
+std::array<glm::dvec4, 5> frustum_planes(const glm::dmat4& m) {
+  auto row = [&](int r) { return glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]); };
+  return {row(3) + row(0), row(3) - row(0), row(3) + row(1), row(3) - row(1), row(3) - row(2)};
+}
+
+bool box_visible(const std::array<glm::dvec4, 5>& planes, const Vec3& lo, const Vec3& hi) {
+  for (const glm::dvec4& plane : planes) {
+    // The box's corner farthest along the plane's normal.
+    const Vec3 corner(plane.x >= 0.0 ? hi.x : lo.x, plane.y >= 0.0 ? hi.y : lo.y,
+                      plane.z >= 0.0 ? hi.z : lo.z);
+    if (glm::dot(Vec3(plane), corner) + plane.w < 0.0) return false;
+  }
+  return true;
+}
+
+double box_distance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return glm::length(glm::max(glm::max(lo - p, p - hi), Vec3(0.0)));
+}
+
+void append(std::vector<DrawRange>& draws, std::uint32_t first, std::uint32_t count) {
+  if (count == 0) return;
+  if (!draws.empty() && draws.back().first_index + draws.back().index_count == first) {
+    draws.back().index_count += count;  // contiguous with the last range: one draw
+  } else {
+    draws.push_back({first, count});
+  }
+}
+
+}  // namespace
+
+FrameRequest prepare_frame(const Scene& scene, const TrackMesh& mesh, const CameraPose& pose,
+                           double aspect, double time) {
+  FrameRequest request;
+  request.uniforms = frame_uniforms(scene, pose, aspect, time);
+  const auto planes = frustum_planes(view_projection(pose, aspect));
+  std::vector<const TrackChunk*> visible;
+  for (const TrackChunk& chunk : scene.chunks()) {
+    if (box_visible(planes, chunk.lo, chunk.hi)) visible.push_back(&chunk);
+  }
+  // Tubes, then ties, then supports: each pass's chunks are contiguous in the index buffer.
+  for (const TrackChunk* c : visible) {
+    append(request.draws, c->quad_first * VKS_TUBE_RING_INDICES,
+           c->quad_count * VKS_TUBE_RING_INDICES);
+  }
+  for (const TrackChunk* c : visible) {
+    if (box_distance(pose.eye, c->lo, c->hi) > kTieDrawDistance) continue;
+    append(request.draws, mesh.tie_index_base() + c->tie_first * VKS_TIE_INDICES,
+           c->tie_count * VKS_TIE_INDICES);
+  }
+  for (const TrackChunk* c : visible) {
+    append(request.draws, mesh.support_index_base() + c->support_first * VKS_SUPPORT_INDICES,
+           c->support_count * VKS_SUPPORT_INDICES);
+  }
+  return request;
+}
+
+}  // namespace vks::coaster

@@ -1,0 +1,76 @@
+// The coaster's frame: the track mesh, the ground and the sky, drawn into any render pass
+// made by make_render_pass (offscreen or swapchain), with per-frame uniforms as the only data
+// a frame sends to the GPU.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "coaster_layout.h"
+#include "gpu/buffer.hpp"
+#include "gpu/unique.hpp"
+
+namespace vks::gpu {
+class Context;
+}
+
+namespace vks::coaster {
+
+class Scene;
+class TrackMesh;
+struct CameraPose;
+
+// A run of the track mesh's indices to draw.
+struct DrawRange {
+  std::uint32_t first_index = 0;
+  std::uint32_t index_count = 0;
+};
+
+// Everything one frame needs: its uniforms and the parts of the track the camera can see.
+struct FrameRequest {
+  layout::FrameUniforms uniforms{};
+  std::vector<DrawRange> draws;
+};
+
+// Ties are left out of chunks farther than this (m): 9 cm of tie is under half a pixel there
+// at 720 lines and a 70 degree field of view.
+inline constexpr double kTieDrawDistance = 160.0;
+
+// The frame for `pose`: uniforms, and the chunks of the track inside the view frustum (ties
+// only within kTieDrawDistance), merged into as few ranges as their order allows.
+FrameRequest prepare_frame(const Scene& scene, const TrackMesh& mesh, const CameraPose& pose,
+                           double aspect, double time);
+
+class Renderer {
+ public:
+  // Pipelines for `render_pass` and `slots` uniform buffers, one for each frame that may be
+  // in flight at once.
+  Renderer(gpu::Context& context, VkRenderPass render_pass, std::uint32_t slots);
+
+  std::uint32_t slots() const { return static_cast<std::uint32_t>(uniforms_.size()); }
+  // Writes slot's uniforms through its mapped buffer. The caller must know that the GPU has
+  // finished the last frame that used the slot (its fence).
+  void set_uniforms(std::uint32_t slot, const layout::FrameUniforms& uniforms);
+  // Bytes written by set_uniforms so far.
+  std::uint64_t uniform_bytes() const { return uniform_bytes_; }
+
+  // Records the frame's draws; the render pass (cleared to depth 0) must be active.
+  void draw(VkCommandBuffer commands, std::uint32_t slot, VkExtent2D extent, const TrackMesh& mesh,
+            const std::vector<DrawRange>& draws) const;
+
+ private:
+  VkDevice device_;
+  gpu::UniqueDescriptorSetLayout set_layout_;
+  gpu::UniquePipelineLayout layout_;
+  gpu::UniquePipeline track_;
+  gpu::UniquePipeline ground_;
+  gpu::UniquePipeline sky_;
+  gpu::UniqueDescriptorPool pool_;
+  std::vector<gpu::Buffer> uniforms_;
+  std::vector<VkDescriptorSet> sets_;
+  std::uint64_t uniform_bytes_ = 0;
+};
+
+}  // namespace vks::coaster

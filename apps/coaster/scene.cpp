@@ -1,0 +1,270 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "core/reference.hpp"
+
+#ifndef VKS_COASTER_SOURCE_DIR
+#define VKS_COASTER_SOURCE_DIR "."
+#endif
+
+namespace vks::coaster {
+namespace {
+
+// Course tracks come in arbitrary units (a unit circle, lines from -3 to 3): a track whose
+// bounding box is smaller than this diagonal (m) is scaled up to kAutoScaleTarget, so a
+// rider 1.15 m above the rails sees a ride and not a ring around their feet.
+constexpr double kAutoScaleBelow = 20.0;
+constexpr double kAutoScaleTarget = 60.0;
+// The ground lies this far below the curve's lowest point (m).
+constexpr double kGroundClearance = 2.0;
+// The camera's frame samples (m); its normal is interpolated in between.
+constexpr double kFrameSpacing = 0.25;
+constexpr double kMinRingSpacing = 0.05;
+constexpr double kMaxRingSpacing = 2.0;
+// Culling granularity (m): small enough that a chunk behind the camera is mostly off screen,
+// large enough that the draw calls stay few (the showcase: about 30).
+constexpr double kChunkLength = 20.0;
+// How far the geometry strays from the curve: the supports' radius beside the spine's drop.
+constexpr double kChunkMargin = VKS_SPINE_DROP + VKS_SPINE_RADIUS + 0.2;
+
+layout::TrackSample sample_of(const ArcLengthTable& path, const Frame& f) {
+  layout::TrackSample out{};
+  const double segments = static_cast<double>(path.segment_count());
+  const double k = std::clamp(std::floor(f.t), 0.0, segments - 1.0);
+  out.segment = static_cast<std::uint32_t>(k);
+  out.u = static_cast<float>(f.t - k);
+  for (int i = 0; i < 3; ++i) {
+    out.normal[i] = static_cast<float>(f.normal[i]);
+    out.tangent[i] = static_cast<float>(f.tangent[i]);
+  }
+  return out;
+}
+
+// Distance along the ride between two arc lengths (the short way round on a loop).
+double ride_distance(double a, double b, double length, bool closed) {
+  const double d = std::abs(a - b);
+  return closed ? std::min(d, length - d) : d;
+}
+
+}  // namespace
+
+std::filesystem::path default_track() {
+  const std::filesystem::path relative = std::filesystem::path("tracks") / "showcase.json";
+  if (std::filesystem::is_regular_file(relative)) return relative;
+  return std::filesystem::path(VKS_COASTER_SOURCE_DIR) / relative;
+}
+
+Scene::Scene(const SceneOptions& options) : options_(options), tolerance_(options.tolerance) {
+  track_ = load_track(options.track);
+  if (options.curve >= track_.curves.size()) {
+    throw std::invalid_argument(options.track.string() + " has " +
+                                std::to_string(track_.curves.size()) + " curve(s); --curve " +
+                                std::to_string(options.curve) + " does not exist (0-based)");
+  }
+  const Curve& curve = track_.curves[options.curve];
+  track_name_ = track_.name;
+  curve_name_ = curve.name;
+  CurveSpec spec = curve.spec;
+  if (options.basis) spec.basis = *options.basis;
+  if (options.tension) spec.tension = *options.tension;
+  if (options.closed) spec.closed = *options.closed;
+
+  Vec3 lo(INFINITY), hi(-INFINITY);
+  for (const Vec3& p : curve.points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const double diagonal = glm::length(hi - lo);
+  if (options.scale > 0.0) {
+    scale_ = options.scale;
+  } else if (!(options.scale == 0.0)) {
+    throw std::invalid_argument("the scale must be a positive number (or 0: automatic)");
+  } else {
+    scale_ = diagonal > 0.0 && diagonal < kAutoScaleBelow ? kAutoScaleTarget / diagonal : 1.0;
+  }
+  points_.reserve(curve.points.size());
+  for (const Vec3& p : curve.points) points_.push_back(p * scale_);
+  build(spec, options.tolerance);
+}
+
+void Scene::rebuild(const CurveSpec& spec, double tolerance) {
+  const double fraction = ride_ ? ride_->s() / path_->length() : 0.0;
+  build(spec, tolerance);
+  ride_->set_position(fraction * path_->length());
+}
+
+void Scene::build(const CurveSpec& spec, double tolerance) {
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw std::invalid_argument("the tolerance must be a positive number of metres");
+  }
+  Curve curve = track_.curves[options_.curve];
+  curve.points = points_;
+  if (options_.basis) {
+    // Asked for a uniform basis explicitly: ride the control points as that basis, even if
+    // the file describes a NURBS or a non-uniform Catmull-Rom curve.
+    curve.nurbs.reset();
+    curve.alpha = 0.0;
+  }
+  std::unique_ptr<ArcLengthTable> path;
+  try {
+    const Spline spline = make_spline(curve, spec);
+    std::vector<Segment> bezier;
+    bezier.reserve(spline.segment_count());
+    for (std::size_t k = 0; k < spline.segment_count(); ++k) bezier.push_back(spline.bezier(k));
+    path = std::make_unique<ArcLengthTable>(std::move(bezier));
+  } catch (const TrackError& error) {
+    if (curve.nurbs || curve.alpha != 0.0) {
+      throw TrackError(error.file(), error.line(),
+                       error.message() +
+                           "; the coaster rides the uniform cubic bases: pass --basis NAME to "
+                           "ride the control points as one (" +
+                           basis_name_list() + ")");
+    }
+    throw;
+  }
+  if (!(path->length() > 0.0)) {
+    throw TrackError(curve.file, curve.line, "curve '" + curve.name + "' has zero length");
+  }
+  FrameOptions frame_options;
+  frame_options.method = options_.frame_method;
+  frame_options.level_length = options_.level_length;
+  frame_options.spacing = std::min(kFrameSpacing, path->length() / 64.0);
+  auto frames = std::make_unique<FrameTable>(*path, spec.closed, frame_options);
+  auto ride = std::make_unique<Ride>(*path, spec.closed, options_.ride);
+
+  const double length = path->length();
+  const HeightRange heights = height_range(path->bezier());
+  const double ground = heights.min - kGroundClearance;
+  std::vector<layout::TrackSample> samples;
+  SampleRanges ranges;
+
+  // Rings: as far apart as the tolerance allows where the curve bends (a chord of length c
+  // on a circle of radius r strays c^2 / (8 r) from it), checked at both ends of the step.
+  std::vector<double> ring_s{0.0};
+  auto step_at = [&](double s) {
+    const double kappa = vks::curvature(path->at(path->parameter(std::min(s, length))));
+    const double step = kappa > 0.0 ? std::sqrt(8.0 * tolerance / kappa) : kMaxRingSpacing;
+    return std::clamp(step, kMinRingSpacing, kMaxRingSpacing);
+  };
+  while (ring_s.back() < length) {
+    const double s = ring_s.back();
+    double step = step_at(s);
+    step = std::min(step, step_at(s + step));
+    ring_s.push_back(s + step);
+  }
+  // End exactly at the end (on a loop the last ring meets the first), dropping a sliver.
+  ring_s.back() = length;
+  if (ring_s.size() > 2 &&
+      ring_s[ring_s.size() - 1] - ring_s[ring_s.size() - 2] < kMinRingSpacing) {
+    ring_s.erase(ring_s.end() - 2);
+  }
+  ranges.ring_first = 0;
+  for (double s : ring_s) samples.push_back(sample_of(*path, frames->at(*path, s)));
+  ranges.ring_count = static_cast<std::uint32_t>(ring_s.size());
+
+  // Ties at even arc-length spacing, a whole number of them, so a loop has no odd gap.
+  const auto ties = static_cast<std::uint32_t>(std::max(1.0, std::round(length / VKS_TIE_SPACING)));
+  ranges.tie_first = static_cast<std::uint32_t>(samples.size());
+  std::vector<double> tie_s;
+  for (std::uint32_t k = 0; k < ties; ++k) {
+    tie_s.push_back((k + 0.5) * length / ties);
+    samples.push_back(sample_of(*path, frames->at(*path, tie_s.back())));
+  }
+  ranges.tie_count = ties;
+
+  // Supports where the track is upright and well above the ground, and nothing of the track
+  // passes below (a support through the helix's lower turn would look wrong).
+  ranges.support_first = static_cast<std::uint32_t>(samples.size());
+  std::vector<double> support_s;
+  if (options_.supports) {
+    const auto candidates = static_cast<std::uint32_t>(std::floor(length / VKS_SUPPORT_SPACING));
+    for (std::uint32_t k = 0; k < candidates; ++k) {
+      const double s = (k + 0.5) * length / candidates;
+      const Frame f = frames->at(*path, s);
+      const Vec3 top = f.position - VKS_SPINE_DROP * f.normal;
+      if (f.normal.z < 0.6 || top.z - ground < 1.0) continue;
+      bool clear = true;
+      for (const Frame& other : frames->samples()) {
+        if (ride_distance(other.s, s, length, spec.closed) < 4.0) continue;
+        const double dx = other.position.x - top.x, dy = other.position.y - top.y;
+        if (dx * dx + dy * dy < 1.6 * 1.6 && other.position.z < top.z + 0.5) {
+          clear = false;
+          break;
+        }
+      }
+      if (clear) {
+        samples.push_back(sample_of(*path, f));
+        support_s.push_back(s);
+      }
+    }
+  }
+  ranges.support_count = static_cast<std::uint32_t>(samples.size()) - ranges.support_first;
+
+  // Chunks by arc length; each item goes to the chunk that holds its s (a ring's quads to the
+  // chunk of the ring they start from).
+  const auto chunk_count =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(length / kChunkLength)));
+  std::vector<TrackChunk> chunks(chunk_count);
+  for (TrackChunk& c : chunks) {
+    c.lo = Vec3(INFINITY);
+    c.hi = Vec3(-INFINITY);
+  }
+  auto chunk_of = [&](double s) {
+    return std::min(chunk_count - 1,
+                    static_cast<std::size_t>(s / length * static_cast<double>(chunk_count)));
+  };
+  auto grow = [](TrackChunk& c, const Vec3& p, double margin) {
+    c.lo = glm::min(c.lo, p - margin);
+    c.hi = glm::max(c.hi, p + margin);
+  };
+  // Items arrive in increasing s, so each chunk's items are one contiguous range.
+  auto add = [](std::uint32_t& first, std::uint32_t& count, std::uint32_t item) {
+    if (count == 0) first = item;
+    ++count;
+  };
+  for (std::uint32_t i = 0; i + 1 < ring_s.size(); ++i) {
+    TrackChunk& c = chunks[chunk_of(ring_s[i])];
+    add(c.quad_first, c.quad_count, i);
+    grow(c, path->at(path->parameter(ring_s[i])).position, kChunkMargin);
+    grow(c, path->at(path->parameter(ring_s[i + 1])).position, kChunkMargin);
+  }
+  for (std::uint32_t k = 0; k < tie_s.size(); ++k) {
+    add(chunks[chunk_of(tie_s[k])].tie_first, chunks[chunk_of(tie_s[k])].tie_count, k);
+  }
+  for (std::uint32_t k = 0; k < support_s.size(); ++k) {
+    TrackChunk& c = chunks[chunk_of(support_s[k])];
+    add(c.support_first, c.support_count, k);
+    const Vec3 p = path->at(path->parameter(support_s[k])).position;
+    grow(c, Vec3(p.x, p.y, ground), VKS_SUPPORT_RADIUS + 0.1);
+  }
+  std::erase_if(chunks, [](const TrackChunk& c) {
+    return c.quad_count == 0 && c.tie_count == 0 && c.support_count == 0;
+  });
+
+  Vec3 lo(INFINITY), hi(-INFINITY);
+  for (const Frame& f : frames->samples()) {
+    lo = glm::min(lo, f.position);
+    hi = glm::max(hi, f.position);
+  }
+
+  // Everything built: commit (a throw above leaves the scene as it was).
+  spec_ = spec;
+  tolerance_ = tolerance;
+  ride_.reset();  // refers to the old path
+  frames_ = std::move(frames);
+  path_ = std::move(path);
+  ride_ = std::move(ride);
+  samples_ = std::move(samples);
+  ranges_ = ranges;
+  chunks_ = std::move(chunks);
+  ground_z_ = ground;
+  centre_ = 0.5 * (lo + hi);
+  radius_ = std::max(1.0, 0.5 * glm::length(hi - lo));
+}
+
+}  // namespace vks::coaster

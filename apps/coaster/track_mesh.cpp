@@ -1,0 +1,123 @@
+#include "track_mesh.hpp"
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+
+#include "coaster_layout.h"
+#include "gpu/context.hpp"
+#include "gpu/resident_curve.hpp"
+#include "scene.hpp"
+#include "spirv/coaster_track_comp.h"
+#include "spline_layout.h"
+
+namespace vks::coaster {
+namespace {
+
+std::uint32_t groups_for(std::uint32_t items) {
+  return (items + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
+}
+
+}  // namespace
+
+TrackMesh::TrackMesh(gpu::Context& context)
+    : context_(&context),
+      pipeline_(context, kCoasterTrackComp, VKS_TRACK_BINDING_COUNT, sizeof(layout::TrackPush)),
+      natural_(context) {}
+
+void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
+  if (&curve.context() != context_) {
+    throw std::invalid_argument("TrackMesh: the resident curve belongs to another context");
+  }
+  const CurveSpec& spec = scene.spec();
+  const SampleRanges& r = scene.ranges();
+  const std::uint64_t vertices = std::uint64_t{r.ring_count} * VKS_TUBE_RING_VERTICES +
+                                 std::uint64_t{r.tie_count} * VKS_TIE_VERTICES +
+                                 std::uint64_t{r.support_count} * VKS_SUPPORT_VERTICES;
+  const std::uint64_t ring_quads = r.ring_count > 0 ? r.ring_count - 1 : 0;
+  const std::uint64_t indices = ring_quads * VKS_TUBE_RING_INDICES +
+                                std::uint64_t{r.tie_count} * VKS_TIE_INDICES +
+                                std::uint64_t{r.support_count} * VKS_SUPPORT_INDICES;
+  if (vertices * sizeof(layout::TrackVertex) > context_->limits().maxStorageBufferRange ||
+      indices >= (std::uint64_t{1} << 32)) {
+    throw std::length_error(
+        "the track mesh would exceed the device's buffer limits; raise "
+        "--tolerance or ride a shorter track");
+  }
+
+  const auto& table = scene.samples();
+  const auto bytes = std::as_bytes(std::span(table));
+  samples_ = gpu::upload_device_local(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  uploaded_bytes_ = bytes.size();
+  vertices_ = gpu::Buffer(*context_, vertices * sizeof(layout::TrackVertex),
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT,  // tests read it back
+                          gpu::MemoryUse::DeviceLocal);
+  indices_ = gpu::Buffer(*context_, indices * sizeof(std::uint32_t),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                         gpu::MemoryUse::DeviceLocal);
+  vertex_count_ = static_cast<std::uint32_t>(vertices);
+  index_count_ = static_cast<std::uint32_t>(indices);
+
+  // The curve, described exactly as the evaluator describes it (Evaluator::plan): B row by
+  // row in float, rounded once from core's double matrix, and the gather rule.
+  layout::TrackPush push{};
+  const glm::dmat4 b = basis_matrix(spec.basis, spec.tension);
+  for (int i = 0; i < 4; ++i) {
+    for (int row = 0; row < 4; ++row) push.basis_rows[i][row] = static_cast<float>(b[row][i]);
+  }
+  const GatherRule rule = gather_rule(spec.basis);
+  push.gather_offsets =
+      glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
+  push.gather_stride = rule.stride;
+  const bool natural = spec.basis == BasisType::Natural;
+  push.source_count =
+      static_cast<std::uint32_t>(natural ? 2 * curve.point_count() : curve.point_count());
+  push.ring_count = r.ring_count;
+  push.ground_z = static_cast<float>(scene.ground_z());
+
+  tie_index_base_ = static_cast<std::uint32_t>(ring_quads) * VKS_TUBE_RING_INDICES;
+  support_index_base_ = tie_index_base_ + r.tie_count * VKS_TIE_INDICES;
+
+  gpu::DescriptorPool descriptors(*context_, 2, 8);
+  context_->submit_and_wait([&](VkCommandBuffer commands) {
+    // Natural's tangents are solved on the GPU from the resident points (cached per flag).
+    const VkBuffer source = natural ? natural_.prepare(commands, curve, spec.closed, descriptors)
+                                    : curve.points_buffer();
+    const VkDescriptorSet set =
+        descriptors.allocate(pipeline_, {source, samples_.get(), vertices_.get(), indices_.get()});
+    struct Pass {
+      std::uint32_t pass, first_sample, count, first_vertex, first_index;
+    };
+    const std::uint32_t tie_vertex = r.ring_count * VKS_TUBE_RING_VERTICES;
+    const std::uint32_t tie_index = tie_index_base_;
+    const std::uint32_t support_vertex = tie_vertex + r.tie_count * VKS_TIE_VERTICES;
+    const std::uint32_t support_index = support_index_base_;
+    const std::array<Pass, 3> passes{
+        Pass{VKS_TRACK_PASS_TUBES, r.ring_first, r.ring_count, 0, 0},
+        Pass{VKS_TRACK_PASS_TIES, r.tie_first, r.tie_count, tie_vertex, tie_index},
+        Pass{VKS_TRACK_PASS_SUPPORTS, r.support_first, r.support_count, support_vertex,
+             support_index}};
+    for (const Pass& p : passes) {
+      if (p.count == 0) continue;
+      push.pass = p.pass;
+      push.first_sample = p.first_sample;
+      push.item_count = p.count;
+      push.first_vertex = p.first_vertex;
+      push.first_index = p.first_index;
+      pipeline_.bind(commands, set, &push);
+      vkCmdDispatch(commands, groups_for(p.count), 1, 1);
+    }
+    // The passes write disjoint ranges: no barrier between them; one before the draws read.
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0, 1, &barrier, 0, nullptr, 0,
+                         nullptr);
+  });
+}
+
+}  // namespace vks::coaster

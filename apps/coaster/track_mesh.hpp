@@ -1,0 +1,58 @@
+// The track's mesh on the GPU: coaster_track.comp turns the resident control points and the
+// scene's sample table into vertex and index buffers that the track pipeline draws.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+
+#include "core/spline.hpp"
+#include "gpu/buffer.hpp"
+#include "gpu/natural_solver.hpp"
+#include "gpu/pipeline.hpp"
+
+namespace vks::gpu {
+class Context;
+class ResidentCurve;
+}  // namespace vks::gpu
+
+namespace vks::coaster {
+
+class Scene;
+
+class TrackMesh {
+ public:
+  explicit TrackMesh(gpu::Context& context);
+
+  // (Re)builds the mesh for `scene` (its spec, samples and ground) from `curve`, the scene's
+  // points resident on the GPU: uploads the sample table (32 bytes a sample), runs the three
+  // passes and waits. Call it while no frame that draws the old mesh is in flight.
+  void build(const gpu::ResidentCurve& curve, const Scene& scene);
+
+  VkBuffer vertices() const { return vertices_.get(); }
+  VkBuffer indices() const { return indices_.get(); }
+  std::uint32_t vertex_count() const { return vertex_count_; }
+  std::uint32_t index_count() const { return index_count_; }
+  std::uint32_t triangle_count() const { return index_count_ / 3; }
+  // Where each pass's indices start: ring i's quads at i * VKS_TUBE_RING_INDICES, tie k at
+  // tie_index_base() + k * VKS_TIE_INDICES, support k at support_index_base() + ...
+  std::uint32_t tie_index_base() const { return tie_index_base_; }
+  std::uint32_t support_index_base() const { return support_index_base_; }
+  // Bytes the last build uploaded (the sample table), for the "nothing per frame" account.
+  std::uint64_t uploaded_bytes() const { return uploaded_bytes_; }
+
+ private:
+  gpu::Context* context_;
+  gpu::ComputePipeline pipeline_;
+  gpu::NaturalSolver natural_;
+  gpu::Buffer samples_;
+  gpu::Buffer vertices_;
+  gpu::Buffer indices_;
+  std::uint32_t vertex_count_ = 0;
+  std::uint32_t index_count_ = 0;
+  std::uint32_t tie_index_base_ = 0;
+  std::uint32_t support_index_base_ = 0;
+  std::uint64_t uploaded_bytes_ = 0;
+};
+
+}  // namespace vks::coaster

@@ -1,0 +1,124 @@
+// The evaluation shader of tubes: the cross-section swept along the curve. At the vertex's u
+// (recovered from integers as in tess_curve.tese) the centre p(u) and tangent, a frame
+// (side, up) around the tangent, and the profile point (s, t): position p + s side + t up,
+// normal n_s side + n_t up.
+//
+// The frame: VKS_TESS_FRAME_UP projects params.up off the tangent (falling back to the
+// coordinate axis least aligned with the tangent where they are parallel, and to the second
+// derivative where the tangent vanishes, a cusp); VKS_TESS_FRAME_KNOT_NORMALS takes the
+// engine's normal at each knot (frames[], e.g. a rotation-minimizing frame), interpolates it
+// linearly along the segment and projects it off the tangent: exact at the knots, so the
+// frames of neighbouring segments meet.
+#include "tess_common.glsl"
+
+layout(quads, equal_spacing, ccw) in;
+
+layout(location = 0) in vec3 tc_row[];
+layout(location = 1) patch in uvec4 tp_info;
+layout(location = 2) patch in vec3 tp_start;
+layout(location = 3) patch in vec3 tp_end;
+layout(location = 4) patch in vec3 tp_start_tangent;
+layout(location = 5) patch in vec3 tp_end_tangent;
+layout(location = 6) patch in uint tp_end_shared;
+layout(location = 7) patch in float tp_speed[VKS_SPEED_BOUND_PIECES];
+
+layout(location = 0) out vec3 te_normal;
+
+layout(std430, set = 0, binding = VKS_TESS_BINDING_SEGMENTS) readonly buffer Segments {
+  TessSegment segments[];
+};
+#ifdef VKS_TESS_CAPTURE
+layout(std430, set = 0, binding = VKS_TESS_BINDING_CAPTURE) writeonly buffer Capture {
+  TubeVertex capture[];
+};
+#endif
+layout(std430, set = 0, binding = VKS_TESS_BINDING_PROFILE) readonly buffer Profile {
+  vec4 profile[];  // xy: the point in (side, up) coordinates, zw: its normal
+};
+layout(std430, set = 0, binding = VKS_TESS_BINDING_FRAMES) readonly buffer Frames {
+  vec4 frames[];  // knot normals: S + 1 (open) or S (closed)
+};
+
+vec3 least_aligned_axis(vec3 t) {
+  const vec3 a = abs(t);
+  if (a.x <= a.y && a.x <= a.z) return vec3(1.0, 0.0, 0.0);
+  return a.y <= a.z ? vec3(0.0, 1.0, 0.0) : vec3(0.0, 0.0, 1.0);
+}
+
+// side and up, orthonormal and orthogonal to the unit tangent.
+void tube_frame(vec3 d, vec3 dd, vec3 knot_normal, out vec3 side, out vec3 up) {
+  precise vec3 t = dot(d, d) > 1e-30 ? normalize(d)
+                   : (dot(dd, dd) > 1e-30 ? normalize(dd) : vec3(1.0, 0.0, 0.0));
+  precise vec3 s = vec3(0.0);
+  if (params.frame_mode == VKS_TESS_FRAME_KNOT_NORMALS) {
+    precise vec3 n = knot_normal - dot(knot_normal, t) * t;
+    if (dot(n, n) > 1e-12 * max(dot(knot_normal, knot_normal), 1e-30)) s = cross(t, n);
+  }
+  if (dot(s, s) == 0.0) {
+    s = cross(t, params.up.xyz);
+    if (dot(s, s) < 1e-8 * max(dot(params.up.xyz, params.up.xyz), 1e-30)) {
+      s = cross(t, least_aligned_axis(t));
+    }
+  }
+  precise vec3 side_unit = normalize(s);
+  precise vec3 up_unit = cross(side_unit, t);
+  side = side_unit;
+  up = up_unit;
+}
+
+void main() {
+  const uint k = tp_info.x;
+  const uint n = tp_info.y;
+  const uint steps = tp_info.w;
+  const uint along = max(steps, 2u);
+  const uint i = tp_info.z + min(uint(round(gl_TessCoord.x * float(along))), steps);
+  const uint r = params.profile_count;
+  const uint j = uint(round(gl_TessCoord.y * float(r)));  // 0..R; R is the seam, as 0
+  const float u = vertex_u(i, n, tp_speed);
+
+  const vec3 g[4] = vec3[4](tc_row[0], tc_row[1], tc_row[2], tc_row[3]);
+  vec3 p, d, dd;
+  evaluate(g, u, p, d, dd);
+  if (i == 0u) {
+    p = tp_start;
+    d = tp_start_tangent;
+  }
+  if (i == n) {
+    p = tp_end;
+    d = tp_end_tangent;
+  }
+
+  vec3 knot_normal = vec3(0.0);
+  if (params.frame_mode == VKS_TESS_FRAME_KNOT_NORMALS) {
+    const uint end_knot = (params.closed != 0u && k + 1u == params.segment_count) ? 0u : k + 1u;
+    const vec3 n0 = frames[k].xyz;
+    const vec3 n1 = frames[end_knot].xyz;
+    knot_normal = i == 0u ? n0 : (i == n ? n1 : mix(n0, n1, u));
+  }
+  // At a shared end, the neighbour computes this ring from the same point and tangent; its
+  // second derivative may differ, but it only matters where the tangent vanishes.
+  if (i == n && tp_end_shared != 0u) dd = vec3(0.0);
+  if (i == 0u) dd = vec3(0.0);
+  vec3 side, up;
+  tube_frame(d, dd, knot_normal, side, up);
+
+  const vec4 q = profile[j % r];
+  precise vec3 position = p + q.x * side + q.y * up;
+  const vec3 normal = q.z * side + q.w * up;
+  gl_Position = params.view_projection * vec4(position, 1.0);
+  te_normal = normal;
+
+#ifdef VKS_TESS_CAPTURE
+  {
+    const TessSegment plan = segments[k];
+    if (i <= plan.count) {
+      const uint record = (plan.slot_offset + i) * (r + 1u) + j;
+      capture[record].segment = plan.count == n ? k : VKS_TESS_MISMATCH;
+      capture[record].u = u;
+      capture[record].around = j;
+      capture[record].position = float[3](position.x, position.y, position.z);
+      capture[record].normal = float[3](normal.x, normal.y, normal.z);
+    }
+  }
+#endif
+}

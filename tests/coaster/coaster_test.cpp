@@ -1,0 +1,375 @@
+// The coaster's renderer on the GPU (lavapipe here), under the validation layer with
+// synchronization validation: any validation message fails the test. Without a Vulkan device
+// the tests skip, except under CI=true, where they fail.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera.hpp"
+#include "core/track.hpp"
+#include "coaster_layout.h"
+#include "gpu/buffer.hpp"
+#include "gpu/context.hpp"
+#include "gpu/resident_curve.hpp"
+#include "offscreen.hpp"
+#include "renderer.hpp"
+#include "scene.hpp"
+#include "session.hpp"
+#include "track_mesh.hpp"
+
+namespace fs = std::filesystem;
+using namespace vks::coaster;
+using vks::Vec3;
+
+namespace {
+
+const fs::path kShowcase = fs::path(VKS_SOURCE_DIR) / "tracks" / "showcase.json";
+const fs::path kCourse = fs::path(VKS_USC_TRACKS) / "splines";
+constexpr VkExtent2D kExtent{1280, 720};
+
+bool running_in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && (std::strcmp(ci, "true") == 0 || std::strcmp(ci, "1") == 0);
+}
+
+// One validated context for the whole binary, created before the first test and destroyed
+// after the last (while the driver and the layer are still loaded).
+class CoasterEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    try {
+      vks::gpu::ContextOptions options;
+      options.validation = true;
+      context = std::make_unique<vks::gpu::Context>(options);
+      require_graphics_queue(*context);
+    } catch (const std::exception& error) {
+      failure = error.what();
+      context.reset();
+    }
+  }
+  void TearDown() override { context.reset(); }
+  std::unique_ptr<vks::gpu::Context> context;
+  std::string failure;
+};
+
+CoasterEnvironment* const kEnvironment =
+    static_cast<CoasterEnvironment*>(::testing::AddGlobalTestEnvironment(new CoasterEnvironment));
+
+class CoasterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!kEnvironment->context) {
+      if (running_in_ci())
+        GTEST_FAIL() << "CI=true and no usable Vulkan device: " << kEnvironment->failure;
+      GTEST_SKIP() << "no usable Vulkan device: " << kEnvironment->failure;
+    }
+    kEnvironment->context->clear_validation_messages();
+  }
+  void TearDown() override {
+    if (!kEnvironment->context) return;
+    const auto messages = kEnvironment->context->validation_messages();
+    std::string text;
+    for (const auto& message : messages) text += "\n  " + message;
+    EXPECT_TRUE(messages.empty()) << messages.size() << " validation message(s):" << text;
+  }
+  static vks::gpu::Context& context() { return *kEnvironment->context; }
+};
+
+// Everything to draw one track headless.
+struct Rig {
+  Scene scene;
+  vks::gpu::ResidentCurve curve;
+  TrackMesh mesh;
+  OffscreenTarget target;
+  Renderer renderer;
+
+  Rig(vks::gpu::Context& context, const SceneOptions& options, VkExtent2D extent = kExtent)
+      : scene(options),
+        curve(context, scene.points()),
+        mesh(context),
+        target(context, extent),
+        renderer(context, target.render_pass(), 1) {
+    mesh.build(curve, scene);
+  }
+
+  double aspect() const {
+    return static_cast<double>(target.extent().width) / target.extent().height;
+  }
+  // Renders the ride camera at arc length s and returns the pixels (RGBA, sRGB).
+  std::vector<std::uint8_t> ride_frame(double s) {
+    scene.ride().set_position(s);
+    target.render(renderer, mesh, prepare_frame(scene, mesh, ride_pose(scene), aspect(), 0.0),
+                  true);
+    const auto pixels = target.pixels();
+    return {pixels.begin(), pixels.end()};
+  }
+};
+
+SceneOptions showcase() {
+  SceneOptions options;
+  options.track = kShowcase;
+  return options;
+}
+
+struct Rgb {
+  int r, g, b;
+};
+Rgb pixel(const std::vector<std::uint8_t>& image, int x, int y, int width = 1280) {
+  const std::size_t i = 4 * (static_cast<std::size_t>(y) * width + x);
+  return {image[i], image[i + 1], image[i + 2]};
+}
+bool sky(Rgb c) {
+  return c.b > c.r + 30 && c.b > c.g + 10;
+}
+bool grass(Rgb c) {
+  return c.g > c.r + 15 && c.g > c.b + 15;
+}
+bool red(Rgb c) {
+  return c.r > c.g + 50 && c.r > c.b + 50;
+}
+bool dark_grey(Rgb c) {
+  return std::max({c.r, c.g, c.b}) < 110 &&
+         std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b}) < 25;
+}
+
+// The pixel that world point p projects to under the ride camera, or false if behind.
+bool project(const Scene& scene, double aspect, const Vec3& p, int* x, int* y) {
+  const glm::dmat4 m = view_projection(ride_pose(scene), aspect);
+  const glm::dvec4 clip = m * glm::dvec4(p, 1.0);
+  if (clip.w <= 0.0) return false;
+  *x = static_cast<int>(std::floor((clip.x / clip.w * 0.5 + 0.5) * kExtent.width));
+  *y = static_cast<int>(std::floor((clip.y / clip.w * 0.5 + 0.5) * kExtent.height));
+  return *x >= 0 && *y >= 0 && *x < static_cast<int>(kExtent.width) &&
+         *y < static_cast<int>(kExtent.height);
+}
+
+}  // namespace
+
+TEST_F(CoasterTest,
+       headless_frame_has_sky_above_ground_below_and_rails_where_the_camera_projects_them) {
+  Rig rig(context(), showcase());
+  // At the station: level track along +x, the lift hill straight ahead in the middle.
+  const auto image = rig.ride_frame(0.0);
+
+  // Not blank: thousands of distinct colours.
+  std::vector<std::uint32_t> colours;
+  for (std::size_t i = 0; i < image.size(); i += 4 * 97) {
+    colours.push_back(image[i] << 16 | image[i + 1] << 8 | image[i + 2]);
+  }
+  std::sort(colours.begin(), colours.end());
+  EXPECT_GT(std::unique(colours.begin(), colours.end()) - colours.begin(), 300);
+
+  // The camera looks level: above the middle row sky, below it ground (away from the track
+  // in the middle), and the top rows are sky everywhere.
+  int sky_ok = 0, grass_ok = 0, samples = 0;
+  for (int x = 0; x < 1280; x += 16) {
+    for (int y : {0, 5, 10}) sky_ok += sky(pixel(image, x, y));
+    samples += 3;
+  }
+  EXPECT_EQ(sky_ok, samples) << "the top rows are not all sky";
+  samples = 0;
+  // Left of the middle the return line passes in the distance: look right of it.
+  for (int x : {1000, 1100, 1180, 1260}) {
+    for (int y : {330, 300, 250}) {
+      EXPECT_TRUE(sky(pixel(image, x, y))) << "sky expected at " << x << "," << y;
+    }
+    for (int y : {420, 500, 600, 700, 719}) {
+      grass_ok += grass(pixel(image, x, y));
+      ++samples;
+    }
+  }
+  for (int x : {20, 100}) {
+    for (int y : {500, 600, 700, 719}) {
+      grass_ok += grass(pixel(image, x, y));
+      ++samples;
+    }
+  }
+  // The left columns may catch a support: allow a few misses.
+  EXPECT_GE(grass_ok, samples - 2) << "the bottom rows' sides are not ground";
+
+  // The rails' centre lines, 3 to 12 m ahead, project onto red pixels.
+  const double aspect = rig.aspect();
+  int rails = 0, checked = 0;
+  for (double ahead = 3.0; ahead <= 12.0; ahead += 1.0) {
+    const vks::Frame f = rig.scene.frames().at(rig.scene.path(), ahead);
+    for (double side : {-VKS_RAIL_HALF_GAUGE, VKS_RAIL_HALF_GAUGE}) {
+      int x = 0, y = 0;
+      ASSERT_TRUE(project(rig.scene, aspect, f.position + side * f.binormal, &x, &y));
+      const Rgb c = pixel(image, x, y);
+      rails += red(c);
+      ++checked;
+      if (!red(c)) {
+        ADD_FAILURE() << "rail " << ahead << " m ahead, side " << side << " at " << x << "," << y
+                      << ": " << c.r << " " << c.g << " " << c.b;
+      }
+      EXPECT_GT(y, 360) << "a rail ahead must lie below the horizon";
+    }
+  }
+  EXPECT_EQ(rails, checked) << "rail centre lines are not red where they project";
+
+  // The bottom centre, between and round the rails: rails and spine (red), ties (dark grey).
+  int red_count = 0, tie_count = 0, area = 0;
+  for (int y = 560; y < 720; y += 2) {
+    for (int x = 500; x < 780; x += 2) {
+      const Rgb c = pixel(image, x, y);
+      red_count += red(c);
+      tie_count += dark_grey(c);
+      ++area;
+    }
+  }
+  EXPECT_GT(red_count, area / 8) << "too little rail in the bottom centre";
+  EXPECT_GT(tie_count, area / 30) << "too few ties in the bottom centre";
+}
+
+TEST_F(CoasterTest, the_same_frame_is_reproducible_bit_for_bit) {
+  Rig rig(context(), showcase());
+  const auto first = rig.ride_frame(150.0);
+  const auto other = rig.ride_frame(400.0);
+  const auto again = rig.ride_frame(150.0);
+  ASSERT_EQ(first.size(), again.size());
+  EXPECT_TRUE(first == again) << "the same camera gave different pixels";
+  EXPECT_FALSE(first == other);
+}
+
+TEST_F(CoasterTest, frames_upload_nothing_but_uniforms_after_loading) {
+  Rig rig(context(), showcase());
+  const std::uint64_t before = context().bytes_uploaded();
+  const std::uint64_t uniforms = rig.renderer.uniform_bytes();
+  for (int i = 0; i < 5; ++i) {
+    rig.scene.ride().advance(1.0 / 30.0);
+    rig.target.render(rig.renderer, rig.mesh,
+                      prepare_frame(rig.scene, rig.mesh, ride_pose(rig.scene), rig.aspect(), 0.0),
+                      false);
+  }
+  EXPECT_EQ(context().bytes_uploaded(), before);
+  EXPECT_EQ(rig.renderer.uniform_bytes() - uniforms, 5 * sizeof(layout::FrameUniforms));
+}
+
+TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
+  Rig rig(context(), showcase(), VkExtent2D{64, 36});
+  const auto count = rig.mesh.vertex_count();
+  vks::gpu::Buffer readback(context(), VkDeviceSize{count} * sizeof(layout::TrackVertex),
+                            VK_BUFFER_USAGE_TRANSFER_DST_BIT, vks::gpu::MemoryUse::Readback);
+  context().submit_and_wait([&](VkCommandBuffer commands) {
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+    const VkBufferCopy copy{0, 0, readback.size()};
+    vkCmdCopyBuffer(commands, rig.mesh.vertices(), readback.get(), 1, &copy);
+    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                         &barrier, 0, nullptr, 0, nullptr);
+  });
+  readback.invalidate_for_host_reads();
+  const auto* vertices = reinterpret_cast<const layout::TrackVertex*>(readback.mapped());
+  const auto& samples = rig.scene.samples();
+  const SampleRanges& r = rig.scene.ranges();
+  double worst = 0.0;
+  for (std::uint32_t i = 0; i < r.ring_count; ++i) {
+    const layout::TrackSample& sample = samples[r.ring_first + i];
+    // The CPU's curve in double at the sample's parameter, and the sample's frame.
+    const vks::CurvePoint p = rig.scene.path().at(sample.segment + static_cast<double>(sample.u));
+    const Vec3 n(sample.normal[0], sample.normal[1], sample.normal[2]);
+    const Vec3 t = glm::normalize(p.d1);
+    const Vec3 b = glm::cross(t, glm::normalize(n - glm::dot(n, t) * t));
+    for (int tube = 0; tube < 2; ++tube) {
+      Vec3 centre(0.0);
+      const std::uint32_t ring = (i * VKS_TUBE_COUNT + tube) * VKS_RING_SIDES;
+      for (std::uint32_t j = 0; j < VKS_RING_SIDES; ++j) {
+        centre += Vec3(glm::vec3(vertices[ring + j].position));
+        EXPECT_EQ(vertices[ring + j].position.w, static_cast<float>(VKS_MATERIAL_RAIL));
+      }
+      centre /= static_cast<double>(VKS_RING_SIDES);
+      const Vec3 expected = p.position + (tube == 0 ? -1.0 : 1.0) * VKS_RAIL_HALF_GAUGE * b;
+      worst = std::max(worst, glm::length(centre - expected));
+    }
+  }
+  // float32 on a 600 m track: positions good to about 1e-5 m relative to 200 m.
+  EXPECT_LT(worst, 2e-3) << "a rail ring is off the CPU's curve by " << worst << " m";
+}
+
+TEST_F(CoasterTest, culling_draws_less_from_the_station_and_everything_from_outside) {
+  Rig rig(context(), showcase(), VkExtent2D{64, 36});
+  auto drawn = [&](const CameraPose& pose) {
+    std::uint64_t indices = 0;
+    for (const DrawRange& d : prepare_frame(rig.scene, rig.mesh, pose, rig.aspect(), 0.0).draws) {
+      indices += d.index_count;
+      EXPECT_LE(d.first_index + d.index_count, rig.mesh.index_count());
+    }
+    return indices;
+  };
+  rig.scene.ride().set_position(0.0);
+  const std::uint64_t ride = drawn(ride_pose(rig.scene));
+  EXPECT_GT(ride, 0u);
+  EXPECT_LT(ride, rig.mesh.index_count());
+  // From far away every chunk is in view, but the ties are beyond the tie distance.
+  OrbitCamera far;
+  far.distance = 2000.0;
+  const std::uint64_t outside = drawn(orbit_pose(rig.scene, far));
+  EXPECT_EQ(outside, rig.mesh.index_count() - rig.scene.ranges().tie_count * VKS_TIE_INDICES);
+}
+
+TEST_F(CoasterTest, every_course_track_renders_with_three_bases) {
+  if (!fs::is_directory(kCourse)) {
+    if (running_in_ci()) FAIL() << "CI=true and the course tracks are missing: " << kCourse;
+    GTEST_SKIP() << "course tracks not found at " << kCourse;
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(kCourse)) {
+    if (entry.path().extension() == ".sp") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    for (vks::BasisType basis :
+         {vks::BasisType::CatmullRom, vks::BasisType::BSpline, vks::BasisType::Natural}) {
+      SCOPED_TRACE(file.filename().string() + " as " + std::string(vks::basis_name(basis)));
+      SceneOptions options;
+      options.track = file;
+      options.basis = basis;
+      Rig rig(context(), options, VkExtent2D{160, 90});
+      EXPECT_GT(rig.mesh.triangle_count(), 0u);
+      const auto image = rig.ride_frame(0.5 * rig.scene.path().length());
+      // Something drawn: the top-left pixel is never the black clear colour.
+      EXPECT_GT(int{image[0]} + image[1] + image[2], 30);
+    }
+  }
+}
+
+TEST_F(CoasterTest, switching_basis_rebuilds_from_the_resident_points_and_bad_switches_change_nothing) {
+  Rig rig(context(), showcase(), VkExtent2D{320, 180});
+  const std::uint64_t points = rig.curve.uploaded_bytes();
+  const std::uint64_t uploaded = context().bytes_uploaded();
+  std::uint64_t tables = 0;
+  for (vks::BasisType basis : {vks::BasisType::BSpline, vks::BasisType::Natural}) {
+    vks::CurveSpec spec = rig.scene.spec();
+    spec.basis = basis;
+    rig.scene.rebuild(spec, rig.scene.tolerance());
+    rig.mesh.build(rig.curve, rig.scene);
+    tables += rig.scene.samples().size() * sizeof(layout::TrackSample);
+    EXPECT_GT(rig.mesh.triangle_count(), 0u);
+    const auto image = rig.ride_frame(100.0);
+    EXPECT_GT(int{image[0]} + image[1] + image[2], 30);
+  }
+  // The control points stayed resident: only the sample tables were uploaded again.
+  EXPECT_EQ(rig.curve.uploaded_bytes(), points);
+  EXPECT_EQ(context().bytes_uploaded() - uploaded, tables);
+  // A closed Bezier curve needs a multiple of 3 points (the showcase has 127): refused, and
+  // the scene keeps the natural spline it had.
+  vks::CurveSpec bad = rig.scene.spec();
+  bad.basis = vks::BasisType::Bezier;
+  EXPECT_THROW(rig.scene.rebuild(bad, rig.scene.tolerance()), vks::TrackError);
+  EXPECT_EQ(rig.scene.spec().basis, vks::BasisType::Natural);
+}
