@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
                              "Recursion depth limit (--recursive)")
       ->capture_default_str()
       ->check(CLI::Range(0, 40));
-  tessellate_cmd->add_option("--backend", tessellate.backend, "Subdivider: cpu or gpu")
+  tessellate_cmd->add_option("--backend", tessellate.backend, "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
+                             "tess (the hardware tessellator, captured)")
       ->capture_default_str();
   tessellate_cmd->add_option("--device", tessellate.device,
                              "GPU backend: the Vulkan device index from 'vkspline info'");

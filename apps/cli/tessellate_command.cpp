@@ -1,5 +1,6 @@
 #include <charconv>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/subdivider.hpp"
+#include "gpu/tessellator.hpp"
 #endif
 
 namespace vks::cli {
@@ -45,6 +47,7 @@ SubdivisionOptions subdivision_options(const TessellateOptions& options) {
 // What the run reports on stderr once the rows are out.
 struct Totals {
   std::size_t at_depth_limit = 0;
+  std::size_t clamped = 0;  // tess: segments that needed more than 2^24 lines
 };
 
 // The writer is created only when the first row is ready, and a run that fails afterwards
@@ -97,21 +100,34 @@ double shortest(float value) {
   return out;
 }
 
+std::unique_ptr<gpu::Context> open_context(const TessellateOptions& options) {
+  gpu::ContextOptions context_options;
+  if (options.device >= 0) {
+    context_options.device_index = static_cast<std::uint32_t>(options.device);
+  }
+  context_options.validation = options.validation;
+  auto context = std::make_unique<gpu::Context>(context_options);
+  std::fprintf(stderr, "gpu: %s\n", context->selection().c_str());
+  return context;
+}
+
+void check_validation(const gpu::Context& context) {
+  if (context.validation_message_count() > 0) {
+    throw std::runtime_error(std::to_string(context.validation_message_count()) +
+                             " Vulkan validation message(s); see above");
+  }
+}
+
 // The same vertices from the GPU subdivider: each curve's points go to the device once, the
 // vertices stream back in the CPU's order as float32 (u included).
 Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& options,
                       const SubdivisionOptions& subdivision, LazyOutput& out) {
-  gpu::ContextOptions context_options;
-  if (options.device >= 0)
-    context_options.device_index = static_cast<std::uint32_t>(options.device);
-  context_options.validation = options.validation;
-  gpu::Context context(context_options);
-  std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
-  gpu::Subdivider subdivider(context);
+  const auto context = open_context(options);
+  gpu::Subdivider subdivider(*context);
   Totals totals;
   for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
     const Spline& spline = loaded.curves[c].spline;
-    const gpu::ResidentCurve resident(context, spline.points());
+    const gpu::ResidentCurve resident(*context, spline.points());
     const gpu::GpuSubdivisionSummary summary =
         subdivider.subdivide(resident, spline.spec(), subdivision,
                              [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
@@ -122,10 +138,28 @@ Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& option
                              });
     totals.at_depth_limit += summary.segments_at_depth_limit;
   }
-  if (context.validation_message_count() > 0) {
-    throw std::runtime_error(std::to_string(context.validation_message_count()) +
-                             " Vulkan validation message(s); see above");
+  check_validation(*context);
+  return totals;
+}
+
+// The same vertices from the hardware tessellator: each segment a patch drawn from the
+// resident points, the tessellation evaluation shader's output captured to a buffer.
+Totals tessellate_tess(const LoadedTrack& loaded, const TessellateOptions& options,
+                       const SubdivisionOptions& subdivision, LazyOutput& out) {
+  const auto context = open_context(options);
+  gpu::Tessellator tessellator(*context);
+  Totals totals;
+  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
+    const Spline& spline = loaded.curves[c].spline;
+    const gpu::ResidentCurve resident(*context, spline.points());
+    const gpu::CurveCapture capture = tessellator.capture_curve(resident, spline.spec(), subdivision);
+    VertexWriter& writer = out.get();
+    for (const gpu::TessVertex& v : capture.polyline()) {
+      writer.row(c, v.segment, shortest(v.u), v.position);
+    }
+    totals.clamped += capture.clamped_segments;
   }
+  check_validation(*context);
   return totals;
 }
 #endif
@@ -135,19 +169,22 @@ Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& option
 int run_tessellate(const TessellateOptions& options) {
   const SubdivisionOptions subdivision = subdivision_options(options);
   const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu or gpu");
+  const bool tess = options.backend == "tess";
+  if (!gpu && !tess && options.backend != "cpu") {
+    throw std::invalid_argument("unknown backend '" + options.backend +
+                                "'; expected cpu, gpu or tess");
   }
 #ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw std::invalid_argument("this vkspline was built without the GPU backend");
+  if (gpu || tess) throw std::invalid_argument("this vkspline was built without the GPU backend");
 #endif
   const LoadedTrack loaded = load_curves(options.curve);
   LazyOutput out(options.out);
   Totals totals;
   try {
 #ifdef VKSPLINE_HAVE_GPU
-    totals = gpu ? tessellate_gpu(loaded, options, subdivision, out)
-                 : tessellate_cpu(loaded, subdivision, out);
+    totals = gpu    ? tessellate_gpu(loaded, options, subdivision, out)
+             : tess ? tessellate_tess(loaded, options, subdivision, out)
+                    : tessellate_cpu(loaded, subdivision, out);
 #else
     totals = tessellate_cpu(loaded, subdivision, out);
 #endif
@@ -160,6 +197,10 @@ int run_tessellate(const TessellateOptions& options) {
                options.curve.track.c_str(), loaded.curves.size(),
                static_cast<unsigned long long>(out.rows()), options.backend.c_str(),
                out.to_stdout() ? "" : " written to ", out.to_stdout() ? "" : options.out.c_str());
+  if (totals.clamped > 0) {
+    std::fprintf(stderr, "warning: %zu segment(s) needed more than 2^24 lines and were clamped\n",
+                 totals.clamped);
+  }
   if (totals.at_depth_limit > 0) {
     std::fprintf(stderr,
                  "warning: the depth limit %u stopped the recursion in %zu segment(s): their "

@@ -138,6 +138,31 @@ case $test_name in
       done
     done
     ;;
+  tess_backend_gives_the_compute_vertices)
+    # The hardware tessellator and the compute subdivider share the bounds and the
+    # evaluation: the same CSV byte for byte, and the CPU reference's rows and u.
+    if ! "$vkspline" info >"$work/info" 2>&1; then
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+      echo "no Vulkan device: skipped"; exit 77
+    fi
+    tracks=("$source_dir/tracks/showcase.json")
+    [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp")
+    for track in "${tracks[@]}"; do
+      for mode in "--max-length 0.5" "--tolerance 0.01"; do
+        for backend in cpu gpu tess; do
+          "$vkspline" tessellate "$track" $mode --backend $backend --validation \
+            --out "$work/$backend.csv" 2>"$work/err" || fail "$backend $track $mode: $(cat "$work/err")"
+        done
+        cmp -s "$work/gpu.csv" "$work/tess.csv" || fail "$track $mode: tess differs from gpu"
+        cut -d, -f1-2 "$work/cpu.csv" >"$work/ck"; cut -d, -f1-2 "$work/tess.csv" >"$work/tk"
+        cmp -s "$work/ck" "$work/tk" || fail "$track $mode: tess rows differ from the cpu's"
+        echo "$track $mode: $(($(wc -l <"$work/tess.csv") - 1)) vertices, tess = gpu"
+      done
+    done
+    "$vkspline" tessellate "$source_dir/tracks/showcase.json" --recursive 1 --backend tess \
+      2>"$work/err" >/dev/null && fail "tess accepted --recursive"
+    grep -q -i 'recursive' "$work/err" || fail "tess --recursive: $(cat "$work/err")"
+    ;;
   info_lists_devices_and_the_chosen_one)
     if ! "$vkspline" info >"$work/info" 2>&1; then
       [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
