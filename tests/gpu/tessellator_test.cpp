@@ -820,7 +820,9 @@ TEST_F(TessellatorTest, tessellation_uploads_no_control_points) {
 
 // Not a check: the figures of docs/TESSELLATION.md (vertices and time per frame of this path
 // against the compute evaluator with as many vertices, on the same curve).
-TEST_F(TessellatorTest, reports_time_per_frame_against_the_compute_evaluator) {
+// Asserts nothing, so it is not part of the suite; run it by hand:
+//   gpu_tests --gtest_also_run_disabled_tests --gtest_filter='*DISABLED_reports_time_per_frame*'
+TEST_F(TessellatorTest, DISABLED_reports_time_per_frame_against_the_compute_evaluator) {
   const fs::path showcase = fs::path(VKS_SOURCE_DIR) / "tracks" / "showcase.json";
   const fs::path good_ride = fs::path(VKS_USC_TRACKS) / "splines" / "goodRide.sp";
   struct Run {
