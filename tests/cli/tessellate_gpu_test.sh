@@ -100,7 +100,7 @@ case $test_name in
     expect_error 'float32' --max-length 1e-60
     "$vkspline" tessellate "$work/t.sp" --tolerance 0.1 --backend quantum 2>"$work/err"
     (($? == 2)) || fail "unknown backend accepted"
-    grep -q 'cpu or gpu' "$work/err" || fail "unknown backend: $(cat "$work/err")"
+    grep -q 'cpu, gpu or tess' "$work/err" || fail "unknown backend: $(cat "$work/err")"
     ;;
   *) fail "unknown test $test_name" ;;
 esac
