@@ -1,4 +1,5 @@
 #include "track_mesh.hpp"
+#include "gpu/curve_constants.hpp"
 
 #include <array>
 #include <cstddef>
@@ -63,17 +64,8 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   // The curve, described exactly as the evaluator describes it (Evaluator::plan): B row by
   // row in float, rounded once from core's double matrix, and the gather rule.
   layout::TrackPush push{};
-  const glm::dmat4 b = basis_matrix(spec.basis, spec.tension);
-  for (int i = 0; i < 4; ++i) {
-    for (int row = 0; row < 4; ++row) push.basis_rows[i][row] = static_cast<float>(b[row][i]);
-  }
-  const GatherRule rule = gather_rule(spec.basis);
-  push.gather_offsets =
-      glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
-  push.gather_stride = rule.stride;
+  gpu::write_curve_constants(push, gpu::curve_constants(spec, curve.point_count()));
   const bool natural = spec.basis == BasisType::Natural;
-  push.source_count =
-      static_cast<std::uint32_t>(natural ? 2 * curve.point_count() : curve.point_count());
   push.ring_count = r.ring_count;
   push.ground_z = static_cast<float>(scene.ground_z());
 

@@ -1,4 +1,5 @@
 #include "gpu/evaluator.hpp"
+#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -160,17 +161,7 @@ Evaluator::Plan Evaluator::plan(const ResidentCurve& curve, const CurveSpec& spe
   p.runs_per_chunk =
       std::min<std::uint64_t>((chunk_rows_ - 1) / run_, max_groups * VKS_WORKGROUP_SIZE);
 
-  // B row by row in float: basis_rows[i][r] = B(i, r), rounded once from the double matrix
-  // that engine/core defines (GLM is column-major: m[column][row]).
-  const glm::dmat4 b = basis_matrix(spec.basis, spec.tension);
-  for (int i = 0; i < 4; ++i) {
-    for (int r = 0; r < 4; ++r) p.push.basis_rows[i][r] = static_cast<float>(b[r][i]);
-  }
-  const GatherRule rule = gather_rule(spec.basis);
-  p.push.gather_offsets =
-      glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
-  p.push.gather_stride = rule.stride;
-  p.push.source_count = static_cast<std::uint32_t>(p.natural ? 2 * n : n);
+  write_curve_constants(p.push, curve_constants(spec, n));
   p.push.samples_per_segment = samples_per_segment;
   p.push.runs_per_segment = static_cast<std::uint32_t>(p.runs_per_segment);
   p.push.final_segment = spec.closed ? std::numeric_limits<std::uint32_t>::max()

@@ -1,4 +1,5 @@
 #include "gpu/subdivider.hpp"
+#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -368,20 +369,7 @@ Subdivider::Plan Subdivider::plan(const ResidentCurve& curve, const CurveSpec& s
   }
 
   layout::SubdivideParams& q = p.params;
-  // B and C = Mbez^-1 B row by row, rounded once from the double matrices of engine/core
-  // (GLM is column-major: m[column][row]).
-  const glm::dmat4 b = basis_matrix(spec.basis, spec.tension);
-  const glm::dmat4 c = glm::inverse(basis_matrix(BasisType::Bezier)) * b;
-  for (int i = 0; i < 4; ++i) {
-    for (int r = 0; r < 4; ++r) {
-      q.basis_rows[i][r] = static_cast<float>(b[r][i]);
-      q.bezier_rows[i][r] = static_cast<float>(c[r][i]);
-    }
-  }
-  const GatherRule rule = gather_rule(spec.basis);
-  q.gather_offsets = glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
-  q.gather_stride = rule.stride;
-  q.source_count = static_cast<std::uint32_t>(p.natural ? 2 * n : n);
+  write_curve_constants(q, curve_constants(spec, n));
   q.segment_count = static_cast<std::uint32_t>(p.segments);
   q.final_vertex = spec.closed ? 0u : 1u;
   q.mode = mode_code(options.mode);

@@ -1,4 +1,5 @@
 #include "gpu/tessellator.hpp"
+#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -512,22 +513,9 @@ Tessellator::Plan Tessellator::plan(const ResidentCurve& curve, const CurveSpec&
   p.max_vertices = options.max_vertices;
 
   layout::TessParams& t = p.params;
-  // B and Z row by row in float: rows[i][r] = M(i, r), rounded once from the double matrix
-  // that engine/core defines (GLM is column-major: m[column][row]).
-  const glm::dmat4 b = basis_matrix(spec.basis, spec.tension);
-  // Bezier point j as weights on G's rows, Z = M_bezier^-1 B: computed as gpu::Subdivider
-  // does, so that both GPU paths see the same Bezier points and count alike.
-  const glm::dmat4 z = glm::inverse(basis_matrix(BasisType::Bezier)) * b;
-  for (int i = 0; i < 4; ++i) {
-    for (int r = 0; r < 4; ++r) {
-      t.basis_rows[i][r] = static_cast<float>(b[r][i]);
-      t.bezier_rows[i][r] = static_cast<float>(z[r][i]);
-    }
-  }
-  const GatherRule rule = gather_rule(spec.basis);
-  t.gather_offsets = glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
-  t.gather_stride = rule.stride;
-  t.source_count = static_cast<std::uint32_t>(p.natural ? 2 * n : n);
+  // The same constants as gpu::Subdivider, so both GPU paths see the same Bezier points and
+  // count alike.
+  write_curve_constants(t, curve_constants(spec, n));
   t.segment_count = p.segments;
   t.closed = spec.closed ? 1u : 0u;
   t.max_level = max_level_;
