@@ -5,8 +5,11 @@ include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
 
 vks_embed_shaders(vkspline_shaders
   SOURCES
+    catmull_rom_pieces.comp
     evaluate.comp
+    evaluate_pieces.comp
     natural_tangents.comp
+    nurbs_pieces.comp
     scan_add.comp
     scan_blocks.comp
     subdivide_count.comp
@@ -16,6 +19,8 @@ vks_embed_shaders(vkspline_shaders
     subdivide_finish.comp
     subdivide_leaves.comp
     subdivide_offsets.comp
+    subdivide_pieces_count.comp
+    subdivide_pieces_emit.comp
     subdivide_split.comp
     write_only.comp
     # the tessellation path (engine/gpu/tessellator)

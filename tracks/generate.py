@@ -173,6 +173,14 @@ def nurbs_circle_7():
     return points, weights, knots
 
 
+def uneven_zigzag():
+    """Points with very uneven spacing: pairs 0.1 apart between jumps of 3. The uniform
+    Catmull-Rom curve overshoots into loops at the close pairs; the centripetal one (alpha 1/2)
+    does not (Yuksel, Schaefer and Keyser 2011)."""
+    return [(0, 0, 0), (1, 2, 0), (1.1, 2.05, 0), (3, 0, 0), (5, 2, 0), (5.1, 2.05, 0), (7, 0, 0),
+            (8, 1, 0)]
+
+
 def number(v):
     """Integral values as 1.0 like the engine's writer; repr is the shortest round-trip form."""
     return repr(float(v))
@@ -187,6 +195,8 @@ def write(filename, name, curves):
         lines.append('      "basis": %s,' % json.dumps(c["basis"]))
         if c["basis"] == "catmull-rom":
             lines.append('      "tension": %s,' % number(c.get("tension", 0.5)))
+            if "alpha" in c:
+                lines.append('      "alpha": %s,' % number(c["alpha"]))
         lines.append('      "closed": %s,' % ("true" if c["closed"] else "false"))
         if "degree" in c:
             lines.append('      "degree": %d,' % c["degree"])
@@ -224,6 +234,12 @@ def main():
         write(filename, name, [{"name": "unit circle", "basis": "nurbs", "closed": False,
                                 "degree": 2, "knots": knots, "weights": weights,
                                 "points": circle}])
+    write("centripetal_zigzag.json", "catmull-rom parameterizations on uneven points",
+          [{"name": "uniform", "basis": "catmull-rom", "closed": False, "points": uneven_zigzag()},
+           {"name": "centripetal", "basis": "catmull-rom", "closed": False, "alpha": 0.5,
+            "points": uneven_zigzag()},
+           {"name": "chordal", "basis": "catmull-rom", "closed": False, "alpha": 1.0,
+            "points": uneven_zigzag()}])
     xs, ys, zs = zip(*points)
     print("showcase: %d points, %.0f m long, x %.0f..%.0f, y %.0f..%.0f, z %.0f..%.0f"
           % (len(points), total, min(xs), max(xs), min(ys), max(ys), min(zs), max(zs)))

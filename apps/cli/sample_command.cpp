@@ -10,6 +10,7 @@
 #include "gpu/context.hpp"
 #include "gpu/evaluator.hpp"
 #include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
 #endif
 #include "core/reference.hpp"
 #include "sample_writer.hpp"
@@ -74,10 +75,11 @@ void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segme
 }
 
 #ifdef VKSPLINE_HAVE_GPU
-// The same rows from the GPU evaluator: the points go to the device once per curve, the
-// rows stream back chunk by chunk, in the CPU's order, as float32.
-void sample_gpu(const LoadedTrack& loaded, const SampleOptions& options, SampleWriter& writer,
-                Progress& progress) {
+// The same rows from the GPU evaluator: each curve's data go to the device once, the rows
+// stream back chunk by chunk, in the CPU's order, as float32. NURBS and parameterized
+// Catmull-Rom curves are evaluated as pieces (gpu::ResidentPieces), derived on the GPU.
+void sample_gpu(const std::vector<ReferenceCurve>& curves, const SampleOptions& options,
+                SampleWriter& writer, Progress& progress) {
   gpu::ContextOptions context_options;
   if (options.device >= 0) context_options.device_index = static_cast<std::uint32_t>(options.device);
   context_options.validation = options.validation;
@@ -85,19 +87,35 @@ void sample_gpu(const LoadedTrack& loaded, const SampleOptions& options, SampleW
   std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
   gpu::Evaluator evaluator(context);
   const auto per_segment = static_cast<std::uint32_t>(options.per_segment);
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
-    const gpu::ResidentCurve resident(context, spline.points());
-    const gpu::SampleGrid grid{spline.segment_count(), per_segment, spline.spec().closed};
-    evaluator.sample(resident, spline.spec(), per_segment,
-                     [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
-                       for (std::size_t i = 0; i < rows.size(); ++i) {
-                         const std::uint64_t row = first + i;
-                         writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position,
-                                    rows[i].derivative);
-                       }
-                       progress.update(writer.rows());
-                     });
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const ReferenceCurve& curve = curves[c];
+    const gpu::SampleGrid grid{curve.segment_count(), per_segment, curve.closed};
+    const gpu::SampleCallback consume = [&](std::span<const gpu::GpuSample> rows,
+                                            std::uint64_t first) {
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::uint64_t row = first + i;
+        writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position, rows[i].derivative);
+      }
+      progress.update(writer.rows());
+    };
+    switch (curve.kind) {
+      case ReferenceCurve::Kind::Uniform: {
+        const gpu::ResidentCurve resident(context, curve.spline->points());
+        evaluator.sample(resident, curve.spline->spec(), per_segment, consume);
+        break;
+      }
+      case ReferenceCurve::Kind::Nurbs: {
+        const auto pieces = gpu::ResidentPieces::nurbs(context, *curve.nurbs, curve.closed);
+        evaluator.sample(pieces, per_segment, consume);
+        break;
+      }
+      case ReferenceCurve::Kind::CatmullRomAlpha: {
+        const gpu::ResidentCurve resident(context, curve.control_points);
+        const auto pieces = gpu::ResidentPieces::catmull_rom(resident, curve.alpha, curve.closed);
+        evaluator.sample(pieces, per_segment, consume);
+        break;
+      }
+    }
   }
   if (context.validation_message_count() > 0) {
     throw std::runtime_error(std::to_string(context.validation_message_count()) +
@@ -158,9 +176,8 @@ int run_sample(const SampleOptions& options) {
   Progress progress(total);
   if (gpu) {
 #ifdef VKSPLINE_HAVE_GPU
-    const LoadedTrack loaded = load_curves(options.curve);
     SampleWriter writer(options.out, format);
-    sample_gpu(loaded, options, writer, progress);
+    sample_gpu(reference.curves, options, writer, progress);
     writer.finish();
 #endif
   } else {

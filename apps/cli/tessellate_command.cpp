@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "core/rational_subdivision.hpp"
 #include "core/reference.hpp"
 #include "core/subdivision.hpp"
 #include "sample_writer.hpp"
@@ -15,6 +16,7 @@
 #ifdef VKSPLINE_HAVE_GPU
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
 #include "gpu/subdivider.hpp"
 #include "gpu/tessellator.hpp"
 #endif
@@ -76,13 +78,15 @@ class LazyOutput {
   std::optional<VertexWriter> writer_;
 };
 
-Totals tessellate_cpu(const LoadedTrack& loaded, const SubdivisionOptions& subdivision,
-                      LazyOutput& out) {
+Totals tessellate_cpu(const std::vector<ReferenceCurve>& curves,
+                      const SubdivisionOptions& subdivision, LazyOutput& out) {
   Totals totals;
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
-    const ReferenceEvaluator ref(spline);
-    const Subdivision result = subdivide(ref, spline.spec().closed, subdivision);
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const ReferenceCurve& curve = curves[c];
+    const Subdivision result =
+        curve.kind == ReferenceCurve::Kind::Uniform
+            ? subdivide(ReferenceEvaluator(*curve.spline), curve.closed, subdivision)
+            : subdivide_pieces(curve.pieces(), curve.closed, subdivision);
     totals.at_depth_limit += result.segments_at_depth_limit;
     for (const SubdivisionVertex& v : result.vertices) out.get().row(c, v.segment, v.u, v.position);
   }
@@ -120,22 +124,36 @@ void check_validation(const gpu::Context& context) {
 
 // The same vertices from the GPU subdivider: each curve's points go to the device once, the
 // vertices stream back in the CPU's order as float32 (u included).
-Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& options,
+Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
                       const SubdivisionOptions& subdivision, LazyOutput& out) {
   const auto context = open_context(options);
   gpu::Subdivider subdivider(*context);
   Totals totals;
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
-    const gpu::ResidentCurve resident(*context, spline.points());
-    const gpu::GpuSubdivisionSummary summary =
-        subdivider.subdivide(resident, spline.spec(), subdivision,
-                             [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
-                               VertexWriter& writer = out.get();
-                               for (const gpu::GpuVertex& v : vertices) {
-                                 writer.row(c, v.segment, shortest(v.u), v.position);
-                               }
-                             });
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const ReferenceCurve& curve = curves[c];
+    const gpu::VertexCallback consume = [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
+      VertexWriter& writer = out.get();
+      for (const gpu::GpuVertex& v : vertices) writer.row(c, v.segment, shortest(v.u), v.position);
+    };
+    gpu::GpuSubdivisionSummary summary;
+    switch (curve.kind) {
+      case ReferenceCurve::Kind::Uniform: {
+        const gpu::ResidentCurve resident(*context, curve.spline->points());
+        summary = subdivider.subdivide(resident, curve.spline->spec(), subdivision, consume);
+        break;
+      }
+      case ReferenceCurve::Kind::Nurbs: {
+        const auto pieces = gpu::ResidentPieces::nurbs(*context, *curve.nurbs, curve.closed);
+        summary = subdivider.subdivide(pieces, subdivision, consume);
+        break;
+      }
+      case ReferenceCurve::Kind::CatmullRomAlpha: {
+        const gpu::ResidentCurve resident(*context, curve.control_points);
+        const auto pieces = gpu::ResidentPieces::catmull_rom(resident, curve.alpha, curve.closed);
+        summary = subdivider.subdivide(pieces, subdivision, consume);
+        break;
+      }
+    }
     totals.at_depth_limit += summary.segments_at_depth_limit;
   }
   check_validation(*context);
@@ -144,13 +162,20 @@ Totals tessellate_gpu(const LoadedTrack& loaded, const TessellateOptions& option
 
 // The same vertices from the hardware tessellator: each segment a patch drawn from the
 // resident points, the tessellation evaluation shader's output captured to a buffer.
-Totals tessellate_tess(const LoadedTrack& loaded, const TessellateOptions& options,
+Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
                        const SubdivisionOptions& subdivision, LazyOutput& out) {
+  for (const ReferenceCurve& curve : curves) {
+    if (curve.kind != ReferenceCurve::Kind::Uniform) {
+      throw std::invalid_argument("curve '" + curve.name + "' is a " + curve.description +
+                                  ": the tessellation-shader path draws uniform cubics; use "
+                                  "--backend gpu (or cpu) for NURBS and parameterized Catmull-Rom");
+    }
+  }
   const auto context = open_context(options);
   gpu::Tessellator tessellator(*context);
   Totals totals;
-  for (std::size_t c = 0; c < loaded.curves.size(); ++c) {
-    const Spline& spline = loaded.curves[c].spline;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const Spline& spline = *curves[c].spline;
     const gpu::ResidentCurve resident(*context, spline.points());
     const gpu::CurveCapture capture = tessellator.capture_curve(resident, spline.spec(), subdivision);
     VertexWriter& writer = out.get();
@@ -177,16 +202,16 @@ int run_tessellate(const TessellateOptions& options) {
 #ifndef VKSPLINE_HAVE_GPU
   if (gpu || tess) throw std::invalid_argument("this vkspline was built without the GPU backend");
 #endif
-  const LoadedTrack loaded = load_curves(options.curve);
+  const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
   LazyOutput out(options.out);
   Totals totals;
   try {
 #ifdef VKSPLINE_HAVE_GPU
-    totals = gpu    ? tessellate_gpu(loaded, options, subdivision, out)
-             : tess ? tessellate_tess(loaded, options, subdivision, out)
-                    : tessellate_cpu(loaded, subdivision, out);
+    totals = gpu    ? tessellate_gpu(loaded.curves, options, subdivision, out)
+             : tess ? tessellate_tess(loaded.curves, options, subdivision, out)
+                    : tessellate_cpu(loaded.curves, subdivision, out);
 #else
-    totals = tessellate_cpu(loaded, subdivision, out);
+    totals = tessellate_cpu(loaded.curves, subdivision, out);
 #endif
     out.finish();
   } catch (...) {

@@ -51,10 +51,12 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
   out.control_points = curve.points;
   if (curve.nurbs && options.basis.empty()) {
     NurbsCurve nurbs = make_nurbs(curve);
+    out.kind = Kind::Nurbs;
     out.closed = curve.spec.closed;
     out.description = "nurbs degree " + std::to_string(nurbs.degree()) +
                       (out.closed ? ", periodic" : ", open");
     out.rational_ = bezier_pieces(nurbs);
+    out.nurbs = std::move(nurbs);
     return out;
   }
   if (curve.alpha > 0.0 && options.basis.empty() && !options.tension) {
@@ -64,6 +66,8 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
     out.description = "catmull-rom alpha " + std::to_string(curve.alpha) +
                       (out.closed ? ", closed" : ", open");
     out.polynomial_ = make_catmull_rom(adjusted);
+    out.kind = Kind::CatmullRomAlpha;
+    out.alpha = curve.alpha;
     return out;
   }
   // A uniform cubic; options naming a basis read any curve's points as that basis.
@@ -74,6 +78,18 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
   out.closed = spline.spec().closed;
   out.description = std::string(basis_name(spline.spec().basis)) + (out.closed ? ", closed" : ", open");
   for (std::size_t k = 0; k < spline.segment_count(); ++k) out.polynomial_.push_back(spline.bezier(k));
+  out.spline = spline;
+  return out;
+}
+
+std::vector<BezierPiece> ReferenceCurve::pieces() const {
+  if (polynomial_.empty()) return rational_;
+  std::vector<BezierPiece> out(polynomial_.size());
+  for (std::size_t k = 0; k < polynomial_.size(); ++k) {
+    out[k].t0 = static_cast<double>(k);
+    out[k].t1 = static_cast<double>(k + 1);
+    for (int j = 0; j < 4; ++j) out[k].points.push_back(Vec4(polynomial_[k][j], 1.0));
+  }
   return out;
 }
 

@@ -44,13 +44,25 @@ LoadedTrack load_curves(const CurveOptions& options);
 // Bezier segments; a NURBS is its rational Bezier pieces (one per non-empty knot span).
 class ReferenceCurve {
  public:
+  enum class Kind {
+    Uniform,          // a uniform cubic: `spline`
+    Nurbs,            // `nurbs`
+    CatmullRomAlpha,  // Catmull-Rom over control_points with knot exponent `alpha` > 0
+  };
   std::string name;
   std::string description;  // "catmull-rom, open" / "nurbs degree 2, periodic"
   bool closed = false;
   std::vector<Vec3> control_points;
+  Kind kind = Kind::Uniform;
+  std::optional<Spline> spline;
+  std::optional<NurbsCurve> nurbs;
+  double alpha = 0.0;
 
   std::size_t segment_count() const { return polynomial_.empty() ? rational_.size() : polynomial_.size(); }
   CurvePoint at(std::size_t segment, double u) const;
+  // The segments as (rational) Bezier pieces, what vks::subdivide_pieces takes (weights 1
+  // for the polynomial kinds).
+  std::vector<BezierPiece> pieces() const;
 
   static ReferenceCurve from(const Curve& curve, const CurveOptions& options);
 

@@ -8,6 +8,7 @@ add_library(engine_core STATIC
   fast_eval.cpp
   lagrange.cpp
   nurbs.cpp
+  rational_subdivision.cpp
   reference.cpp
   ride.cpp
   spline.cpp

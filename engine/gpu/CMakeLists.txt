@@ -11,6 +11,7 @@ add_library(engine_gpu STATIC
   natural_solver.cpp
   pipeline.cpp
   resident_curve.cpp
+  resident_pieces.cpp
   scan.cpp
   subdivider.cpp
   shader_binaries.cpp

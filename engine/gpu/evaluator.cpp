@@ -2,6 +2,7 @@
 #include "gpu/curve_constants.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -17,7 +18,9 @@
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
 #include "gpu/shader_binaries.hpp"
+#include "spirv/evaluate_pieces_comp.h"
 
 namespace vks::gpu {
 namespace {
@@ -50,6 +53,8 @@ struct Evaluator::Pipelines {
   ComputePipeline evaluate;
   ComputePipeline write_only;
   NaturalSolver natural;
+  // evaluate_pieces.comp per degree, built on first use.
+  std::array<std::unique_ptr<ComputePipeline>, VKS_MAX_PIECE_DEGREE + 1> pieces;
 
   const ComputePipeline& get(Kernel kernel) const {
     return kernel == Kernel::WriteOnly ? write_only : evaluate;
@@ -130,7 +135,7 @@ Evaluator::Evaluator(Context& context, const EvaluatorOptions& options)
                                     sizeof(layout::EvaluatePush), specialization),
                     ComputePipeline(context, write_only_spirv(), VKS_EVALUATE_BINDING_COUNT,
                                     sizeof(layout::EvaluatePush), specialization),
-                    NaturalSolver(context)});
+                    NaturalSolver(context), {}});
 }
 
 Evaluator::~Evaluator() = default;
@@ -143,36 +148,89 @@ Evaluator::Plan Evaluator::plan(const ResidentCurve& curve, const CurveSpec& spe
   const std::size_t n = curve.point_count();
   if (auto error = point_count_error(spec.basis, n, spec.closed)) throw SplineError(*error);
   if (!std::isfinite(spec.tension)) throw SplineError("the tension must be a finite number");
+
+  Plan p = grid_plan(segment_count(spec.basis, n, spec.closed), samples_per_segment, spec.closed);
+  p.natural = spec.basis == BasisType::Natural;
+  write_curve_constants(p.push, curve_constants(spec, n));
+  return p;
+}
+
+Evaluator::Plan Evaluator::grid_plan(std::uint64_t segments, std::uint32_t samples_per_segment,
+                                     bool closed) const {
   if (samples_per_segment == 0 || samples_per_segment > kMaxSamplesPerSegment) {
     throw std::invalid_argument("samples per segment must be in 1.." +
                                 std::to_string(kMaxSamplesPerSegment) + ", got " +
                                 std::to_string(samples_per_segment));
   }
-
   Plan p;
   p.run = run_;
-  p.natural = spec.basis == BasisType::Natural;
-  p.grid.segments = segment_count(spec.basis, n, spec.closed);
+  p.grid.segments = segments;
   p.grid.samples_per_segment = samples_per_segment;
-  p.grid.closed = spec.closed;
+  p.grid.closed = closed;
   p.runs_per_segment = (samples_per_segment + run_ - 1) / run_;
   p.total_runs = p.grid.segments * p.runs_per_segment;
   const std::uint64_t max_groups = context_->limits().maxComputeWorkGroupCount[0];
   p.runs_per_chunk =
       std::min<std::uint64_t>((chunk_rows_ - 1) / run_, max_groups * VKS_WORKGROUP_SIZE);
-
-  write_curve_constants(p.push, curve_constants(spec, n));
   p.push.samples_per_segment = samples_per_segment;
   p.push.runs_per_segment = static_cast<std::uint32_t>(p.runs_per_segment);
-  p.push.final_segment = spec.closed ? std::numeric_limits<std::uint32_t>::max()
-                                     : static_cast<std::uint32_t>(p.grid.segments - 1);
+  p.push.final_segment = closed ? std::numeric_limits<std::uint32_t>::max()
+                                : static_cast<std::uint32_t>(p.grid.segments - 1);
   p.push.inv_samples = static_cast<float>(1.0 / samples_per_segment);
   return p;
+}
+
+Evaluator::Plan Evaluator::plan(const ResidentPieces& pieces,
+                                std::uint32_t samples_per_segment) const {
+  if (&pieces.context() != context_) {
+    throw std::invalid_argument("the resident pieces belong to another gpu::Context");
+  }
+  if (pieces.piece_count() == 0) throw SplineError("the curve has no pieces to sample");
+  Plan p = grid_plan(pieces.piece_count(), samples_per_segment, pieces.closed());
+  p.push.gather_stride = static_cast<std::uint32_t>(pieces.degree() + 1);
+  p.push.source_count = static_cast<std::uint32_t>(pieces.piece_count() * (pieces.degree() + 1));
+  return p;
+}
+
+const ComputePipeline& Evaluator::pieces_pipeline(int degree) {
+  if (degree < 1 || degree > VKS_MAX_PIECE_DEGREE) {
+    throw SplineError("pieces of degree " + std::to_string(degree) + " are not supported (1.." +
+                      std::to_string(VKS_MAX_PIECE_DEGREE) + ")");
+  }
+  std::unique_ptr<ComputePipeline>& slot = pipelines_->pieces[static_cast<std::size_t>(degree)];
+  if (!slot) {
+    const std::uint32_t specialization[] = {run_, static_cast<std::uint32_t>(degree)};
+    slot = std::make_unique<ComputePipeline>(*context_, kEvaluatePiecesComp,
+                                             VKS_EVALUATE_BINDING_COUNT,
+                                             sizeof(layout::EvaluatePush), specialization);
+  }
+  return *slot;
 }
 
 SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
                              std::uint32_t samples_per_segment, const SampleCallback& consume) {
   const Plan p = plan(curve, spec, samples_per_segment);
+  try {
+    return stream(p, pipelines_->evaluate, [&](VkCommandBuffer commands, DescriptorPool& descriptors) {
+      if (!p.natural) return curve.points_buffer();
+      return pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
+    }, consume);
+  } catch (...) {
+    // The tangents may not have been computed; recompute next time.
+    if (p.natural) curve.natural_cache().closed.reset();
+    throw;
+  }
+}
+
+SampleGrid Evaluator::sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
+                             const SampleCallback& consume) {
+  const Plan p = plan(pieces, samples_per_segment);
+  return stream(p, pieces_pipeline(pieces.degree()),
+                [&](VkCommandBuffer, DescriptorPool&) { return pieces.pieces_buffer(); }, consume);
+}
+
+SampleGrid Evaluator::stream(const Plan& p, const ComputePipeline& pipeline,
+                             const SourceFunction& prepare_source, const SampleCallback& consume) {
   const std::uint64_t chunks = p.chunk_count();
   const VkDeviceSize capacity = p.max_chunk_rows() * sizeof(GpuSample);
 
@@ -208,18 +266,16 @@ SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
     slot.chunk.reset();
   };
 
-  try {
-    VkBuffer source = curve.points_buffer();
+  {
+    VkBuffer source = VK_NULL_HANDLE;
     for (std::uint64_t c = 0; c < chunks; ++c) {
       Slot& slot = *slots[c % 2];  // its previous chunk (c - 2) was delivered last round
       const Chunk chunk = p.chunk(c);
       slot.commands.begin();
       const VkCommandBuffer commands = slot.commands.get();
-      if (c == 0 && p.natural) {
-        source = pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
-      }
+      if (c == 0) source = prepare_source(commands, descriptors);
       if (slot.set == VK_NULL_HANDLE) {
-        slot.set = descriptors.allocate(pipelines_->evaluate, {source, slot.output.get()});
+        slot.set = descriptors.allocate(pipeline, {source, slot.output.get()});
       }
       if (!direct_readback_) {
         // Write-after-read: this slot's previous copy must have read the buffer first.
@@ -228,7 +284,7 @@ SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
                              nullptr);
       }
       const layout::EvaluatePush push = p.push_for(chunk);
-      pipelines_->evaluate.bind(commands, slot.set, &push);
+      pipeline.bind(commands, slot.set, &push);
       vkCmdDispatch(commands, Plan::group_count(chunk), 1, 1);
       const VkDeviceSize bytes = chunk.row_count * sizeof(GpuSample);
       if (direct_readback_) {
@@ -248,12 +304,18 @@ SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
       if (c > 0) deliver(*slots[(c - 1) % 2]);
     }
     if (chunks > 0) deliver(*slots[(chunks - 1) % 2]);
-  } catch (...) {
-    // The tangents may not have been computed; recompute next time.
-    if (p.natural) curve.natural_cache().closed.reset();
-    throw;
   }
   return p.grid;
+}
+
+std::vector<GpuSample> Evaluator::sample_all(const ResidentPieces& pieces,
+                                             std::uint32_t samples_per_segment) {
+  std::vector<GpuSample> out;
+  sample(pieces, samples_per_segment, [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
+    if (first_row != out.size()) throw std::logic_error("chunks arrived out of order");
+    out.insert(out.end(), rows.begin(), rows.end());
+  });
+  return out;
 }
 
 std::vector<GpuSample> Evaluator::sample_all(const ResidentCurve& curve, const CurveSpec& spec,
@@ -271,8 +333,7 @@ DispatchTiming Evaluator::time_dispatch(const ResidentCurve& curve, const CurveS
                                         std::uint32_t samples_per_segment, Kernel kernel,
                                         int repetitions) {
   const Plan p = plan(curve, spec, samples_per_segment);
-  const ComputePipeline& pipeline = pipelines_->get(kernel);
-  DescriptorPool descriptors(*context_, 2, 5);
+  DescriptorPool descriptors(*context_, 1, 3);
   VkBuffer source = curve.points_buffer();
   if (p.natural) {
     try {
@@ -284,6 +345,21 @@ DispatchTiming Evaluator::time_dispatch(const ResidentCurve& curve, const CurveS
       throw;
     }
   }
+  return time_plan(p, pipelines_->get(kernel), source, repetitions);
+}
+
+DispatchTiming Evaluator::time_dispatch(const ResidentPieces& pieces,
+                                        std::uint32_t samples_per_segment, Kernel kernel,
+                                        int repetitions) {
+  const Plan p = plan(pieces, samples_per_segment);
+  const ComputePipeline& pipeline =
+      kernel == Kernel::WriteOnly ? pipelines_->write_only : pieces_pipeline(pieces.degree());
+  return time_plan(p, pipeline, pieces.pieces_buffer(), repetitions);
+}
+
+DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeline,
+                                    VkBuffer source, int repetitions) {
+  DescriptorPool descriptors(*context_, 1, 2);
   const Buffer output(*context_, p.max_chunk_rows() * sizeof(GpuSample),
                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
   const VkDescriptorSet set = descriptors.allocate(pipeline, {source, output.get()});

@@ -15,8 +15,11 @@
 
 namespace vks::gpu {
 
+class ComputePipeline;
 class Context;
+class DescriptorPool;
 class ResidentCurve;
+class ResidentPieces;
 
 // One output row: position p(u) and first derivative dp/du, float32 (24 bytes).
 using GpuSample = layout::GpuSample;
@@ -106,14 +109,35 @@ class Evaluator {
                                std::uint32_t samples_per_segment, Kernel kernel = Kernel::Evaluate,
                                int repetitions = 1);
 
+  // The same for pieces (NURBS, parameterized Catmull-Rom: gpu::ResidentPieces): segment k
+  // is piece k, u its own parameter in [0, 1], dC/du with respect to it; the rows of the CPU
+  // reference's rational de Casteljau (vks::rational_de_casteljau) at the same u. Nothing is
+  // uploaded. Throws std::invalid_argument for N out of range or pieces of another context.
+  SampleGrid sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
+                    const SampleCallback& consume);
+  std::vector<GpuSample> sample_all(const ResidentPieces& pieces, std::uint32_t samples_per_segment);
+  // Kernel::WriteOnly times the same write-only shader as for the uniform cubics (the rows
+  // and their stores are the same).
+  DispatchTiming time_dispatch(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
+                               Kernel kernel = Kernel::Evaluate, int repetitions = 1);
+
   VkDeviceSize chunk_bytes() const { return chunk_rows_ * sizeof(GpuSample); }
   std::uint32_t samples_per_invocation() const { return run_; }
   bool direct_readback() const { return direct_readback_; }
 
  private:
   struct Plan;
+  // Called once, inside the first chunk's command buffer: the buffer the kernel reads.
+  using SourceFunction = std::function<VkBuffer(VkCommandBuffer, DescriptorPool&)>;
   Plan plan(const ResidentCurve& curve, const CurveSpec& spec,
             std::uint32_t samples_per_segment) const;
+  Plan plan(const ResidentPieces& pieces, std::uint32_t samples_per_segment) const;
+  Plan grid_plan(std::uint64_t segments, std::uint32_t samples_per_segment, bool closed) const;
+  const ComputePipeline& pieces_pipeline(int degree);
+  SampleGrid stream(const Plan& plan, const ComputePipeline& pipeline,
+                    const SourceFunction& prepare_source, const SampleCallback& consume);
+  DispatchTiming time_plan(const Plan& plan, const ComputePipeline& pipeline, VkBuffer source,
+                           int repetitions);
 
   Context* context_;
   std::uint32_t run_;

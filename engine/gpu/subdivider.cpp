@@ -2,6 +2,7 @@
 #include "gpu/curve_constants.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -20,6 +21,7 @@
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
 #include "gpu/scan.hpp"
 
 // The generated headers define internal-linkage arrays: only this file includes these.
@@ -30,6 +32,8 @@
 #include "spirv/subdivide_finish_comp.h"
 #include "spirv/subdivide_leaves_comp.h"
 #include "spirv/subdivide_offsets_comp.h"
+#include "spirv/subdivide_pieces_count_comp.h"
+#include "spirv/subdivide_pieces_emit_comp.h"
 #include "spirv/subdivide_split_comp.h"
 
 namespace vks::gpu {
@@ -153,6 +157,10 @@ layout::SubdivideHeader read_header_of(const Buffer& header) {
 // ---------------------------------------------------------------------------------------
 
 struct Subdivider::Plan {
+  // The input: a uniform cubic (curve, spec) or pieces.
+  const ResidentCurve* curve = nullptr;
+  CurveSpec spec;
+  const ResidentPieces* pieces = nullptr;
   layout::SubdivideParams params{};
   SubdivisionMode mode = SubdivisionMode::MaxLength;
   bool natural = false;
@@ -162,12 +170,19 @@ struct Subdivider::Plan {
   std::uint64_t max_vertices = 0;
 };
 
+struct Subdivider::PieceStage {
+  ComputePipeline count;
+  ComputePipeline emit;
+};
+
 struct Subdivider::Pipelines {
   NaturalSolver natural;
   ExclusiveScan scan;
   ComputePipeline count;
   ComputePipeline finish;
   ComputePipeline emit;
+  // Pieces (subdivide_pieces_*.comp) per degree, built on first use.
+  std::array<std::unique_ptr<PieceStage>, VKS_MAX_PIECE_DEGREE + 1> pieces;
   // Recursive mode, built on its first use (five more shader compilations).
   struct Recursive {
     ComputePipeline split;
@@ -336,7 +351,7 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options)
       ComputePipeline(context, kSubdivideFinishComp, VKS_FINISH_BINDING_COUNT, 0, specialization),
       ComputePipeline(context, kSubdivideEmitComp, VKS_EMIT_BINDING_COUNT,
                       sizeof(layout::SubdividePush), specialization),
-      nullptr});
+      {}, nullptr});
 }
 
 Subdivider::~Subdivider() = default;
@@ -357,6 +372,8 @@ Subdivider::Plan Subdivider::plan(const ResidentCurve& curve, const CurveSpec& s
   }
 
   Plan p;
+  p.curve = &curve;
+  p.spec = spec;
   p.mode = options.mode;
   p.natural = spec.basis == BasisType::Natural;
   p.closed = spec.closed;
@@ -368,10 +385,44 @@ Subdivider::Plan Subdivider::plan(const ResidentCurve& curve, const CurveSpec& s
                             " segments needs more counts than one storage buffer holds");
   }
 
+  write_curve_constants(p.params, curve_constants(spec, n));
+  fill_mode(p, options);
+  return p;
+}
+
+Subdivider::Plan Subdivider::plan(const ResidentPieces& pieces,
+                                  const SubdivisionOptions& options) const {
+  if (&pieces.context() != context_) {
+    throw std::invalid_argument("the resident pieces belong to another gpu::Context");
+  }
+  validate(options);
+  if (options.mode == SubdivisionMode::Recursive) {
+    throw std::invalid_argument(
+        "the GPU subdivides NURBS and parameterized Catmull-Rom curves by max-length, flatness "
+        "or screen flatness; the recursive mode is for the uniform cubics");
+  }
+  if (pieces.piece_count() == 0) throw SplineError("the curve has no pieces to subdivide");
+  Plan p;
+  p.pieces = &pieces;
+  p.mode = options.mode;
+  p.closed = pieces.closed();
+  p.segments = pieces.piece_count();
+  p.entries = p.segments + (p.closed ? 0 : 1);
+  p.max_vertices = options.max_vertices;
+  if (p.entries * sizeof(std::uint32_t) > context_->limits().maxStorageBufferRange) {
+    throw std::length_error("a curve of " + std::to_string(p.segments) +
+                            " pieces needs more counts than one storage buffer holds");
+  }
+  p.params.gather_stride = static_cast<std::uint32_t>(pieces.degree() + 1);
+  p.params.source_count = static_cast<std::uint32_t>(p.segments * (pieces.degree() + 1));
+  fill_mode(p, options);
+  return p;
+}
+
+void Subdivider::fill_mode(Plan& p, const SubdivisionOptions& options) const {
   layout::SubdivideParams& q = p.params;
-  write_curve_constants(q, curve_constants(spec, n));
   q.segment_count = static_cast<std::uint32_t>(p.segments);
-  q.final_vertex = spec.closed ? 0u : 1u;
+  q.final_vertex = p.closed ? 0u : 1u;
   q.mode = mode_code(options.mode);
   q.max_depth = options.max_depth;
   q.capacity = VKS_SCAN_SATURATED;
@@ -399,13 +450,43 @@ Subdivider::Plan Subdivider::plan(const ResidentCurve& curve, const CurveSpec& s
       break;
     }
   }
-  return p;
 }
 
-VkBuffer Subdivider::prepare_source(VkCommandBuffer commands, const ResidentCurve& curve,
-                                    const CurveSpec& spec, DescriptorPool& descriptors) {
-  if (spec.basis != BasisType::Natural) return curve.points_buffer();
-  return pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
+VkBuffer Subdivider::prepare_source(VkCommandBuffer commands, const Plan& plan,
+                                    DescriptorPool& descriptors) {
+  if (plan.pieces != nullptr) return plan.pieces->pieces_buffer();
+  if (!plan.natural) return plan.curve->points_buffer();
+  return pipelines_->natural.prepare(commands, *plan.curve, plan.spec.closed, descriptors);
+}
+
+void Subdivider::forget_source(const Plan& plan) const {
+  // The tangents may not have been computed; recompute next time.
+  if (plan.natural) plan.curve->natural_cache().closed.reset();
+}
+
+const ComputePipeline& Subdivider::count_pipeline(const Plan& plan) {
+  return plan.pieces != nullptr ? piece_stage(plan.pieces->degree()).count : pipelines_->count;
+}
+
+const ComputePipeline& Subdivider::emit_pipeline(const Plan& plan) {
+  return plan.pieces != nullptr ? piece_stage(plan.pieces->degree()).emit : pipelines_->emit;
+}
+
+Subdivider::PieceStage& Subdivider::piece_stage(int degree) {
+  if (degree < 1 || degree > VKS_MAX_PIECE_DEGREE) {
+    throw SplineError("pieces of degree " + std::to_string(degree) + " are not supported (1.." +
+                      std::to_string(VKS_MAX_PIECE_DEGREE) + ")");
+  }
+  std::unique_ptr<PieceStage>& slot = pipelines_->pieces[static_cast<std::size_t>(degree)];
+  if (!slot) {
+    const std::uint32_t specialization[] = {run_, static_cast<std::uint32_t>(degree)};
+    slot.reset(new PieceStage{
+        ComputePipeline(*context_, kSubdividePiecesCountComp, VKS_COUNT_BINDING_COUNT,
+                        sizeof(layout::SubdividePush), specialization),
+        ComputePipeline(*context_, kSubdividePiecesEmitComp, VKS_EMIT_BINDING_COUNT,
+                        sizeof(layout::SubdividePush), specialization)});
+  }
+  return *slot;
 }
 
 void Subdivider::dispatch_items(VkCommandBuffer commands, const ComputePipeline& pipeline,
@@ -435,13 +516,14 @@ std::unique_ptr<Subdivider::BoundedRun> Subdivider::start_bounded(const Plan& pl
 
 // count -> scan -> finish. Ends with the header visible to the indirect dispatch, compute
 // and the host.
-void Subdivider::record_bounded_counts(VkCommandBuffer commands, BoundedRun& run) const {
+void Subdivider::record_bounded_counts(VkCommandBuffer commands, BoundedRun& run) {
   const Pipelines& p = *pipelines_;
+  const ComputePipeline& count = count_pipeline(*run.plan);
   const VkDescriptorSet count_set = run.descriptors.allocate(
-      p.count, {run.params.get(), run.source, run.counts.get(), run.header.get()});
+      count, {run.params.get(), run.source, run.counts.get(), run.header.get()});
   layout::SubdividePush push{};
   push.count = static_cast<std::uint32_t>(run.plan->entries);
-  dispatch_items(commands, p.count, count_set, push, run.plan->entries);
+  dispatch_items(commands, count, count_set, push, run.plan->entries);
   compute_barrier(commands);
   run.scan = p.scan.record(commands, run.counts.get(), run.plan->entries);
   const VkDescriptorSet finish_set = run.descriptors.allocate(
@@ -454,8 +536,6 @@ void Subdivider::record_bounded_counts(VkCommandBuffer commands, BoundedRun& run
 // --- Recursive mode ----------------------------------------------------------------------
 
 std::unique_ptr<Subdivider::RecursiveRun> Subdivider::run_recursive(const Plan& plan,
-                                                                    const ResidentCurve& curve,
-                                                                    const CurveSpec& spec,
                                                                     std::uint64_t capacity,
                                                                     Submitter& submitter) {
   if (!pipelines_->recursive) {
@@ -519,7 +599,7 @@ std::unique_ptr<Subdivider::RecursiveRun> Subdivider::run_recursive(const Plan& 
   }
   DescriptorPool& first_pool = run->pool(*context_, 2);  // natural, split
   submitter.submit([&](VkCommandBuffer cb) {
-    run->source = prepare_source(cb, curve, spec, first_pool);
+    run->source = prepare_source(cb, plan, first_pool);
     vkCmdFillBuffer(cb, run->limit.get(), 0, VK_WHOLE_SIZE, 0);
     memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
@@ -603,18 +683,19 @@ std::unique_ptr<Subdivider::RecursiveRun> Subdivider::run_recursive(const Plan& 
 // Exactly one of bounded / recursive is set.
 void Subdivider::record_emit(VkCommandBuffer commands, BoundedRun* bounded, RecursiveRun* recursive,
                              std::uint64_t chunk_first, std::uint64_t chunk_count,
-                             EmitTarget& target) const {
+                             EmitTarget& target) {
   layout::SubdividePush push{};
   push.chunk_first = static_cast<std::uint32_t>(chunk_first);
   push.chunk_count = static_cast<std::uint32_t>(chunk_count);
   if (bounded != nullptr) {
+    const ComputePipeline& emit = emit_pipeline(*bounded->plan);
     if (target.sets.empty()) {
       target.sets.push_back(bounded->descriptors.allocate(
-          pipelines_->emit, {bounded->params.get(), bounded->source, bounded->counts.get(),
-                             bounded->header.get(), target.output}));
+          emit, {bounded->params.get(), bounded->source, bounded->counts.get(),
+                 bounded->header.get(), target.output}));
     }
     push.count = push.chunk_count;
-    dispatch_items(commands, pipelines_->emit, target.sets[0], push, chunk_count);
+    dispatch_items(commands, emit, target.sets[0], push, chunk_count);
     return;
   }
   const Pipelines::Recursive& rp = *pipelines_->recursive;
@@ -664,20 +745,29 @@ GpuSubdivisionSummary Subdivider::check_total(const Plan& plan,
 GpuSubdivisionSummary Subdivider::subdivide(const ResidentCurve& curve, const CurveSpec& spec,
                                             const SubdivisionOptions& options,
                                             const VertexCallback& consume) {
-  const Plan p = plan(curve, spec, options);
+  return stream(plan(curve, spec, options), consume);
+}
+
+GpuSubdivisionSummary Subdivider::subdivide(const ResidentPieces& pieces,
+                                            const SubdivisionOptions& options,
+                                            const VertexCallback& consume) {
+  return stream(plan(pieces, options), consume);
+}
+
+GpuSubdivisionSummary Subdivider::stream(const Plan& p, const VertexCallback& consume) {
   try {
     Submitter submitter(*context_, false);
     std::unique_ptr<BoundedRun> bounded;
     std::unique_ptr<RecursiveRun> recursive;
     GpuSubdivisionSummary summary;
     if (p.mode == SubdivisionMode::Recursive) {
-      recursive = run_recursive(p, curve, spec, VKS_SCAN_SATURATED, submitter);
+      recursive = run_recursive(p, VKS_SCAN_SATURATED, submitter);
       summary = check_total(p, read_header_of(recursive->header),
                             static_cast<std::uint32_t>(recursive->levels.size()));
     } else {
       bounded = start_bounded(p, VKS_SCAN_SATURATED);
       submitter.submit([&](VkCommandBuffer cb) {
-        bounded->source = prepare_source(cb, curve, spec, bounded->descriptors);
+        bounded->source = prepare_source(cb, p, bounded->descriptors);
         record_bounded_counts(cb, *bounded);
       });
       summary = check_total(p, read_header_of(bounded->header), 0);
@@ -745,8 +835,7 @@ GpuSubdivisionSummary Subdivider::subdivide(const ResidentCurve& curve, const Cu
     if (chunks > 0) deliver(*slots[(chunks - 1) % 2]);
     return summary;
   } catch (...) {
-    // The tangents may not have been computed; recompute next time.
-    if (p.natural) curve.natural_cache().closed.reset();
+    forget_source(p);
     throw;
   }
 }
@@ -754,9 +843,19 @@ GpuSubdivisionSummary Subdivider::subdivide(const ResidentCurve& curve, const Cu
 std::vector<GpuVertex> Subdivider::subdivide_all(const ResidentCurve& curve, const CurveSpec& spec,
                                                  const SubdivisionOptions& options,
                                                  GpuSubdivisionSummary* summary) {
+  return collect(plan(curve, spec, options), summary);
+}
+
+std::vector<GpuVertex> Subdivider::subdivide_all(const ResidentPieces& pieces,
+                                                 const SubdivisionOptions& options,
+                                                 GpuSubdivisionSummary* summary) {
+  return collect(plan(pieces, options), summary);
+}
+
+std::vector<GpuVertex> Subdivider::collect(const Plan& p, GpuSubdivisionSummary* summary) {
   std::vector<GpuVertex> out;
-  const GpuSubdivisionSummary s = subdivide(
-      curve, spec, options, [&](std::span<const GpuVertex> vertices, std::uint64_t first) {
+  const GpuSubdivisionSummary s = stream(
+      p, [&](std::span<const GpuVertex> vertices, std::uint64_t first) {
         if (first != out.size()) throw std::logic_error("chunks arrived out of order");
         out.insert(out.end(), vertices.begin(), vertices.end());
       });
@@ -768,7 +867,18 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentCurve& curve, cons
                                                 const SubdivisionOptions& options,
                                                 std::uint64_t capacity,
                                                 GpuSubdivisionSummary* summary) {
-  const Plan p = plan(curve, spec, options);
+  return resident(plan(curve, spec, options), capacity, summary);
+}
+
+ResidentPolyline Subdivider::subdivide_resident(const ResidentPieces& pieces,
+                                                const SubdivisionOptions& options,
+                                                std::uint64_t capacity,
+                                                GpuSubdivisionSummary* summary) {
+  return resident(plan(pieces, options), capacity, summary);
+}
+
+ResidentPolyline Subdivider::resident(const Plan& p, std::uint64_t capacity,
+                                      GpuSubdivisionSummary* summary) {
   if (capacity == 0) throw std::invalid_argument("a resident polyline needs a capacity above 0");
   const std::uint64_t max_capacity = std::min<std::uint64_t>(
       context_->limits().maxStorageBufferRange / sizeof(GpuVertex), VKS_SCAN_SATURATED - 1);
@@ -801,7 +911,7 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentCurve& curve, cons
   try {
     Submitter submitter(*context_, false);
     if (p.mode == SubdivisionMode::Recursive) {
-      std::unique_ptr<RecursiveRun> run = run_recursive(p, curve, spec, capacity, submitter);
+      std::unique_ptr<RecursiveRun> run = run_recursive(p, capacity, submitter);
       const layout::SubdivideHeader header = read_header_of(run->header);
       if (summary != nullptr) {
         *summary = check_total(p, header, static_cast<std::uint32_t>(run->levels.size()));
@@ -816,16 +926,17 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentCurve& curve, cons
       // emit pass dispatched indirectly over the vertex count the GPU found.
       std::unique_ptr<BoundedRun> run = start_bounded(p, capacity);
       submitter.submit([&](VkCommandBuffer cb) {
-        run->source = prepare_source(cb, curve, spec, run->descriptors);
+        run->source = prepare_source(cb, p, run->descriptors);
         record_bounded_counts(cb, *run);
+        const ComputePipeline& emit = emit_pipeline(p);
         if (target.sets.empty()) {
           target.sets.push_back(run->descriptors.allocate(
-              pipelines_->emit, {run->params.get(), run->source, run->counts.get(),
-                                 run->header.get(), target.output}));
+              emit, {run->params.get(), run->source, run->counts.get(), run->header.get(),
+                     target.output}));
         }
         layout::SubdividePush push{};
         push.chunk_count = static_cast<std::uint32_t>(capacity);
-        pipelines_->emit.bind(cb, target.sets[0], &push);
+        emit.bind(cb, target.sets[0], &push);
         vkCmdDispatchIndirect(cb, run->header.get(), offsetof(layout::SubdivideHeader, dispatch_x));
         final_barrier(cb);
       });
@@ -841,7 +952,7 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentCurve& curve, cons
       out.header_ = std::move(run->header);
     }
   } catch (...) {
-    if (p.natural) curve.natural_cache().closed.reset();
+    forget_source(p);
     throw;
   }
   return out;
@@ -849,14 +960,21 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentCurve& curve, cons
 
 SubdivisionTiming Subdivider::time_dispatch(const ResidentCurve& curve, const CurveSpec& spec,
                                             const SubdivisionOptions& options, int repetitions) {
-  const Plan p = plan(curve, spec, options);
+  return time_plan(plan(curve, spec, options), repetitions);
+}
+
+SubdivisionTiming Subdivider::time_dispatch(const ResidentPieces& pieces,
+                                            const SubdivisionOptions& options, int repetitions) {
+  return time_plan(plan(pieces, options), repetitions);
+}
+
+SubdivisionTiming Subdivider::time_plan(const Plan& p, int repetitions) {
   if (p.natural) {
     DescriptorPool descriptors(*context_, 1, VKS_NATURAL_BINDING_COUNT);
     try {
-      context_->submit_and_wait(
-          [&](VkCommandBuffer cb) { prepare_source(cb, curve, spec, descriptors); });
+      context_->submit_and_wait([&](VkCommandBuffer cb) { prepare_source(cb, p, descriptors); });
     } catch (...) {
-      curve.natural_cache().closed.reset();
+      forget_source(p);
       throw;
     }
   }
@@ -871,12 +989,12 @@ SubdivisionTiming Subdivider::time_dispatch(const ResidentCurve& curve, const Cu
     std::unique_ptr<RecursiveRun> recursive;
     GpuSubdivisionSummary summary;
     if (p.mode == SubdivisionMode::Recursive) {
-      recursive = run_recursive(p, curve, spec, VKS_SCAN_SATURATED, submitter);
+      recursive = run_recursive(p, VKS_SCAN_SATURATED, submitter);
       summary = check_total(p, read_header_of(recursive->header), 0);
     } else {
       bounded = start_bounded(p, VKS_SCAN_SATURATED);
       submitter.submit([&](VkCommandBuffer cb) {
-        bounded->source = prepare_source(cb, curve, spec, bounded->descriptors);
+        bounded->source = prepare_source(cb, p, bounded->descriptors);
         record_bounded_counts(cb, *bounded);
       });
       summary = check_total(p, read_header_of(bounded->header), 0);

@@ -24,6 +24,7 @@ class ComputePipeline;
 class Context;
 class DescriptorPool;
 class ResidentCurve;
+class ResidentPieces;
 
 // One output vertex: segment, u (float32) and p(u) (float32), 20 bytes.
 using GpuVertex = layout::GpuVertex;
@@ -140,6 +141,21 @@ class Subdivider {
   SubdivisionTiming time_dispatch(const ResidentCurve& curve, const CurveSpec& spec,
                                   const SubdivisionOptions& options, int repetitions = 1);
 
+  // The same four for pieces (NURBS, parameterized Catmull-Rom: gpu::ResidentPieces), in the
+  // bounded modes (MaxLength, Flatness, ScreenFlatness) with the rational bounds of
+  // core/rational_subdivision.hpp: segment k is piece k, the vertices those of
+  // vks::subdivide_pieces. Recursive mode throws std::invalid_argument.
+  GpuSubdivisionSummary subdivide(const ResidentPieces& pieces, const SubdivisionOptions& options,
+                                  const VertexCallback& consume);
+  std::vector<GpuVertex> subdivide_all(const ResidentPieces& pieces,
+                                       const SubdivisionOptions& options,
+                                       GpuSubdivisionSummary* summary = nullptr);
+  ResidentPolyline subdivide_resident(const ResidentPieces& pieces,
+                                      const SubdivisionOptions& options, std::uint64_t capacity,
+                                      GpuSubdivisionSummary* summary = nullptr);
+  SubdivisionTiming time_dispatch(const ResidentPieces& pieces, const SubdivisionOptions& options,
+                                  int repetitions = 1);
+
   VkDeviceSize chunk_bytes() const { return chunk_vertices_ * sizeof(GpuVertex); }
   bool direct_readback() const { return direct_readback_; }
 
@@ -156,17 +172,27 @@ class Subdivider {
 
   Plan plan(const ResidentCurve& curve, const CurveSpec& spec,
             const SubdivisionOptions& options) const;
-  VkBuffer prepare_source(VkCommandBuffer commands, const ResidentCurve& curve,
-                          const CurveSpec& spec, DescriptorPool& descriptors);
+  Plan plan(const ResidentPieces& pieces, const SubdivisionOptions& options) const;
+  void fill_mode(Plan& plan, const SubdivisionOptions& options) const;
+  VkBuffer prepare_source(VkCommandBuffer commands, const Plan& plan, DescriptorPool& descriptors);
+  void forget_source(const Plan& plan) const;
+  const ComputePipeline& count_pipeline(const Plan& plan);
+  const ComputePipeline& emit_pipeline(const Plan& plan);
+  struct PieceStage;
+  PieceStage& piece_stage(int degree);
+  GpuSubdivisionSummary stream(const Plan& plan, const VertexCallback& consume);
+  std::vector<GpuVertex> collect(const Plan& plan, GpuSubdivisionSummary* summary);
+  ResidentPolyline resident(const Plan& plan, std::uint64_t capacity,
+                            GpuSubdivisionSummary* summary);
+  SubdivisionTiming time_plan(const Plan& plan, int repetitions);
   void dispatch_items(VkCommandBuffer commands, const ComputePipeline& pipeline,
                       VkDescriptorSet set, layout::SubdividePush push, std::uint64_t items) const;
   std::unique_ptr<BoundedRun> start_bounded(const Plan& plan, std::uint64_t capacity) const;
-  void record_bounded_counts(VkCommandBuffer commands, BoundedRun& run) const;
-  std::unique_ptr<RecursiveRun> run_recursive(const Plan& plan, const ResidentCurve& curve,
-                                              const CurveSpec& spec, std::uint64_t capacity,
+  void record_bounded_counts(VkCommandBuffer commands, BoundedRun& run);
+  std::unique_ptr<RecursiveRun> run_recursive(const Plan& plan, std::uint64_t capacity,
                                               Submitter& submitter);
   void record_emit(VkCommandBuffer commands, BoundedRun* bounded, RecursiveRun* recursive,
-                   std::uint64_t chunk_first, std::uint64_t chunk_count, EmitTarget& target) const;
+                   std::uint64_t chunk_first, std::uint64_t chunk_count, EmitTarget& target);
   GpuSubdivisionSummary check_total(const Plan& plan, const layout::SubdivideHeader& header,
                                     std::uint32_t levels) const;
 

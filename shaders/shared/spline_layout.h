@@ -264,6 +264,52 @@ struct SubdividePush {
   uint pad0;
 };
 
+// ---- Pieces: NURBS and parameterized Catmull-Rom (gpu::ResidentPieces) ----
+//
+// A curve that is not a uniform cubic reaches the GPU passes as pieces: piece i is a
+// rational Bezier curve of degree p with homogeneous control points Q_i0 .. Q_ip (xyz = w P,
+// w), u in [0, 1]. The pieces are derived on the GPU, once, from data uploaded once:
+//
+//   NURBS:  homogeneous points vec4[n] = (w x, w y, w z, w), float32
+//           knots            vec2[n + p + 1] = (hi, lo): hi = float(t), lo = float(t - hi),
+//                            so a knot difference is accurate to the difference, not to t
+//           spans            uint[P]: the knot index k of piece i (u_k < u_k+1)
+//        |  nurbs_pieces.comp: Q_ij = the blossom f(u_k^(p-j), u_k+1^j) by de Boor's
+//        v  triangle (every step a convex combination of the homogeneous points)
+//   Catmull-Rom, alpha > 0: the resident points vec4[n] of ResidentCurve
+//        |  catmull_rom_pieces.comp: the Barry-Goldman cubic's Bezier points (w = 1)
+//        v
+//   pieces  vec4[P * (p + 1)]: Q_ij at i (p + 1) + j
+//        |  evaluate_pieces.comp (EvaluatePush; gather_stride = p + 1), or
+//        v  subdivide_pieces_count.comp / subdivide_pieces_emit.comp (SubdivideParams)
+//   samples / vertices, as for the uniform cubics
+//
+// The degree is a specialization constant (VKS_SPEC_DEGREE) of every pieces pass: the
+// loops over control points unroll and the points stay in registers.
+#define VKS_MAX_PIECE_DEGREE 7
+#define VKS_MAX_PIECE_POINTS (VKS_MAX_PIECE_DEGREE + 1)
+#define VKS_SPEC_DEGREE 1
+
+// Bindings of nurbs_pieces.comp (set 0).
+#define VKS_NURBS_BINDING_POINTS 0
+#define VKS_NURBS_BINDING_KNOTS 1
+#define VKS_NURBS_BINDING_SPANS 2
+#define VKS_NURBS_BINDING_PIECES 3
+#define VKS_NURBS_BINDING_COUNT 4
+
+// Bindings of catmull_rom_pieces.comp (set 0).
+#define VKS_CR_BINDING_POINTS 0
+#define VKS_CR_BINDING_PIECES 1
+#define VKS_CR_BINDING_COUNT 2
+
+// Push constants of nurbs_pieces.comp and catmull_rom_pieces.comp.
+struct PiecesPush {
+  uint piece_count;
+  uint point_count;
+  uint closed;  // catmull_rom_pieces.comp: 1 when point indices wrap
+  float alpha;  // catmull_rom_pieces.comp: the parameterization exponent (0, 1]
+};
+
 // ---- The tessellation path (engine/gpu/tessellator.*, shaders/tess_*) ----
 //
 //   gather source (as evaluate.comp: the points, or Natural's p, D list)

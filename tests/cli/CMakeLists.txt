@@ -21,7 +21,9 @@ if(NOT TARGET engine_gpu)
   return()
 endif()
 foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_one
-             tess_backend_gives_the_compute_vertices)
+             tess_backend_gives_the_compute_vertices
+             gpu_backend_samples_nurbs_and_parameterized_catmull_rom
+             gpu_tessellates_nurbs_and_parameterized_catmull_rom)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS})

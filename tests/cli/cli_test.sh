@@ -163,6 +163,56 @@ case $test_name in
       2>"$work/err" >/dev/null && fail "tess accepted --recursive"
     grep -q -i 'recursive' "$work/err" || fail "tess --recursive: $(cat "$work/err")"
     ;;
+  gpu_backend_samples_nurbs_and_parameterized_catmull_rom)
+    # NURBS and alpha Catmull-Rom curves go to the GPU as pieces: the CPU's rows, values
+    # within float32 evaluation error, and the circle still on the circle.
+    if ! "$vkspline" info >"$work/info" 2>&1; then
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+      echo "no Vulkan device: skipped"; exit 77
+    fi
+    for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
+      track=$source_dir/tracks/$name.json
+      "$vkspline" sample "$track" -n 7 --out "$work/c.csv" 2>/dev/null || fail "cpu $name"
+      "$vkspline" sample "$track" -n 7 --backend gpu --validation --out "$work/g.csv" 2>"$work/err" ||
+        fail "gpu $name: $(cat "$work/err")"
+      cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
+      cmp -s "$work/ck" "$work/gk" || fail "$name: GPU rows differ from CPU rows"
+      paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$name" '
+        NR == 1 { next }
+        { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a }
+          for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
+        END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
+              exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$name: values differ"
+    done
+    "$vkspline" sample "$source_dir/tracks/nurbs_circle.json" -n 64 --backend gpu --out "$work/g.csv" 2>/dev/null
+    awk -F, 'NR > 1 { r = sqrt($4 * $4 + $5 * $5); d = r - 1; d = d < 0 ? -d : d; if (d > w) w = d }
+             END { printf "gpu: worst | |p| - 1 | = %.3g\n", w; exit !(w < 5e-7) }' "$work/g.csv" ||
+      fail "GPU nurbs circle samples leave the circle"
+    ;;
+  gpu_tessellates_nurbs_and_parameterized_catmull_rom)
+    # The GPU subdivider on pieces: the CPU reference's vertex count and rows; the
+    # tessellation-shader backend refuses such curves, naming the curve and the way out.
+    if ! "$vkspline" info >"$work/info" 2>&1; then
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+      echo "no Vulkan device: skipped"; exit 77
+    fi
+    for name in nurbs_circle centripetal_zigzag; do
+      track=$source_dir/tracks/$name.json
+      for mode in "--max-length 0.05" "--tolerance 0.001"; do
+        "$vkspline" tessellate "$track" $mode --out "$work/c.csv" 2>/dev/null || fail "cpu $name $mode"
+        "$vkspline" tessellate "$track" $mode --backend gpu --validation --out "$work/g.csv" \
+          2>"$work/err" || fail "gpu $name $mode: $(cat "$work/err")"
+        cut -d, -f1-2 "$work/c.csv" >"$work/ck"; cut -d, -f1-2 "$work/g.csv" >"$work/gk"
+        cmp -s "$work/ck" "$work/gk" || fail "$name $mode: GPU vertices differ from the CPU's"
+        rows=$(($(wc -l <"$work/g.csv") - 1))
+        ((rows > 50)) || fail "$name $mode: only $rows vertices"
+        echo "$name $mode: $rows vertices on both backends"
+      done
+    done
+    "$vkspline" tessellate "$source_dir/tracks/nurbs_circle.json" --max-length 0.1 --backend tess \
+      2>"$work/err" >/dev/null && fail "tess accepted a NURBS"
+    grep -q "backend gpu" "$work/err" || fail "tess NURBS error: $(cat "$work/err")"
+    ;;
   info_lists_devices_and_the_chosen_one)
     if ! "$vkspline" info >"$work/info" 2>&1; then
       [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"

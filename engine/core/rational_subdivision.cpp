@@ -1,0 +1,295 @@
+#include "core/rational_subdivision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace vks {
+namespace {
+
+constexpr std::size_t kMaxPoints = static_cast<std::size_t>(kMaxNurbsDegree) + 1;
+
+// A piece's points on the stack (the GPU sizes its storage the same way).
+template <typename T>
+using Points = std::array<T, kMaxPoints>;
+
+// ceil(x) as a count of at least 1, refusing values no count can hold (as subdivision.cpp).
+std::uint32_t count_from(double x) {
+  if (!(x < 4.0e9)) throw std::length_error("a segment needs more than 4e9 lines");
+  return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
+}
+
+std::size_t checked_size(std::span<const Vec4> q) {
+  if (q.size() < 2 || q.size() > kMaxPoints) {
+    throw SplineError("a rational Bezier piece needs 2 to " + std::to_string(kMaxPoints) +
+                      " homogeneous points (degree 1 to " + std::to_string(kMaxNurbsDegree) +
+                      "), got " + std::to_string(q.size()));
+  }
+  return q.size();
+}
+
+// R0, R1, R2 of the header on points p_i (any dimension) with weights w_i, in the order of
+// operations the GPU uses.
+template <typename V>
+RationalBound bound_of(const Points<V>& p, const Points<double>& w, std::size_t count) {
+  RationalBound out;
+  double w_min = w[0];
+  for (std::size_t i = 0; i < count; ++i) {
+    // Not "<=": a NaN weight has no bound either (and std::min would drop it).
+    if (!(w[i] > 0.0)) return out;
+    w_min = std::min(w_min, w[i]);
+  }
+  const std::size_t last = count - 1;
+  const double degree = static_cast<double>(last);
+  const V q0 = 0.5 * (p[0] / w[0] + p[last] / w[last]);
+  Points<V> r{};  // P~_i = P_i - q0 W_i
+  for (std::size_t i = 0; i < count; ++i) r[i] = p[i] - q0 * w[i];
+  double r0 = 0.0, d1p = 0.0, d1w = 0.0, d2p = 0.0, d2w = 0.0;
+  for (std::size_t i = 0; i < count; ++i) r0 = std::max(r0, glm::length(r[i]));
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    d1p = std::max(d1p, glm::length(r[i + 1] - r[i]));
+    d1w = std::max(d1w, std::abs(w[i + 1] - w[i]));
+  }
+  for (std::size_t i = 0; i + 2 < count; ++i) {
+    d2p = std::max(d2p, glm::length(r[i + 2] - 2.0 * r[i + 1] + r[i]));
+    d2w = std::max(d2w, std::abs(w[i + 2] - 2.0 * w[i + 1] + w[i]));
+  }
+  d1p *= degree;
+  d1w *= degree;
+  d2p *= degree * (degree - 1.0);
+  d2w *= degree * (degree - 1.0);
+  out.valid = true;
+  out.r0 = r0 / w_min;
+  out.r1 = (d1p + out.r0 * d1w) / w_min;
+  out.r2 = (d2p + 2.0 * out.r1 * d1w + out.r0 * d2w) / w_min;
+  return out;
+}
+
+RationalBound bound_3d(const Points<Vec4>& q, std::size_t count) {
+  Points<Vec3> p{};
+  Points<double> w{};
+  for (std::size_t i = 0; i < count; ++i) {
+    p[i] = Vec3(q[i]);
+    w[i] = q[i].w;
+  }
+  return bound_of(p, w, count);
+}
+
+RationalBound checked_bound(std::span<const Vec4> q) {
+  const RationalBound bound = rational_bound(q);
+  if (!bound.valid) {
+    throw SplineError("a rational Bezier piece needs every weight > 0 (no bound exists)");
+  }
+  return bound;
+}
+
+// de Casteljau at 1/2 on the homogeneous points: the halves over [0, 1/2] and [1/2, 1].
+void halve(const Points<Vec4>& q, std::size_t count, Points<Vec4>& left, Points<Vec4>& right) {
+  Points<Vec4> d = q;  // d[i] = d_i^r after level r
+  const std::size_t last = count - 1;
+  left[0] = d[0];
+  right[last] = d[last];
+  for (std::size_t r = 1; r <= last; ++r) {
+    for (std::size_t i = 0; i + r <= last; ++i) d[i] = 0.5 * (d[i] + d[i + 1]);
+    left[r] = d[0];
+    right[last - r] = d[last - r];
+  }
+}
+
+// Why piece k cannot be subdivided, or an empty string.
+std::string piece_error(const BezierPiece& piece, std::size_t k) {
+  const std::string name = "piece " + std::to_string(k);
+  const std::size_t n = piece.points.size();
+  if (n < 2 || n > kMaxPoints) {
+    return name + " has degree " + std::to_string(static_cast<long>(n) - 1) +
+           "; a piece needs degree 1 to " + std::to_string(kMaxNurbsDegree);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec4& q = piece.points[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w)) {
+      return name + ": points[" + std::to_string(i) + "] is not finite";
+    }
+    if (!(q.w > 0.0)) {
+      return name + ": points[" + std::to_string(i) + "] has weight " + std::to_string(q.w) +
+             "; every weight must be > 0";
+    }
+  }
+  return {};
+}
+
+Vec3 position(const BezierPiece& piece, double u) {
+  return rational_de_casteljau(piece.points, u).position;
+}
+
+// As subdivision.cpp's recursion, on a piece: depth-first, emitting the left end of every
+// accepted line, so u comes out sorted.
+void recurse(const BezierPiece& piece, double u0, const Vec3& p0, double u1, const Vec3& p1,
+             std::uint32_t depth, const SubdivisionOptions& options, std::vector<double>& out,
+             bool& hit_limit, std::uint64_t budget) {
+  if (glm::length(p1 - p0) > options.length) {
+    if (depth < options.max_depth) {
+      const double um = 0.5 * (u0 + u1);
+      const Vec3 pm = position(piece, um);
+      recurse(piece, u0, p0, um, pm, depth + 1, options, out, hit_limit, budget);
+      recurse(piece, um, pm, u1, p1, depth + 1, options, out, hit_limit, budget);
+      return;
+    }
+    hit_limit = true;
+  }
+  if (out.size() >= budget) throw std::length_error("budget");
+  out.push_back(u0);
+}
+
+}  // namespace
+
+RationalBound rational_bound(std::span<const Vec4> q) {
+  const std::size_t count = checked_size(q);
+  Points<Vec4> points{};
+  std::copy(q.begin(), q.end(), points.begin());
+  return bound_3d(points, count);
+}
+
+std::array<double, kSpeedBoundPieces> rational_speed_bounds(std::span<const Vec4> q) {
+  static_assert(kSpeedBoundPieces == 8, "three levels of halving give 8 sub-pieces");
+  checked_bound(q);
+  const std::size_t count = q.size();
+  // Level by level, sub-pieces in order of u: after level l, pieces[j] covers [j, j+1] / 2^l.
+  std::array<Points<Vec4>, kSpeedBoundPieces> pieces{};
+  std::copy(q.begin(), q.end(), pieces[0].begin());
+  for (std::size_t level = 0, width = 1; level < 3; ++level, width *= 2) {
+    for (std::size_t j = width; j-- > 0;) {  // backwards: pieces[2j], [2j+1] overwrite j
+      const Points<Vec4> whole = pieces[j];
+      halve(whole, count, pieces[2 * j], pieces[2 * j + 1]);
+    }
+  }
+  std::array<double, kSpeedBoundPieces> bounds{};
+  for (std::size_t m = 0; m < bounds.size(); ++m) {
+    bounds[m] = static_cast<double>(kSpeedBoundPieces) * bound_3d(pieces[m], count).r1;
+  }
+  return bounds;
+}
+
+std::uint32_t rational_max_length_count(std::span<const Vec4> q, double length) {
+  return count_from(speed_bound_integral(rational_speed_bounds(q), 1.0) / length);
+}
+
+std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance) {
+  return count_from(std::sqrt(checked_bound(q).r2 / (8.0 * tolerance)));
+}
+
+ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& screen) {
+  const std::size_t count = checked_size(q);
+  const glm::dvec2 half(0.5 * screen.viewport_width, 0.5 * screen.viewport_height);
+  Points<glm::dvec2> p{};
+  Points<double> w{};
+  ScreenBound out;
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::dvec4 clip = screen.view_projection * q[i];
+    // Not "<=": a NaN (an overflowing product, a NaN weight) is not in front either.
+    if (!(clip.w > 0.0) || !(clip.w / q[i].w > screen.min_w)) return out;
+    p[i] = half * glm::dvec2(clip.x, clip.y);
+    w[i] = clip.w;
+  }
+  const RationalBound bound = bound_of(p, w, count);
+  out.in_front = bound.valid;
+  out.second_derivative = bound.r2;
+  return out;
+}
+
+Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
+                             const SubdivisionOptions& options) {
+  validate(options);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (const std::string error = piece_error(pieces[k], k); !error.empty()) {
+      throw SplineError(error);
+    }
+  }
+  const std::size_t segments = pieces.size();
+  Subdivision result;
+  result.counts.resize(segments);
+
+  // Count first (closed form) so the total is known, and refused if too large, before
+  // anything is allocated. Recursive keeps its break points.
+  std::vector<std::vector<double>> recursive_breaks;
+  std::uint64_t total = closed ? 0 : 1;
+  for (std::size_t k = 0; k < segments; ++k) {
+    const std::span<const Vec4> q = pieces[k].points;
+    std::uint32_t n = 0;
+    switch (options.mode) {
+      case SubdivisionMode::MaxLength:
+        n = rational_max_length_count(q, options.length);
+        break;
+      case SubdivisionMode::Flatness:
+        n = rational_flatness_count(q, options.tolerance);
+        break;
+      case SubdivisionMode::ScreenFlatness: {
+        const ScreenBound bound = rational_screen_bound(q, options.screen);
+        if (bound.in_front) {
+          n = screen_flatness_count(bound, options.tolerance);
+        } else {
+          n = rational_flatness_count(q, options.screen.fallback_tolerance);
+          ++result.segments_behind_camera;
+        }
+        break;
+      }
+      case SubdivisionMode::Recursive: {
+        std::vector<double> breaks;
+        bool hit = false;
+        try {
+          recurse(pieces[k], 0.0, position(pieces[k], 0.0), 1.0, position(pieces[k], 1.0), 0,
+                  options, breaks, hit, options.max_vertices - total);
+        } catch (const std::length_error&) {
+          total = options.max_vertices + 1;  // reported below, like the bounded modes
+        }
+        result.segments_at_depth_limit += hit ? 1 : 0;
+        n = static_cast<std::uint32_t>(breaks.size());
+        recursive_breaks.push_back(std::move(breaks));
+        break;
+      }
+    }
+    result.counts[k] = n;
+    total += n;
+    if (total > options.max_vertices) {
+      throw std::length_error("the subdivision would emit more than " +
+                              std::to_string(options.max_vertices) +
+                              " vertices; use a larger length or tolerance");
+    }
+  }
+
+  result.vertices.reserve(total);
+  for (std::size_t k = 0; k < segments; ++k) {
+    const std::uint32_t n = result.counts[k];
+    const auto bounds = options.mode == SubdivisionMode::MaxLength
+                            ? rational_speed_bounds(pieces[k].points)
+                            : std::array<double, kSpeedBoundPieces>{};
+    for (std::uint32_t i = 0; i < n; ++i) {
+      double u = 0.0;
+      switch (options.mode) {
+        case SubdivisionMode::MaxLength:
+          u = max_length_break(bounds, n, i);
+          break;
+        case SubdivisionMode::Flatness:
+        case SubdivisionMode::ScreenFlatness:
+          u = static_cast<double>(i) / static_cast<double>(n);
+          break;
+        case SubdivisionMode::Recursive:
+          u = recursive_breaks[k][i];
+          break;
+      }
+      result.vertices.push_back({static_cast<std::uint32_t>(k), u, position(pieces[k], u)});
+    }
+  }
+  if (!closed && segments > 0) {
+    const auto last = static_cast<std::uint32_t>(segments - 1);
+    result.vertices.push_back({last, 1.0, position(pieces[last], 1.0)});
+  }
+  return result;
+}
+
+}  // namespace vks

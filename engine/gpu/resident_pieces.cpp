@@ -1,0 +1,172 @@
+#include "gpu/resident_pieces.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <glm/vec2.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "core/basis.hpp"
+#include "core/error.hpp"
+#include "gpu/context.hpp"
+#include "gpu/pipeline.hpp"
+#include "gpu/resident_curve.hpp"
+#include "spline_layout.h"
+#include "spirv/catmull_rom_pieces_comp.h"
+#include "spirv/nurbs_pieces_comp.h"
+
+namespace vks::gpu {
+namespace {
+
+static_assert(sizeof(layout::PiecesPush) == 16);
+static_assert(VKS_MAX_PIECE_DEGREE == kMaxNurbsDegree,
+              "the GPU sizes its per-piece arrays by the largest NURBS degree");
+static_assert(VKS_SPEED_BOUND_PIECES == 8, "rational.glsl halves three times");
+
+void check_fits(const Context& context, VkDeviceSize bytes, const std::string& what) {
+  if (bytes > context.limits().maxStorageBufferRange) {
+    throw std::length_error(what + " need " + std::to_string(bytes) +
+                            " bytes, more than this device's maxStorageBufferRange of " +
+                            std::to_string(context.limits().maxStorageBufferRange));
+  }
+}
+
+template <typename T>
+Buffer upload(Context& context, const std::vector<T>& values, std::uint64_t& counter) {
+  const auto bytes = std::as_bytes(std::span(values));
+  counter += bytes.size();
+  return upload_device_local(context, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+// Runs `pipeline` over `pieces` invocations with `buffers` bound, and waits; then the pieces
+// are visible to later compute work (submit_and_wait ends with a full wait, and every
+// consumer's submission comes later on the same queue).
+void run_once(Context& context, const ComputePipeline& pipeline,
+              std::initializer_list<VkBuffer> buffers, const layout::PiecesPush& push) {
+  DescriptorPool descriptors(context, 1, static_cast<std::uint32_t>(buffers.size()));
+  const VkDescriptorSet set = descriptors.allocate(pipeline, buffers);
+  context.submit_and_wait([&](VkCommandBuffer cb) {
+    pipeline.bind(cb, set, &push);
+    const std::uint32_t groups = (push.piece_count + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
+    vkCmdDispatch(cb, groups, 1, 1);
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+                         1, &barrier, 0, nullptr, 0, nullptr);
+  });
+}
+
+Buffer make_pieces_buffer(Context& context, std::size_t pieces, int degree) {
+  const VkDeviceSize bytes = pieces * static_cast<VkDeviceSize>(degree + 1) * sizeof(glm::vec4);
+  check_fits(context, bytes, std::to_string(pieces) + " pieces of degree " + std::to_string(degree));
+  return Buffer(context, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                MemoryUse::DeviceLocal);
+}
+
+}  // namespace
+
+ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, bool closed) {
+  ResidentPieces out;
+  out.context_ = &context;
+  out.degree_ = curve.degree();
+  out.closed_ = closed;
+  const int p = curve.degree();
+
+  const std::span<const Vec4> homogeneous = curve.homogeneous();
+  std::vector<glm::vec4> points(homogeneous.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i] = glm::vec4(homogeneous[i]);
+    const glm::vec4& q = points[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w) ||
+        !(q.w > 0.0f)) {
+      throw SplineError("control point " + std::to_string(i) +
+                        " does not fit float32 in homogeneous form (w P, w): the weight or the "
+                        "weighted coordinates overflow or underflow");
+    }
+  }
+  const std::span<const double> knots = curve.knots();
+  std::vector<glm::vec2> knot_pairs(knots.size());
+  for (std::size_t i = 0; i < knots.size(); ++i) {
+    const float hi = static_cast<float>(knots[i]);
+    const float lo = static_cast<float>(knots[i] - static_cast<double>(hi));
+    if (!std::isfinite(hi)) {
+      throw SplineError("knots[" + std::to_string(i) + "] does not fit float32");
+    }
+    knot_pairs[i] = glm::vec2(hi, lo);
+  }
+  std::vector<std::uint32_t> spans;
+  for (std::size_t k = static_cast<std::size_t>(p); k < curve.point_count(); ++k) {
+    if (knots[k] < knots[k + 1]) spans.push_back(static_cast<std::uint32_t>(k));
+  }
+  out.piece_count_ = spans.size();
+
+  check_fits(context, points.size() * sizeof(glm::vec4), std::to_string(points.size()) + " control points");
+  check_fits(context, knot_pairs.size() * sizeof(glm::vec2), std::to_string(knot_pairs.size()) + " knots");
+  out.sources_[0] = upload(context, points, out.uploaded_bytes_);
+  out.sources_[1] = upload(context, knot_pairs, out.uploaded_bytes_);
+  out.sources_[2] = upload(context, spans, out.uploaded_bytes_);
+  out.pieces_ = make_pieces_buffer(context, out.piece_count_, p);
+
+  const std::uint32_t specialization[] = {0u, static_cast<std::uint32_t>(p)};
+  const ComputePipeline pipeline(context, kNurbsPiecesComp, VKS_NURBS_BINDING_COUNT,
+                                 sizeof(layout::PiecesPush), specialization);
+  layout::PiecesPush push{};
+  push.piece_count = static_cast<std::uint32_t>(out.piece_count_);
+  push.point_count = static_cast<std::uint32_t>(points.size());
+  run_once(context, pipeline,
+           {out.sources_[0].get(), out.sources_[1].get(), out.sources_[2].get(), out.pieces_.get()},
+           push);
+  return out;
+}
+
+ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double alpha, bool closed) {
+  if (!(alpha > 0.0 && alpha <= 1.0)) {
+    throw SplineError("the GPU's parameterized Catmull-Rom takes alpha in (0, 1] (0 is the uniform "
+                      "basis), got " + std::to_string(alpha));
+  }
+  const std::size_t n = points.point_count();
+  if (auto error = point_count_error(BasisType::CatmullRom, n, closed)) throw SplineError(*error);
+  Context& context = points.context();
+  ResidentPieces out;
+  out.context_ = &context;
+  out.degree_ = 3;
+  out.closed_ = closed;
+  out.piece_count_ = closed ? n : n - 3;
+  out.pieces_ = make_pieces_buffer(context, out.piece_count_, 3);
+
+  const ComputePipeline pipeline(context, kCatmullRomPiecesComp, VKS_CR_BINDING_COUNT,
+                                 sizeof(layout::PiecesPush));
+  layout::PiecesPush push{};
+  push.piece_count = static_cast<std::uint32_t>(out.piece_count_);
+  push.point_count = static_cast<std::uint32_t>(n);
+  push.closed = closed ? 1u : 0u;
+  push.alpha = static_cast<float>(alpha);
+  run_once(context, pipeline, {points.points_buffer(), out.pieces_.get()}, push);
+  return out;
+}
+
+std::vector<glm::vec4> ResidentPieces::read_pieces() const {
+  const std::size_t count = piece_count_ * static_cast<std::size_t>(degree_ + 1);
+  std::vector<glm::vec4> out(count);
+  if (count == 0) return out;
+  const VkDeviceSize bytes = count * sizeof(glm::vec4);
+  const Buffer readback(*context_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+  context_->submit_and_wait([&](VkCommandBuffer cb) {
+    const VkBufferCopy copy{0, 0, bytes};
+    vkCmdCopyBuffer(cb, pieces_.get(), readback.get(), 1, &copy);
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                         &barrier, 0, nullptr, 0, nullptr);
+  });
+  readback.invalidate_for_host_reads();
+  std::memcpy(out.data(), readback.mapped(), bytes);
+  return out;
+}
+
+}  // namespace vks::gpu
