@@ -4,9 +4,11 @@
 // source: params.gather_stride = p + 1, piece k's points at source[k (p + 1) + j].
 //
 // MaxLength ceil(S(1) / L) with the piecewise speed bound of three halvings, Flatness
-// ceil(sqrt(R2 / 8T)), ScreenFlatness the same on the clip-space homogeneous points (the
-// weights and the perspective are one rational curve), falling back to object-space
-// Flatness where a control point is not in front (rational.glsl, rational_subdivision.hpp).
+// ceil(sqrt(R2 / 8T)) over the piece or the sum over its 8 sub-pieces where that is fewer
+// (rational curves), ScreenFlatness the same on the clip-space homogeneous points (the weights
+// and the perspective are one rational curve), falling back to object-space Flatness where a
+// control point is not in front (rational.glsl, subdivide_pieces_common.glsl,
+// core/rational_subdivision.hpp).
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 
@@ -14,6 +16,7 @@ layout(constant_id = VKS_SPEC_DEGREE) const uint kDegree = 3u;
 
 #include "subdivide_common.glsl"
 #include "rational.glsl"
+#include "subdivide_pieces_common.glsl"
 
 layout(std430, set = 0, binding = VKS_COUNT_BINDING_COUNTS) restrict writeonly buffer Counts {
   uint counts[];
@@ -23,34 +26,17 @@ layout(std430, set = 0, binding = VKS_COUNT_BINDING_HEADER) restrict buffer Head
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
 
-Piece load_piece(uint k) {
-  Piece piece;
-  const uint base = k * (kDegree + 1u);
-  for (uint i = 0u; i <= kDegree; ++i) piece.q[i] = source[base + i];
-  return piece;
-}
-
 uint piece_count_of(uint k) {
   const Piece piece = load_piece(k);
-  switch (params.mode) {
-    case VKS_SUBDIVIDE_MAX_LENGTH: {
-      float s[VKS_SPEED_BOUND_PIECES];
-      piece_speed_bounds(piece, s);
-      return count_of(max_length_measure(s, params.line_length));
-    }
-    case VKS_SUBDIVIDE_FLATNESS:
-      return count_of(piece_flatness_measure(piece, params.tolerance));
-    case VKS_SUBDIVIDE_SCREEN_FLATNESS: {
-      const mat4 vp = mat4(params.view_projection[0], params.view_projection[1],
-                           params.view_projection[2], params.view_projection[3]);
-      float x;
-      if (piece_screen_measure(piece, vp, vec2(params.half_width, params.half_height),
-                               params.min_w, params.tolerance, x)) {
-        return count_of(x);
-      }
-      atomicAdd(header.segments_behind_camera, 1u);
-      return count_of(piece_flatness_measure(piece, params.fallback_tolerance));
-    }
+  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
+    float s[VKS_SPEED_BOUND_PIECES];
+    piece_speed_bounds(piece, s);
+    return count_of(max_length_measure(s, params.line_length));
+  }
+  if (params.mode == VKS_SUBDIVIDE_FLATNESS || params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
+    const FlatnessPlan plan = flatness_plan(piece);
+    if (!plan.in_front) atomicAdd(header.segments_behind_camera, 1u);
+    return plan.total;
   }
   return VKS_SCAN_SATURATED;  // Recursive and unknown modes reach the host as an overflow
 }

@@ -1,7 +1,7 @@
 #version 460
 // Bounded modes over pieces, last pass: every vertex at its offset (subdivide_emit.comp's
 // contract and search, with pieces in place of the gather source). u is MaxLength's break
-// S^-1(i S(1) / n) on the pieces' speed bounds or i / n; C(u) as evaluate_pieces.comp
+// S^-1(i S(1) / n) on the pieces' speed bounds or the flatness plan's break; C(u) as evaluate_pieces.comp
 // computes it, so the evaluator's error bound applies to every vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
@@ -10,6 +10,7 @@ layout(constant_id = VKS_SPEC_DEGREE) const uint kDegree = 3u;
 
 #include "subdivide_common.glsl"
 #include "rational.glsl"
+#include "subdivide_pieces_common.glsl"
 
 layout(std430, set = 0, binding = VKS_EMIT_BINDING_OFFSETS) restrict readonly buffer Offsets {
   uint offsets[];
@@ -21,13 +22,6 @@ layout(std430, set = 0, binding = VKS_EMIT_BINDING_VERTICES) restrict writeonly 
   GpuVertex vertices[];
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
-
-Piece load_piece(uint k) {
-  Piece piece;
-  const uint base = k * (kDegree + 1u);
-  for (uint i = 0u; i <= kDegree; ++i) piece.q[i] = source[base + i];
-  return piece;
-}
 
 void main() {
   load_params();
@@ -59,9 +53,12 @@ void main() {
   Piece piece = load_piece(segment);
   float s[VKS_SPEED_BOUND_PIECES];
   float total_bound = 0.0;
+  FlatnessPlan plan;
   if (max_length) {
     piece_speed_bounds(piece, s);
     total_bound = speed_bound_total(s);
+  } else if (entry < segments) {
+    plan = flatness_plan(piece);
   }
   for (uint j = j_begin; j < j_end; ++j, ++v) {
     if (v == next) {
@@ -73,6 +70,8 @@ void main() {
       if (max_length) {
         piece_speed_bounds(piece, s);
         total_bound = speed_bound_total(s);
+      } else if (entry < segments) {
+        plan = flatness_plan(piece);
       }
     }
     const uint i = v - first_of_entry;
@@ -83,8 +82,7 @@ void main() {
     } else if (max_length) {
       u = max_length_break(s, total_bound, n, i);
     } else {
-      precise float uniform_u = float(i) / float(n);
-      u = uniform_u;
+      u = flatness_break(plan, i);  // plan.total == n: the count pass computed the same plan
     }
     const vec3 p = piece_position(piece, u);
     vertices[j].segment = segment;

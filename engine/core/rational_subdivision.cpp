@@ -36,8 +36,11 @@ std::size_t checked_size(std::span<const Vec4> q) {
 
 // R0, R1, R2 of the header on points p_i (any dimension) with weights w_i, in the order of
 // operations the GPU uses.
+// per_point_r0: R0 = max |P~_i| / W_i (always valid); false: max |P~_i| / w_min, the form of
+// subdivision.hpp's screen_bound, kept where a polynomial piece must match it exactly.
 template <typename V>
-RationalBound bound_of(const Points<V>& p, const Points<double>& w, std::size_t count) {
+RationalBound bound_of(const Points<V>& p, const Points<double>& w, std::size_t count,
+                       bool per_point_r0) {
   RationalBound out;
   double w_min = w[0];
   for (std::size_t i = 0; i < count; ++i) {
@@ -51,7 +54,10 @@ RationalBound bound_of(const Points<V>& p, const Points<double>& w, std::size_t 
   Points<V> r{};  // P~_i = P_i - q0 W_i
   for (std::size_t i = 0; i < count; ++i) r[i] = p[i] - q0 * w[i];
   double r0 = 0.0, d1p = 0.0, d1w = 0.0, d2p = 0.0, d2w = 0.0;
-  for (std::size_t i = 0; i < count; ++i) r0 = std::max(r0, glm::length(r[i]));
+  // |r| <= max_i |P~_i| / W_i: r(u) is a convex combination of the P~_i / W_i = P_i - q0.
+  for (std::size_t i = 0; i < count; ++i) {
+    r0 = std::max(r0, glm::length(r[i]) / (per_point_r0 ? w[i] : w_min));
+  }
   for (std::size_t i = 0; i + 1 < count; ++i) {
     d1p = std::max(d1p, glm::length(r[i + 1] - r[i]));
     d1w = std::max(d1w, std::abs(w[i + 1] - w[i]));
@@ -65,7 +71,7 @@ RationalBound bound_of(const Points<V>& p, const Points<double>& w, std::size_t 
   d2p *= degree * (degree - 1.0);
   d2w *= degree * (degree - 1.0);
   out.valid = true;
-  out.r0 = r0 / w_min;
+  out.r0 = r0;
   out.r1 = (d1p + out.r0 * d1w) / w_min;
   out.r2 = (d2p + 2.0 * out.r1 * d1w + out.r0 * d2w) / w_min;
   return out;
@@ -78,7 +84,7 @@ RationalBound bound_3d(const Points<Vec4>& q, std::size_t count) {
     p[i] = Vec3(q[i]);
     w[i] = q[i].w;
   }
-  return bound_of(p, w, count);
+  return bound_of(p, w, count, true);
 }
 
 RationalBound checked_bound(std::span<const Vec4> q) {
@@ -155,11 +161,13 @@ RationalBound rational_bound(std::span<const Vec4> q) {
   return bound_3d(points, count);
 }
 
-std::array<double, kSpeedBoundPieces> rational_speed_bounds(std::span<const Vec4> q) {
+namespace {
+
+// The 8 sub-pieces of three levels of halving, in order of u: sub-piece m covers [m/8, (m+1)/8].
+std::array<Points<Vec4>, kSpeedBoundPieces> sub_pieces(std::span<const Vec4> q) {
   static_assert(kSpeedBoundPieces == 8, "three levels of halving give 8 sub-pieces");
-  checked_bound(q);
   const std::size_t count = q.size();
-  // Level by level, sub-pieces in order of u: after level l, pieces[j] covers [j, j+1] / 2^l.
+  // Level by level: after level l, pieces[j] covers [j, j+1] / 2^l.
   std::array<Points<Vec4>, kSpeedBoundPieces> pieces{};
   std::copy(q.begin(), q.end(), pieces[0].begin());
   for (std::size_t level = 0, width = 1; level < 3; ++level, width *= 2) {
@@ -168,6 +176,23 @@ std::array<double, kSpeedBoundPieces> rational_speed_bounds(std::span<const Vec4
       halve(whole, count, pieces[2 * j], pieces[2 * j + 1]);
     }
   }
+  return pieces;
+}
+
+}  // namespace
+
+std::array<std::vector<Vec4>, kSpeedBoundPieces> rational_sub_pieces(std::span<const Vec4> q) {
+  checked_size(q);
+  const std::array<Points<Vec4>, kSpeedBoundPieces> subs = sub_pieces(q);
+  std::array<std::vector<Vec4>, kSpeedBoundPieces> out;
+  for (std::size_t m = 0; m < subs.size(); ++m) out[m].assign(subs[m].begin(), subs[m].begin() + static_cast<std::ptrdiff_t>(q.size()));
+  return out;
+}
+
+std::array<double, kSpeedBoundPieces> rational_speed_bounds(std::span<const Vec4> q) {
+  checked_bound(q);
+  const std::size_t count = q.size();
+  const std::array<Points<Vec4>, kSpeedBoundPieces> pieces = sub_pieces(q);
   std::array<double, kSpeedBoundPieces> bounds{};
   for (std::size_t m = 0; m < bounds.size(); ++m) {
     bounds[m] = static_cast<double>(kSpeedBoundPieces) * bound_3d(pieces[m], count).r1;
@@ -183,7 +208,67 @@ std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance)
   return count_from(std::sqrt(checked_bound(q).r2 / (8.0 * tolerance)));
 }
 
-ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& screen) {
+FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOptions& options,
+                                    bool rational) {
+  if (options.mode != SubdivisionMode::Flatness && options.mode != SubdivisionMode::ScreenFlatness) {
+    throw std::invalid_argument("rational_flatness_plan is for Flatness and ScreenFlatness");
+  }
+  checked_bound(q);
+  FlatnessPlan plan;
+  bool screen = options.mode == SubdivisionMode::ScreenFlatness;
+  double tolerance = options.tolerance;
+  // The measure sqrt(R2 / 8T) of points p, in the plan's space; false when there is none.
+  auto measure = [&](std::span<const Vec4> points, double& x) {
+    if (screen) {
+      const ScreenBound bound = rational_screen_bound(points, options.screen, rational);
+      if (!bound.in_front) return false;
+      x = std::sqrt(bound.second_derivative / (8.0 * tolerance));
+      return true;
+    }
+    x = std::sqrt(checked_bound(points).r2 / (8.0 * tolerance));
+    return true;
+  };
+  double x = 0.0;
+  if (screen && !measure(q, x)) {
+    screen = false;
+    plan.in_front = false;
+    tolerance = options.screen.fallback_tolerance;
+  }
+  if (!screen) measure(q, x);
+  plan.total = count_from(x);
+  if (!rational) return plan;
+  const std::array<Points<Vec4>, kSpeedBoundPieces> subs = sub_pieces(q);
+  std::uint64_t sum = 0;
+  for (std::size_t m = 0; m < subs.size(); ++m) {
+    double xm = 0.0;
+    // A sub-piece of a piece in front is in front (its points are convex combinations); where
+    // rounding says otherwise, the piece keeps its uniform steps.
+    if (!measure(std::span<const Vec4>(subs[m].data(), q.size()), xm) || !(xm < 4.0e9)) return plan;
+    plan.sub[m] = count_from(xm);
+    sum += plan.sub[m];
+  }
+  if (sum < plan.total) {
+    plan.split = true;
+    plan.total = static_cast<std::uint32_t>(sum);
+  }
+  return plan;
+}
+
+double flatness_plan_break(const FlatnessPlan& plan, std::uint32_t i) {
+  if (!plan.split) return static_cast<double>(i) / static_cast<double>(plan.total);
+  std::uint32_t first = 0;
+  for (std::size_t m = 0; m < plan.sub.size(); ++m) {
+    if (i < first + plan.sub[m] || m + 1 == plan.sub.size()) {
+      const double within = static_cast<double>(i - first) / static_cast<double>(plan.sub[m]);
+      return (static_cast<double>(m) + within) / static_cast<double>(kSpeedBoundPieces);
+    }
+    first += plan.sub[m];
+  }
+  return 1.0;
+}
+
+ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& screen,
+                                  bool rational) {
   const std::size_t count = checked_size(q);
   const glm::dvec2 half(0.5 * screen.viewport_width, 0.5 * screen.viewport_height);
   Points<glm::dvec2> p{};
@@ -196,7 +281,7 @@ ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& sc
     p[i] = half * glm::dvec2(clip.x, clip.y);
     w[i] = clip.w;
   }
-  const RationalBound bound = bound_of(p, w, count);
+  const RationalBound bound = bound_of(p, w, count, rational);
   out.in_front = bound.valid;
   out.second_derivative = bound.r2;
   return out;
@@ -213,6 +298,13 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
   const std::size_t segments = pieces.size();
   Subdivision result;
   result.counts.resize(segments);
+  // Rational: a weight differs from the first (a polynomial curve's pieces have equal weights,
+  // and keep the polynomial formulas: Wang's uniform steps).
+  bool rational = false;
+  for (const BezierPiece& piece : pieces) {
+    for (const Vec4& q : piece.points) rational = rational || q.w != pieces[0].points[0].w;
+  }
+  std::vector<FlatnessPlan> plans;
 
   // Count first (closed form) so the total is known, and refused if too large, before
   // anything is allocated. Recursive keeps its break points.
@@ -226,16 +318,10 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
         n = rational_max_length_count(q, options.length);
         break;
       case SubdivisionMode::Flatness:
-        n = rational_flatness_count(q, options.tolerance);
-        break;
       case SubdivisionMode::ScreenFlatness: {
-        const ScreenBound bound = rational_screen_bound(q, options.screen);
-        if (bound.in_front) {
-          n = screen_flatness_count(bound, options.tolerance);
-        } else {
-          n = rational_flatness_count(q, options.screen.fallback_tolerance);
-          ++result.segments_behind_camera;
-        }
+        plans.push_back(rational_flatness_plan(q, options, rational));
+        n = plans.back().total;
+        if (!plans.back().in_front) ++result.segments_behind_camera;
         break;
       }
       case SubdivisionMode::Recursive: {
@@ -276,7 +362,7 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
           break;
         case SubdivisionMode::Flatness:
         case SubdivisionMode::ScreenFlatness:
-          u = static_cast<double>(i) / static_cast<double>(n);
+          u = flatness_plan_break(plans[k], i);
           break;
         case SubdivisionMode::Recursive:
           u = recursive_breaks[k][i];

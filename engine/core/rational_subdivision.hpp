@@ -9,8 +9,9 @@
 // Q_p.xyz / Q_p.w) / 2, the midpoint of the end points (it keeps R0 about half the piece's
 // extent), and let P~_i = Q_i.xyz - q0 W_i, W_i = Q_i.w, w_min = min_i W_i > 0. Then
 // r = C - q0 = P~ / W is a polynomial over a polynomial and
-//   |r|   <= R0 = max_i |P~_i| / w_min                     (|P~(u)| <= max |P~_i|: a convex
-//                                                           combination; W(u) >= w_min)
+//   |r|   <= R0 = max_i |P~_i| / W_i                       (r(u) = sum B_i W_i (P~_i / W_i) / W(u)
+//                                                           is a convex combination of the
+//                                                           P~_i / W_i = P_i - q0)
 //   |r'|  <= R1 = (D1P + R0 D1W) / w_min                   (r W = P~, so r' = (P~' - r W') / W)
 //   |r''| <= R2 = (D2P + 2 R1 D1W + R0 D2W) / w_min        (r'' = (P~'' - 2 r' W' - r W'') / W)
 // with the hodographs' convex hulls (Farin, "Curves and Surfaces for CAGD", section 5.3)
@@ -20,18 +21,19 @@
 // For a polynomial piece (every W_i = 1) R1 = D1P and R2 = D2P: for a cubic, 6 max |second
 // difference|, so the Flatness count below is exactly Wang's formula (flatness_count).
 //
-// The bounds are safe for any positive weights but loosen fast as the weights spread: R0
-// divides by w_min although |r| <= max_i |P~_i| / W_i, R1 carries D1W / w_min and R2 its
-// square, and w_min = min W_i can lie far below min W(u) when a small weight is inside. With
-// weights 0.5 .. 2 the median sup |C''| / R2 is about 0.6; with weights 1e-3 .. 1e3 it is
-// about 0.04 and can reach 1e-15, and a piece may need more than 4e9 lines (std::length_error;
-// tests/core/rational_subdivision_test.cpp prints the numbers). A degree-1 rational piece is a
-// straight line yet gets R2 > 0: the bound follows the parametrisation, not the shape.
+// The bounds are safe for any positive weights but loosen as the weights spread within a piece:
+// R1 carries D1W / w_min and R2 its square, and w_min = min W_i can lie far below min W(u) when a
+// small weight is inside. (R0 once divided max |P~_i| by w_min as well: with weights 1e-3..1e3
+// that asked 4.3e9 lines where the per-point form asks 2.1e7.) Flatness therefore also bounds
+// each of 8 sub-pieces (rational_flatness_plan), whose weights lie closer together. A degree-1
+// rational piece is a straight line yet gets R2 > 0: the bound follows the parametrisation, not
+// the shape. tests/core/rational_subdivision_test.cpp prints how loose the bounds are.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "core/nurbs.hpp"
 #include "core/subdivision.hpp"
@@ -60,6 +62,8 @@ RationalBound rational_bound(std::span<const Vec4> q);
 // the same kind of bounds as speed_bounds(), so speed_bound_integral() and max_length_break()
 // apply unchanged; for a polynomial cubic they equal speed_bounds() up to rounding.
 std::array<double, kSpeedBoundPieces> rational_speed_bounds(std::span<const Vec4> q);
+// The 8 sub-pieces of those halvings, in order of u (sub-piece m over [m/8, (m+1)/8]).
+std::array<std::vector<Vec4>, kSpeedBoundPieces> rational_sub_pieces(std::span<const Vec4> q);
 
 // MaxLength: n = max(1, ceil(S(1) / length)), S(1) = speed_bound_integral(bounds, 1), lines with
 // break points max_length_break(bounds, n, i); every chord is at most `length` (curve units).
@@ -70,6 +74,29 @@ std::uint32_t rational_max_length_count(std::span<const Vec4> q, double length);
 // within `tolerance` (T, curve units) of the curve.
 std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance);
 
+// Flatness and ScreenFlatness as subdivide_pieces() applies them: the uniform steps of the whole
+// piece (rational_flatness_count, or screen_flatness_count of rational_screen_bound), or, for a
+// rational curve where it gives fewer lines, uniform steps within each of the 8 sub-pieces of
+// MaxLength's three halvings, n_m = max(1, ceil(sqrt(R2_m / 8T))) lines on [m/8, (m+1)/8] with
+// R2_m the bound of sub-piece m in its own parameter (each sub-piece keeps every chord within T
+// by the same remainder argument). Halving brings a sub-piece's weights closer together, so its
+// bound is far tighter where the weights spread: the whole piece's R2 grows like the weight
+// ratio cubed. ScreenFlatness: a piece not in front uses object-space Flatness with the fallback
+// tolerance (in_front = false); a sub-piece of a piece in front is in front (convex
+// combinations), and if rounding said otherwise the piece would keep its uniform steps.
+// A polynomial curve (rational = false) always keeps the whole piece's steps: Wang's formula.
+struct FlatnessPlan {
+  std::uint32_t total = 0;  // lines of the piece
+  bool split = false;       // per sub-piece
+  std::array<std::uint32_t, kSpeedBoundPieces> sub{};  // split: lines of sub-piece m
+  bool in_front = true;     // ScreenFlatness: false when the piece fell back to object space
+};
+FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOptions& options,
+                                    bool rational);
+// u of line i's start (i < plan.total): i / total, or (m + j / sub[m]) / 8 for line j of
+// sub-piece m.
+double flatness_plan_break(const FlatnessPlan& plan, std::uint32_t i);
+
 // ScreenFlatness. Clip space is linear in the homogeneous points: c_i = view_projection Q_i
 // (Q_i as the 4-vector (x w, y w, z w, w)), and the piece on the screen is the 2D rational
 // curve with points p_i = (W/2 c_i.x, H/2 c_i.y) and weights c_i.w (the viewport offset does
@@ -78,7 +105,10 @@ std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance)
 // second_derivative is R2 of the header comment on (p_i, c_i.w), in pixels, and
 // screen_flatness_count(bound, T) gives the lines. For weights 1 this is screen_bound() up to
 // rounding (exactly, for an affine camera).
-ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& screen);
+// rational: R0 per point as in object space; false (a polynomial curve) keeps screen_bound()'s
+// max |P~_i| / w_min, so that a polynomial piece gets exactly the uniform cubics' counts.
+ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& screen,
+                                  bool rational = false);
 
 // subdivide() for a list of pieces: the same modes, options and output, with segment = piece
 // index and positions from rational_de_casteljau. Per piece the break points u_0 = 0 < .. <

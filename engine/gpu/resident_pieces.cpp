@@ -73,6 +73,7 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
   out.context_ = &context;
   out.degree_ = curve.degree();
   out.closed_ = closed;
+  out.rational_ = curve.rational();
   const int p = curve.degree();
 
   const std::span<const Vec4> homogeneous = curve.homogeneous();

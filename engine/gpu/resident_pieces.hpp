@@ -40,6 +40,8 @@ class ResidentPieces {
   int degree() const { return degree_; }
   std::size_t piece_count() const { return piece_count_; }
   bool closed() const { return closed_; }
+  // False when every weight is the same (a polynomial curve: NurbsCurve::rational()).
+  bool rational() const { return rational_; }
   // vec4[piece_count * (degree + 1)]: Q_kj at k (degree + 1) + j, device-local.
   VkBuffer pieces_buffer() const { return pieces_.get(); }
   // Bytes this object copied to the device (0 for catmull_rom: the points were resident).
@@ -54,6 +56,7 @@ class ResidentPieces {
   int degree_ = 0;
   std::size_t piece_count_ = 0;
   bool closed_ = false;
+  bool rational_ = false;
   Buffer sources_[3];  // NURBS: points, knots, spans (kept: they are the curve)
   Buffer pieces_;
   std::uint64_t uploaded_bytes_ = 0;

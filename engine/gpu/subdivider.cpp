@@ -414,6 +414,7 @@ Subdivider::Plan Subdivider::plan(const ResidentPieces& pieces,
                             " pieces needs more counts than one storage buffer holds");
   }
   p.params.gather_stride = static_cast<std::uint32_t>(pieces.degree() + 1);
+  p.params.rational = pieces.rational() ? 1u : 0u;
   p.params.source_count = static_cast<std::uint32_t>(p.segments * (pieces.degree() + 1));
   fill_mode(p, options);
   return p;

@@ -53,14 +53,17 @@ struct RationalMeasure {
   float r2;
 };
 
-RationalMeasure rational_measure(vec3 p[VKS_MAX_PIECE_POINTS], float w[VKS_MAX_PIECE_POINTS]) {
+// per_point_r0: R0 = max |P~_i| / W_i; false: max |P~_i| / w_min, the uniform cubics' screen
+// bound (bounds.glsl), which a polynomial piece must match.
+RationalMeasure rational_measure(vec3 p[VKS_MAX_PIECE_POINTS], float w[VKS_MAX_PIECE_POINTS],
+                                 bool per_point_r0) {
   precise float w_min = w[0];
   for (uint i = 1u; i <= kDegree; ++i) w_min = min(w_min, w[i]);
   precise vec3 q0 = 0.5 * (p[0] / w[0] + p[kDegree] / w[kDegree]);
   precise vec3 t[VKS_MAX_PIECE_POINTS];
   for (uint i = 0u; i <= kDegree; ++i) t[i] = p[i] - q0 * w[i];
-  precise float m0 = 0.0;
-  for (uint i = 0u; i <= kDegree; ++i) m0 = max(m0, length(t[i]));
+  precise float r0 = 0.0;
+  for (uint i = 0u; i <= kDegree; ++i) r0 = max(r0, length(t[i]) / (per_point_r0 ? w[i] : w_min));
   precise float d1p = 0.0;
   precise float d1w = 0.0;
   for (uint i = 0u; i < kDegree; ++i) {
@@ -76,7 +79,6 @@ RationalMeasure rational_measure(vec3 p[VKS_MAX_PIECE_POINTS], float w[VKS_MAX_P
   const float n1 = float(kDegree);
   const float n2 = float(kDegree * (kDegree - 1u));
   RationalMeasure m;
-  precise float r0 = m0 / w_min;
   precise float r1 = (n1 * d1p + r0 * (n1 * d1w)) / w_min;
   precise float r2 = ((n2 * d2p + (2.0 * r1) * (n1 * d1w)) + r0 * (n2 * d2w)) / w_min;
   m.r0 = r0;
@@ -92,7 +94,7 @@ RationalMeasure piece_measure(Piece piece) {
     p[i] = piece.q[i].xyz;
     w[i] = piece.q[i].w;
   }
-  return rational_measure(p, w);
+  return rational_measure(p, w, true);
 }
 
 // Flatness: sqrt(R2 / (8 T)), the count is its ceiling (at least 1). For weights 1 and
@@ -106,7 +108,7 @@ float piece_flatness_measure(Piece piece, float tolerance) {
 // clip-space c_i = VP Q_i (denominators c_i.w). False where a control point is not in
 // front: c_i.w <= 0, or its own clip w (c_i.w / Q_i.w) not above min_w (NaN included).
 bool piece_screen_measure(Piece piece, mat4 vp, vec2 half_size, float min_w, float tolerance,
-                          out float x) {
+                          bool rational, out float x) {
   vec3 p[VKS_MAX_PIECE_POINTS];
   float w[VKS_MAX_PIECE_POINTS];
   x = 0.0;
@@ -117,7 +119,7 @@ bool piece_screen_measure(Piece piece, mat4 vp, vec2 half_size, float min_w, flo
     p[i] = vec3(half_size * c.xy, 0.0);
     w[i] = c.w;
   }
-  precise float measure = sqrt(rational_measure(p, w).r2 / (8.0 * tolerance));
+  precise float measure = sqrt(rational_measure(p, w, rational).r2 / (8.0 * tolerance));
   x = measure;
   return true;
 }
@@ -139,15 +141,19 @@ Piece piece_half(Piece piece, bool right) {
   return right ? right_half : left_half;
 }
 
-// MaxLength: s_m >= |C'(u)| on [m/8, (m+1)/8], 8 R1 of sub-piece m (three halvings, the bits
-// of m from the top choosing the half). The same kind of piecewise-constant bound as
+// MaxLength: s_m >= |C'(u)| on [m/8, (m+1)/8], 8 R1 of sub-piece m. The same kind of piecewise-constant bound as
 // speed_bounds() in bounds.glsl, so speed_bound_total and max_length_break apply.
+// Sub-piece m (m = 0..7) over [m/8, (m+1)/8]: three halvings, the bits of m from the top
+// choosing the half.
+Piece piece_sub(Piece piece, uint m) {
+  Piece sub = piece_half(piece, (m & 4u) != 0u);
+  sub = piece_half(sub, (m & 2u) != 0u);
+  return piece_half(sub, (m & 1u) != 0u);
+}
+
 void piece_speed_bounds(Piece piece, out float s[VKS_SPEED_BOUND_PIECES]) {
   for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
-    Piece sub = piece_half(piece, (m & 4u) != 0u);
-    sub = piece_half(sub, (m & 2u) != 0u);
-    sub = piece_half(sub, (m & 1u) != 0u);
-    precise float bound = float(VKS_SPEED_BOUND_PIECES) * piece_measure(sub).r1;
+    precise float bound = float(VKS_SPEED_BOUND_PIECES) * piece_measure(piece_sub(piece, m)).r1;
     s[m] = bound;
   }
 }

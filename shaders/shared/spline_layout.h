@@ -224,7 +224,7 @@ struct SubdivideParams {
   uint mode;                // VKS_SUBDIVIDE_*
   uint max_depth;           // Recursive: levels of splitting at most (<= 24: u is exact)
   uint capacity;            // vertices the output holds (resident) or VKS_SCAN_SATURATED
-  uint pad0;
+  uint rational;            // pieces: 1 when the weights differ (the flatness plan may split)
   float line_length;        // Recursive, MaxLength: L (curve units)
   float tolerance;          // Flatness: T (curve units); ScreenFlatness: T (pixels)
   float fallback_tolerance; // ScreenFlatness: object-space T of segments not in front

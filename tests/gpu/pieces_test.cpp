@@ -330,24 +330,31 @@ Vec3 pixels(const ScreenSpace& screen, const Vec3& x) {
           (c.y / c.w + 1.0) * 0.5 * screen.viewport_height, 0.0};
 }
 
-// The CPU's measure for a piece (the count is its ceiling): to tell a float-ambiguous count.
-double cpu_measure(std::span<const Vec4> q, const SubdivisionOptions& options, bool* in_front) {
-  *in_front = true;
-  switch (options.mode) {
-    case SubdivisionMode::MaxLength:
-      return speed_bound_integral(rational_speed_bounds(q), 1.0) / options.length;
-    case SubdivisionMode::Flatness:
-      return std::sqrt(rational_bound(q).r2 / (8.0 * options.tolerance));
-    case SubdivisionMode::ScreenFlatness: {
-      const ScreenBound b = rational_screen_bound(q, options.screen);
-      *in_front = b.in_front;
-      if (b.in_front) return std::sqrt(b.second_derivative / (8.0 * options.tolerance));
-      return std::sqrt(rational_bound(q).r2 / (8.0 * options.screen.fallback_tolerance));
-    }
-    case SubdivisionMode::Recursive:
-      break;
+// The CPU's measures that decide a piece's count (each count is a ceiling): the whole piece's
+// and, in the flatness modes of a rational curve, its sub-pieces'. To tell a float-ambiguous
+// count: one of them within 1e-5 (relative) of an integer.
+bool ambiguous_count(std::span<const Vec4> q, const SubdivisionOptions& options, bool rational) {
+  auto near_integer = [](double x) {
+    return std::round(x) >= 1.0 && std::abs(x - std::round(x)) <= 1e-5 * x;
+  };
+  if (options.mode == SubdivisionMode::MaxLength) {
+    return near_integer(speed_bound_integral(rational_speed_bounds(q), 1.0) / options.length);
   }
-  return 0.0;
+  auto measure = [&](std::span<const Vec4> points) {
+    if (options.mode == SubdivisionMode::ScreenFlatness) {
+      const ScreenBound b = rational_screen_bound(points, options.screen, rational);
+      if (b.in_front) return std::sqrt(b.second_derivative / (8.0 * options.tolerance));
+    }
+    const double t = options.mode == SubdivisionMode::ScreenFlatness ? options.screen.fallback_tolerance
+                                                                      : options.tolerance;
+    return std::sqrt(rational_bound(points).r2 / (8.0 * t));
+  };
+  if (near_integer(measure(q))) return true;
+  if (!rational) return false;
+  for (const std::vector<Vec4>& sub : rational_sub_pieces(q)) {
+    if (near_integer(measure(sub))) return true;
+  }
+  return false;
 }
 
 TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantees) {
@@ -417,9 +424,7 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
           // 1e-3..1e3 the float measure itself cancels (w P - q0 w with w up to 1e3), so there
           // only the guarantees below are asserted and the differing counts are reported.
           for (std::size_t k = 0; k < exact.size(); ++k) {
-            bool in_front = true;
-            const double x = cpu_measure(exact[k].points, options, &in_front);
-            const bool ambiguous = std::round(x) >= 1.0 && std::abs(x - std::round(x)) <= 1e-5 * x;
+            const bool ambiguous = ambiguous_count(exact[k].points, options, c.curve.rational());
             ++st.pieces;
             if (counts[k] != cpu.counts[k]) ++st.differ_from_exact;
             if (weights == Weights::Extreme) continue;
@@ -427,7 +432,7 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
               ++st.ambiguous;
               EXPECT_LE(std::max(counts[k], cpu.counts[k]) - std::min(counts[k], cpu.counts[k]), 1u) << label;
             } else {
-              EXPECT_EQ(counts[k], cpu.counts[k]) << label << ", piece " << k << ", measure " << x;
+              EXPECT_EQ(counts[k], cpu.counts[k]) << label << ", piece " << k;
             }
           }
           st.cpu_vertices += cpu.vertices.size();
@@ -459,7 +464,7 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             } else {
               bool in_front = mode == SubdivisionMode::ScreenFlatness &&
                               rational_screen_bound(gpu_piece(gpu_points, c.curve.degree(), a.segment),
-                                                    options.screen).in_front;
+                                                    options.screen, c.curve.rational()).in_front;
               for (int i = 1; i < 16; ++i) {
                 const double u = a.u + (ub - a.u) * i / 16.0;
                 const Vec3 x = rational_de_casteljau(piece, u).position;
