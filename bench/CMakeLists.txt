@@ -3,9 +3,11 @@
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
-set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp)
+set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp cpu_subdivision.cpp
+    long_track.cpp)
 if(TARGET engine_gpu)
-  list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp)
+  # device_memory.cpp wraps vkAllocateMemory/vkFreeMemory (dlsym RTLD_NEXT: CMAKE_DL_LIBS).
+  list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp device_memory.cpp)
 else()
   list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
 endif()
@@ -13,7 +15,14 @@ add_executable(vkspline_bench ${VKSPLINE_BENCH_SOURCES})
 target_link_libraries(vkspline_bench PRIVATE engine_core benchmark::benchmark Threads::Threads
                       vkspline_warnings)
 if(TARGET engine_gpu)
-  target_link_libraries(vkspline_bench PRIVATE engine_gpu)
+  target_link_libraries(vkspline_bench PRIVATE engine_gpu ${CMAKE_DL_LIBS})
+endif()
+
+# The adaptive benchmarks' track: the course data's goodRide.sp (tests/CMakeLists.txt's cache
+# variable, whose default is repeated here for a build without tests); VKS_BENCH_TRACK
+# overrides it at run time (the device kit carries a copy).
+if(NOT DEFINED VKSPLINE_USC_TRACKS)
+  set(VKSPLINE_USC_TRACKS "${PROJECT_SOURCE_DIR}/../shared/tracks-usc")
 endif()
 
 # The commit at configure time is only the fallback: the program asks git at run time (or
@@ -27,6 +36,7 @@ endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" VKSPLINE_BUILD_TYPE_UPPER)
 target_compile_definitions(vkspline_bench PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VKS_USC_TRACKS="${VKSPLINE_USC_TRACKS}"
   VKS_CONFIGURE_COMMIT="${VKSPLINE_CONFIGURE_COMMIT}"
   VKS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   VKS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${VKSPLINE_BUILD_TYPE_UPPER}}"

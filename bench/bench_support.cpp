@@ -41,6 +41,24 @@ Plan make_plan(bool quick) {
   plan.iteration_points = quick ? 20'000'000 : 40'000'000;
   plan.min_time_s = quick ? 0.05 : 0.3;
   plan.ratio_iterations = quick ? 5 : 15;
+
+  // 1e5 segments of the track at 16 vertices a segment (1.6 M, the uniform sweep's 1e5 x 16),
+  // and at 1 a segment (L or T so large that every segment is one line): the second is
+  // almost all per-segment work (count, scan), so the pair separates it from the per-vertex
+  // work (emit). The full plan adds 4 and 64 a segment, the same 1.6 M vertices on 1e4
+  // segments, and 1e4 x 16 (where fixed costs show).
+  plan.adaptive_sizes = quick ? std::vector<Size>{{100000, 1}, {100000, 16}}
+                              : std::vector<Size>{{10000, 16}, {10000, 160}, {100000, 1},
+                                                  {100000, 4}, {100000, 16}, {100000, 64}};
+  plan.adaptive_iterations = quick ? 3 : 7;
+  plan.recursive_iterations = quick ? 2 : 5;
+  plan.cpu_subdivide_iterations = quick ? 1 : 3;
+  plan.adaptive_items =
+      quick ? std::vector<std::uint32_t>{} : std::vector<std::uint32_t>{4, 8, 32, 64, 128};
+  plan.tessellation_modes =
+      quick ? std::vector<SubdivisionMode>{SubdivisionMode::MaxLength}
+            : std::vector<SubdivisionMode>{SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
+                                           SubdivisionMode::ScreenFlatness};
   return plan;
 }
 
@@ -143,12 +161,44 @@ void report_throughput(benchmark::State& state, std::uint64_t rows, std::uint64_
   state.SetBytesProcessed(static_cast<std::int64_t>(rows * bytes_per_row) * state.iterations());
 }
 
+namespace {
+
+// A "VmHWM:" or "VmRSS:" line of /proc/self/status, in bytes (0 when absent).
+double proc_status_bytes(const char* key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  const std::size_t key_length = std::strlen(key);
+  while (std::getline(status, line)) {
+    if (line.compare(0, key_length, key) == 0) {
+      return std::strtod(line.c_str() + key_length, nullptr) * 1024.0;  // "  1234 kB"
+    }
+  }
+  return 0.0;
+}
+
+double g_rss_at_start = 0.0;
+bool g_peak_was_reset = false;
+
+}  // namespace
+
+void begin_memory_window() {
+  std::ofstream clear_refs("/proc/self/clear_refs");
+  clear_refs << "5";  // resets the peak RSS only (Linux 4.0+)
+  clear_refs.flush();
+  g_peak_was_reset = static_cast<bool>(clear_refs);
+  g_rss_at_start = proc_status_bytes("VmRSS:");
+}
+
 void report_memory(benchmark::State& state, double host_bytes, double device_bytes) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
+  const double process_peak = static_cast<double>(usage.ru_maxrss) * 1024.0;
   state.counters["host_bytes"] = host_bytes;
   state.counters["device_bytes"] = device_bytes;
-  state.counters["peak_rss_bytes"] = static_cast<double>(usage.ru_maxrss) * 1024.0;
+  // Without a reset (no /proc), the process's peak is the only figure there is.
+  state.counters["peak_rss_bytes"] = g_peak_was_reset ? proc_status_bytes("VmHWM:") : process_peak;
+  state.counters["rss_at_start_bytes"] = g_rss_at_start;
+  state.counters["process_peak_rss_bytes"] = process_peak;
 }
 
 unsigned threads_for(std::uint64_t rows, unsigned requested) {

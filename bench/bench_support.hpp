@@ -18,6 +18,7 @@
 #include "core/fast_eval.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "core/subdivision.hpp"
 
 namespace vks::bench {
 
@@ -47,6 +48,16 @@ struct Plan {
   std::uint64_t iteration_points = 0;  // GPU iterations: about this many points each run
   double min_time_s = 0.0;             // CPU runs: Google Benchmark's minimum time
   int ratio_iterations = 0;            // the interleaved pair benchmarks
+  // The adaptive paths on the long track (long_track.hpp): sizes S x N name the segment count
+  // and the uniform N whose point count each mode's L or T is calibrated to.
+  std::vector<Size> adaptive_sizes;
+  int adaptive_iterations = 0;       // pairs per GPU adaptive / tessellation run
+  int recursive_iterations = 0;      // Recursive is the slow one on lavapipe
+  int cpu_subdivide_iterations = 0;  // vks::subdivide runs
+  std::vector<SubdivisionMode> tessellation_modes;
+  // Items per invocation of the subdivision passes other than the default (16), bounded
+  // modes at 1e5 x 16 (full plan only).
+  std::vector<std::uint32_t> adaptive_items;
 };
 Plan make_plan(bool quick);
 
@@ -89,9 +100,15 @@ std::span<glm::vec3> glm_output_chunk();
 // Counters every run reports; `rows` per iteration, `bytes_per_row` written.
 void report_throughput(benchmark::State& state, std::uint64_t rows, std::uint64_t bytes_per_row,
                        const Size& size);
+// Starts a run's host memory window: resets the kernel's peak RSS (VmHWM, by writing 5 to
+// /proc/self/clear_refs) and records the RSS now. Every benchmark calls it first.
+void begin_memory_window();
 // Memory counters: host_bytes (what this path's own buffers hold besides the input point
-// list), device_bytes (device buffers; 0 on the CPU), peak_rss_bytes (the process's peak so
-// far, getrusage ru_maxrss).
+// list), device_bytes (device memory of the timed work; 0 on the CPU), peak_rss_bytes (the
+// process's peak RSS during this run, VmHWM since begin_memory_window(); on lavapipe device
+// memory is host memory and counts too), rss_at_start_bytes (the RSS when the run began:
+// peak - start is what the run added), process_peak_rss_bytes (getrusage ru_maxrss: the
+// process's peak so far, which only grows through a run).
 void report_memory(benchmark::State& state, double host_bytes, double device_bytes);
 
 // Calls `work(first_row, rows)` for each chunk of `total_rows` rows, in order.
@@ -120,6 +137,7 @@ std::string git_commit();
 // Which paths run for (basis, size) follows Plan; see docs/BENCHMARKS.md.
 void register_cpu_paths(const Plan& plan, BasisType basis, const Size& size);
 void register_cpu_ratio(const Plan& plan);
+void register_cpu_subdivision(const Plan& plan);  // cpu_subdivision.cpp
 
 // Creates the GPU context; returns a reason when there is no usable device (then
 // register_gpu_* register nothing), empty otherwise.
@@ -128,10 +146,8 @@ void stop_gpu();         // destroys every GPU object (before static destruction
 void add_gpu_context();  // the device's name, driver and settings in the JSON context
 void register_gpu_paths(const Plan& plan, BasisType basis, const Size& size);
 void register_gpu_ratio(const Plan& plan);
-
-// Hooks for the paths that arrive later (see docs/BENCHMARKS.md, "Adding a path"): the GPU
-// adaptive subdivision (gpu_adaptive_recursive, gpu_adaptive_max_length,
-// gpu_adaptive_flatness) and tessellation (gpu_tessellation) register here, under those path
-// names, with the same counters; plot.py already knows their names and targets.
+// The adaptive subdivision in every mode and tessellation on the long track, each paired with
+// its comparison (gpu_adaptive.cpp).
+void register_gpu_adaptive(const Plan& plan);
 
 }  // namespace vks::bench

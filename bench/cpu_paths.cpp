@@ -40,6 +40,7 @@ void reference_rows(const ReferenceEvaluator& reference, std::uint32_t n, std::u
 }
 
 void bm_reference(benchmark::State& state, BasisType basis, Size size) {
+  begin_memory_window();
   CpuCurve& curve = cpu_curve(basis, size.segments);
   const ReferenceEvaluator& reference = reference_of(curve);
   const std::span<FastSample> chunk = output_chunk();
@@ -84,6 +85,7 @@ double fast_error(const Spline& spline, std::uint32_t n, std::uint64_t first,
 }
 
 void bm_fast(benchmark::State& state, BasisType basis, Size size, FastEvalOptions options) {
+  begin_memory_window();
   CpuCurve& curve = cpu_curve(basis, size.segments);
   const unsigned threads = options.threads;
   // Built per run when the options differ from the cached default evaluator's.
@@ -119,6 +121,7 @@ void bm_fast(benchmark::State& state, BasisType basis, Size size, FastEvalOption
 // GLM's catmullRom (tension 0.5) in a loop, position only (its API has no derivative), into
 // 12-byte rows: as a user of GLM would write it, split over the same threads.
 void bm_glm(benchmark::State& state, Size size, unsigned threads) {
+  begin_memory_window();
   CpuCurve& curve = cpu_curve(BasisType::CatmullRom, size.segments);
   if (curve.glm_points.empty()) {
     curve.glm_points.reserve(curve.points.size());
@@ -160,6 +163,7 @@ void memset_rows(std::span<FastSample> chunk, unsigned threads) {
 }
 
 void bm_memset(benchmark::State& state, Size size, unsigned threads) {
+  begin_memory_window();
   const std::span<FastSample> chunk = output_chunk();
   for (auto _ : state) {
     for_each_chunk(size.rows(), [&](std::uint64_t, std::uint64_t rows) {
@@ -175,6 +179,7 @@ void bm_memset(benchmark::State& state, Size size, unsigned threads) {
 // A streaming write: 16-byte non-temporal stores of a constant (no read for ownership),
 // above the fast evaluator's streaming threshold; ordinary stores below it, as it does.
 void bm_stream(benchmark::State& state, Size size) {
+  begin_memory_window();
   const std::span<FastSample> chunk = output_chunk();
   const bool streaming = std::min(size.rows(), kChunkRows) * kBytesPerRow >
                          FastEvalOptions{}.streaming_threshold_bytes;

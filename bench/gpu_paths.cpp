@@ -9,9 +9,11 @@
 #include <stdexcept>
 
 #include "bench_support.hpp"
+#include "device_memory.hpp"
 #include "gpu/context.hpp"
 #include "gpu/evaluator.hpp"
 #include "gpu/resident_curve.hpp"
+#include "gpu_support.hpp"
 
 namespace vks::bench {
 namespace {
@@ -66,15 +68,12 @@ double device_bytes(const gpu::Evaluator& evaluator, BasisType basis, std::uint6
   return static_cast<double>(points * 16 + source + output_rows * kBytesPerRow);
 }
 
-double ns_of(const gpu::DispatchTiming& t) {
-  return t.has_timestamps ? t.gpu_ns : t.wall_ns;
-}
-
 // One kernel's dispatches; each iteration is time_dispatch with two repetitions, and its
 // best (in practice the second: the first also pays the page faults of a fresh output
 // buffer) is the iteration's manual time.
 void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::Kernel kernel,
                  BasisType basis, Size size) {
+  begin_memory_window();
   std::string error;
   const gpu::ResidentCurve* curve = resident(basis, size.segments, &error);
   if (curve == nullptr) {
@@ -83,6 +82,7 @@ void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::Kernel
   }
   double wall = 0.0, gpu = 0.0;
   std::uint32_t dispatches = 0;
+  const DeviceMemoryWindow device;
   for (auto _ : state) {
     const gpu::DispatchTiming t =
         evaluator->time_dispatch(*curve, spec_of(basis), size.samples, kernel, 2);
@@ -104,6 +104,8 @@ void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::Kernel
       static_cast<double>(size.rows()) * iterations / (wall * 1e-9);
   state.counters["dispatches"] = dispatches;
   state.counters["samples_per_invocation"] = evaluator->samples_per_invocation();
+  // Measured (vkAllocateMemory): what the dispatches allocated beyond the resident curve.
+  state.counters["device_alloc_bytes"] = static_cast<double>(device.peak_above_start());
   report_memory(state, 0.0, device_bytes(*evaluator, basis, curve->point_count(), size.rows()));
 }
 
@@ -115,6 +117,7 @@ double elapsed_ns(std::chrono::steady_clock::time_point start) {
 // one repetition, its output buffer allocated fresh). Manual time: the host wall time of
 // the whole frame.
 void bm_frame(benchmark::State& state, BasisType basis, Size size, bool upload_every_frame) {
+  begin_memory_window();
   std::string error;
   const gpu::ResidentCurve* resident_curve = resident(basis, size.segments, &error);
   if (resident_curve == nullptr) {
@@ -124,6 +127,7 @@ void bm_frame(benchmark::State& state, BasisType basis, Size size, bool upload_e
   const std::vector<Vec3>& points = cpu_curve(basis, size.segments).points;
   double upload = 0.0, gpu = 0.0;
   std::uint64_t uploaded = 0;
+  const DeviceMemoryWindow device;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     std::optional<gpu::ResidentCurve> fresh;
@@ -143,14 +147,9 @@ void bm_frame(benchmark::State& state, BasisType basis, Size size, bool upload_e
   state.counters["upload_ns"] = upload / iterations;
   state.counters["gpu_ns"] = gpu / iterations;
   state.counters["uploaded_bytes_per_frame"] = static_cast<double>(uploaded) / iterations;
+  state.counters["device_alloc_bytes"] = static_cast<double>(device.peak_above_start());
   report_memory(state, 0.0,
                 device_bytes(*g_gpu.evaluator, basis, resident_curve->point_count(), size.rows()));
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 // The target's ratio measured as a pair: each iteration times evaluate.comp and then
@@ -205,6 +204,21 @@ bool started() {
 
 }  // namespace
 
+gpu::Context& gpu_context() {
+  return *g_gpu.context;
+}
+
+gpu::Evaluator& gpu_evaluator() {
+  return *g_gpu.evaluator;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 std::string start_gpu() {
   try {
     g_gpu.context = std::make_unique<gpu::Context>();
@@ -218,6 +232,7 @@ std::string start_gpu() {
 }
 
 void stop_gpu() {
+  stop_gpu_adaptive();
   g_gpu.curve.reset();  // everything made from the context goes before it
   g_gpu.by_run.clear();
   g_gpu.evaluator.reset();
@@ -260,13 +275,20 @@ void register_gpu_paths(const Plan& plan, BasisType basis, const Size& size) {
       plan, size);
   // Frames at the segment sweep (and, in full mode, the anchor): a frame's cold output
   // buffer costs page faults, so these are the slowest runs per point.
+  // Quick mode takes at most 5 frames a size: each cold frame costs as much again in faults.
   if (size.samples == 16 || (anchor && !plan.quick)) {
-    gpu_timing(benchmark::RegisterBenchmark(run_name("gpu_upload_once", basis, size).c_str(),
-                                            bm_frame, basis, size, false),
-               plan, size);
-    gpu_timing(benchmark::RegisterBenchmark(run_name("gpu_upload_every_frame", basis, size).c_str(),
-                                            bm_frame, basis, size, true),
-               plan, size);
+    for (const bool every_frame : {false, true}) {
+      auto* b = gpu_timing(
+          benchmark::RegisterBenchmark(
+              run_name(every_frame ? "gpu_upload_every_frame" : "gpu_upload_once", basis, size)
+                  .c_str(),
+              bm_frame, basis, size, every_frame),
+          plan, size);
+      if (plan.quick) {
+        b->Iterations(std::clamp<benchmark::IterationCount>(
+            static_cast<benchmark::IterationCount>(plan.iteration_points / size.rows()), 2, 5));
+      }
+    }
   }
   if (anchor) {
     // Samples per invocation (the shaders' run length) on this device, kernel by kernel.

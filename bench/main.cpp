@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "long_track.hpp"
 
 namespace {
 
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
     for (const Size& size : plan.sizes) std::cout << " " << size.segments << "x" << size.samples;
     std::cout << "\nbases swept:";
     for (vks::BasisType basis : plan.swept_bases) std::cout << " " << vks::basis_name(basis);
+    std::cout << "\nadaptive (long track " << track_file() << "), S x N:";
+    for (const Size& size : plan.adaptive_sizes) {
+      std::cout << " " << size.segments << "x" << size.samples;
+    }
     std::cout << "\n";
     return 0;
   }
@@ -57,6 +62,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("vks_cxx_flags", VKS_CXX_FLAGS);
   benchmark::AddCustomContext("vks_compiler", VKS_COMPILER);
   benchmark::AddCustomContext("vks_git_commit", git_commit());
+  benchmark::AddCustomContext("vks_track", track_file());
+  benchmark::AddCustomContext("vks_peak_rss",
+                              "per run: VmHWM after a reset through /proc/self/clear_refs");
 
   const std::string no_gpu = start_gpu();
   if (no_gpu.empty()) {
@@ -75,6 +83,9 @@ int main(int argc, char** argv) {
   }
   register_gpu_ratio(plan);
   register_cpu_ratio(plan);
+  // The adaptive paths last: their curve is the long track, not the helix of the sweeps.
+  register_gpu_adaptive(plan);
+  register_cpu_subdivision(plan);
 
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -10,5 +10,6 @@ void stop_gpu() {}
 void add_gpu_context() {}
 void register_gpu_paths(const Plan&, BasisType, const Size&) {}
 void register_gpu_ratio(const Plan&) {}
+void register_gpu_adaptive(const Plan&) {}
 
 }  // namespace vks::bench

@@ -7,9 +7,10 @@ Runs with Debian's system python and python3-matplotlib: call /usr/bin/python3 e
 
 Writes PNG charts into --out (throughput against size for every path, the fraction of each
 path's ceiling, the bases at the anchor size, the run-length sweep, upload once against
-every frame) and prints markdown tables: the anchor (1e5 segments x 128 samples), the
-ratios against the targets of issue 8, and the ratio at every size. Every ratio comes from
-the one JSON run, never from two runs.
+every frame, the adaptive paths on the long track) and prints markdown tables: the anchor
+(1e5 segments x 128 samples), the ratios against the targets of issue 8, the ratio at every
+size, memory, and the adaptive subdivision and tessellation runs with their paired
+comparisons. Every ratio comes from the one JSON run, never from two runs.
 """
 
 import argparse
@@ -27,13 +28,24 @@ PATHS = [
     ("gpu_adaptive_recursive", "GPU adaptive, recursive"),
     ("gpu_adaptive_max_length", "GPU adaptive, max length"),
     ("gpu_adaptive_flatness", "GPU adaptive, flatness"),
+    ("gpu_adaptive_screen_flatness", "GPU adaptive, screen flatness"),
     ("gpu_tessellation", "GPU tessellation"),
     ("cpu_fast", "CPU fast (float, power form, all cores)"),
     ("cpu_reference", "CPU reference (double de Casteljau, 1 thread)"),
     ("glm_catmull_rom", "GLM catmullRom (positions only, all cores)"),
     ("cpu_memset", "CPU memset ceiling (all cores)"),
     ("cpu_stream", "CPU streaming-store write (all cores)"),
+    ("cpu_subdivide_recursive", "CPU reference subdivision, recursive (1 thread)"),
+    ("cpu_subdivide_max_length", "CPU reference subdivision, max length (1 thread)"),
+    ("cpu_subdivide_flatness", "CPU reference subdivision, flatness (1 thread)"),
+    ("cpu_subdivide_screen_flatness", "CPU reference subdivision, screen flatness (1 thread)"),
 ]
+# The adaptive modes, in table order; runs are named gpu_adaptive_<mode>/catmull-rom/SxN/<track>
+# (S segments of the long track, L or T calibrated to S N + 1 vertices), each paired in the
+# same run with a uniform evaluation of the same curve (counters uniform_*, ratio).
+MODES = ["max_length", "flatness", "screen_flatness", "recursive"]
+BOUNDED = MODES[:3]
+ADAPTIVE_TARGET = 0.60
 LABELS = dict(PATHS)
 
 # (path, its ceiling or reference, target fraction or None, what the target says).
@@ -41,9 +53,6 @@ LABELS = dict(PATHS)
 RATIOS = [
     ("gpu_evaluate", "gpu_write_only", 0.90, "GPU uniform evaluation >= 90% of the trivial-write ceiling"),
     ("cpu_fast", "cpu_memset", 0.50, "fast CPU path >= 50% of memset bandwidth (bytes/s)"),
-    ("gpu_adaptive_recursive", "gpu_evaluate", 0.60, "adaptive recursive >= 60% of uniform vertex rate"),
-    ("gpu_adaptive_max_length", "gpu_evaluate", 0.60, "adaptive max length >= 60% of uniform vertex rate"),
-    ("gpu_adaptive_flatness", "gpu_evaluate", 0.60, "adaptive flatness >= 60% of uniform vertex rate"),
     ("cpu_fast", "cpu_stream", None, "fast CPU path against a streaming-store write"),
     ("gpu_evaluate", "cpu_fast", None, "GPU uniform evaluation against the fast CPU path"),
     ("glm_catmull_rom", "cpu_fast", None, "GLM catmullRom (positions only) against the fast CPU path"),
@@ -279,7 +288,187 @@ def plot_all(context, runs, out_dir):
         ax.legend(fontsize=8)
         fig.tight_layout()
         save(fig, "upload.png")
+
+    # 6. The adaptive paths on the long track.
+    adaptive_chart(runs, out_dir, title_machine, save, plt)
     return written
+
+
+def adaptive_runs(runs):
+    """{(mode, S, N, variant): run} of the gpu_adaptive_* pairs; variant "" or "items:K"."""
+    out = {}
+    for (p, basis, s, n, extras), b in runs.items():
+        if p.startswith("gpu_adaptive_"):
+            parts = extras.split("/")
+            out[(p[len("gpu_adaptive_"):], s, n, "/".join(parts[1:]))] = b
+    return out
+
+
+def tessellation_runs(runs):
+    """{(mode, S, N): run} of the gpu_tessellation runs (extras "<track>/<mode>")."""
+    out = {}
+    for (p, basis, s, n, extras), b in runs.items():
+        if p == "gpu_tessellation" and "/" in extras:
+            out[(extras.split("/")[-1], s, n)] = b
+    return out
+
+
+def cpu_subdivision_runs(runs):
+    return {(p[len("cpu_subdivide_"):], s, n): b for (p, basis, s, n, extras), b in runs.items()
+            if p.startswith("cpu_subdivide_")}
+
+
+def adaptive_chart(runs, out_dir, title_machine, save, plt):
+    adaptive = adaptive_runs(runs)
+    if not adaptive:
+        return
+    # The largest size with 16 vertices a segment (the quick plan's 1e5 x 16), else the largest.
+    sizes = sorted({(s, n) for (_, s, n, v) in adaptive if not v}, key=lambda sn: (sn[1] == 16, sn[0] * sn[1]))
+    s, n = sizes[-1]
+    tess = tessellation_runs(runs)
+    cpu = cpu_subdivision_runs(runs)
+    modes = [m for m in MODES if (m, s, n, "") in adaptive]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    width = 0.2
+    xs = range(len(modes))
+    series = [("GPU adaptive (Subdivider)", lambda m: adaptive[(m, s, n, "")]["vertices_per_second"], "tab:orange"),
+              ("GPU uniform, same curve and run", lambda m: adaptive[(m, s, n, "")]["uniform_points_per_second"], "tab:red"),
+              ("GPU tessellation (frame)", lambda m: tess[(m, s, n)]["vertices_per_second"] if (m, s, n) in tess else 0, "tab:purple"),
+              ("CPU reference (1 thread)", lambda m: cpu[(m, s, n)]["points_per_second"] if (m, s, n) in cpu else 0, "tab:blue")]
+    for i, (label, get, color) in enumerate(series):
+        left.bar([x + (i - 1.5) * width for x in xs], [get(m) / 1e6 for m in modes], width,
+                 label=label, color=color)
+    left.set_xticks(list(xs))
+    left.set_xticklabels([m.replace("_", " ") for m in modes], fontsize=8)
+    left.set_yscale("log")
+    top = max((get(m) / 1e6 for _, get, _ in series for m in modes), default=1.0)
+    left.set_ylim(top=max(top, 1e-3) * 30)  # room for the legend above the bars
+    left.set_title(f"{s:g} segments of goodRide, ~{n} vertices a segment", fontsize=9)
+    left.set_ylabel("M vertices (points) per second")
+    left.grid(True, axis="y", which="both", alpha=0.3)
+    left.legend(fontsize=7, loc="upper left", ncol=2)
+    # Ratio to the uniform evaluation, every size, with the target.
+    for m in modes:
+        pts = sorted((ss * nn + 1, b["ratio"]) for (mm, ss, nn, v), b in adaptive.items() if mm == m and not v)
+        right.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=4, label=m.replace("_", " "))
+    right.axhline(ADAPTIVE_TARGET, color="red", lw=1, ls=":", label=f"target {ADAPTIVE_TARGET:.0%} (bounded modes)")
+    right.set_xscale("log")
+    right.set_ylim(0, max(1.0, right.get_ylim()[1]))
+    right.set_xlabel("vertices (target S N + 1)")
+    right.set_ylabel("adaptive vertices/s / uniform points/s (pairs)")
+    right.grid(True, alpha=0.3)
+    right.legend(fontsize=7)
+    fig.suptitle(f"Adaptive subdivision and tessellation, same run ({title_machine})", fontsize=9)
+    fig.tight_layout()
+    save(fig, "adaptive.png")
+
+
+def adaptive_markdown(runs):
+    adaptive = adaptive_runs(runs)
+    if not adaptive:
+        return []
+    tess = tessellation_runs(runs)
+    cpu = cpu_subdivision_runs(runs)
+    lines = []
+    lines.append("### Adaptive subdivision on the long track (catmull-rom goodRide repeated; pairs in one run)")
+    lines.append("")
+    lines.append("Each GPU row is a pair: `Subdivider::time_dispatch` then `Evaluator::time_dispatch` of the same "
+                 "curve at the uniform N with as many points, back to back; ratio = median of the pairs' "
+                 "(adaptive vertices/s) / (uniform points/s). L / T calibrated to S N + 1 vertices (T in pixels "
+                 "for screen flatness); recursive takes max length's L.")
+    lines.append("")
+    lines.append("| mode | S x N | vertices | L or T | GPU adaptive vert/s | uniform pts/s (N) | ratio (pairs) | target | met | "
+                 "submissions | device MiB | CPU ref vert/s | GPU / CPU |")
+    lines.append("|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|")
+    keys = sorted((k for k in adaptive if not k[3]), key=lambda k: (k[1] * k[2], k[1], MODES.index(k[0]) if k[0] in MODES else 9))
+    for key in keys:
+        mode, s, n, _ = key
+        b = adaptive[key]
+        c = cpu.get((mode, s, n))
+        target = ADAPTIVE_TARGET if mode in BOUNDED else None
+        met = "-" if target is None else ("yes" if b["ratio"] >= target else "**no**")
+        cpu_rate = fmt_rate(c["points_per_second"]) if c else "-"
+        gpu_over_cpu = f"{b['vertices_per_second'] / c['points_per_second']:.1f}" if c else "-"
+        lines.append(f"| {mode} | {s}x{n} | {b['points']:,.0f} | {b['parameter']:.4g} | "
+                     f"{fmt_rate(b['vertices_per_second'])} | "
+                     f"{fmt_rate(b['uniform_points_per_second'])} ({b['uniform_samples_per_segment']:.0f}) | "
+                     f"**{b['ratio']:.2f}** | {'-' if target is None else f'{target:.2f}'} | {met} | "
+                     f"{b['submissions']:.0f} | {b['device_bytes'] / 2**20:.1f} | {cpu_rate} | {gpu_over_cpu} |")
+    lines.append("")
+
+    # Per segment against per vertex: S x 1 is (almost) only count and scan.
+    decomposition = []
+    for mode in MODES:
+        ones = {s: b for (m, s, n, v), b in adaptive.items() if m == mode and n == 1 and not v}
+        for (m, s, n, v), b in sorted(adaptive.items(), key=lambda kv: kv[0][2]):
+            if m != mode or v or n == 1 or s not in ones:
+                continue
+            one = ones[s]
+            dv = b["points"] - one["points"]
+            dt = b["gpu_ns"] - one["gpu_ns"]
+            du = b["uniform_points"] - one["uniform_points"]
+            dtu = b["uniform_gpu_ns"] - one["uniform_gpu_ns"]
+            if dt <= 0 or dtu <= 0 or dv <= 0 or du <= 0:
+                continue
+            decomposition.append(f"| {mode} | {s}x{n} | {one['gpu_ns'] / 1e6:.2f} ms ({one['gpu_ns'] / b['gpu_ns']:.0%}) | "
+                                 f"{fmt_rate(dv * 1e9 / dt)} | {fmt_rate(du * 1e9 / dtu)} | "
+                                 f"{(dv / dt) / (du / dtu):.2f} |")
+    if decomposition:
+        lines.append("Per segment against per vertex (GPU time medians of the same run): the S x 1 run is the "
+                     "count, scan and a one-vertex-a-segment emit; the marginal rates are (V_N - V_1) / (t_N - t_1).")
+        lines.append("")
+        lines.append("| mode | S x N | time at S x 1 (share of S x N) | adaptive marginal vert/s | uniform marginal pts/s | marginal ratio |")
+        lines.append("|---|---|---:|---:|---:|---:|")
+        lines.extend(decomposition)
+        lines.append("")
+
+    items = sorted(((k, b) for k, b in adaptive.items() if k[3].startswith("items:")),
+                   key=lambda kb: (kb[0][0], int(kb[0][3].split(":")[1])))
+    if items:
+        lines.append("Items per invocation (the passes' run length; default 16), same pairs:")
+        lines.append("")
+        lines.append("| mode | S x N | items | GPU adaptive vert/s | ratio (pairs) | default's ratio |")
+        lines.append("|---|---|---:|---:|---:|---:|")
+        for (mode, s, n, v), b in items:
+            base = adaptive.get((mode, s, n, ""))
+            base_ratio = f"{base['ratio']:.2f}" if base else "-"
+            lines.append(f"| {mode} | {s}x{n} | {v.split(':')[1]} | {fmt_rate(b['vertices_per_second'])} | "
+                         f"{b['ratio']:.2f} | {base_ratio} |")
+        lines.append("")
+
+    if tess:
+        lines.append("### Tessellation against the compute subdivider (same curve, mode and L / T; pairs in one run)")
+        lines.append("")
+        lines.append("`Tessellator::render`: the count pass and every batch's draw into a 1280 x 720 target (the "
+                     "ScreenFlatness camera), best of two frames; then `Subdivider::time_dispatch` with the same options.")
+        lines.append("")
+        lines.append("| mode | S x N | vertices | frame ms (count + draw) | draws | tess vert/s | subdivider ms | subdivider vert/s | "
+                     "tess / subdivider (pairs) | device MiB |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for (mode, s, n), b in sorted(tess.items(), key=lambda kv: (kv[0][1] * kv[0][2], MODES.index(kv[0][0]))):
+            lines.append(f"| {mode} | {s}x{n} | {b['points']:,.0f} | {b['frame_ns'] / 1e6:.1f} ({b['count_ns'] / 1e6:.1f} + "
+                         f"{b['draw_ns'] / 1e6:.1f}) | {b['draws']:.0f} | {fmt_rate(b['vertices_per_second'])} | "
+                         f"{b['subdivider_gpu_ns'] / 1e6:.1f} | {fmt_rate(b['subdivider_vertices_per_second'])} | "
+                         f"{b['ratio']:.2f} | {b['device_bytes'] / 2**20:.1f} |")
+        lines.append("")
+
+    if cpu:
+        lines.append("Host memory of the adaptive runs (peak RSS during the run, VmHWM after a reset; on lavapipe "
+                     "device memory is host memory and shows here too):")
+        lines.append("")
+        lines.append("| run | S x N | RSS at start | peak RSS during the run | peak - start | own host buffers | device MiB |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|")
+        rows = [(f"gpu_adaptive_{m}", s, n, b) for (m, s, n, v), b in adaptive.items() if not v]
+        rows += [(f"gpu_tessellation {m}", s, n, b) for (m, s, n), b in tess.items()]
+        rows += [(f"cpu_subdivide_{m}", s, n, b) for (m, s, n), b in cpu.items()]
+        for name, s, n, b in sorted(rows, key=lambda r: (r[1] * r[2], r[0])):
+            start = b.get("rss_at_start_bytes", 0)
+            peak = b.get("peak_rss_bytes", 0)
+            lines.append(f"| {name} | {s}x{n} | {start / 2**20:.0f} MiB | {peak / 2**20:.0f} MiB | "
+                         f"{max(0, peak - start) / 2**20:.0f} MiB | {b.get('host_bytes', 0) / 2**20:.1f} MiB | "
+                         f"{b.get('device_bytes', 0) / 2**20:.1f} |")
+        lines.append("")
+    return lines
 
 
 def markdown(context, runs, errors):
@@ -348,7 +537,9 @@ def markdown(context, runs, errors):
     lines.append("| segments x samples | points | gpu_evaluate M/s | gpu_write_only M/s | GPU ratio | "
                  "gpu wall M/s | cpu_fast M/s | cpu_memset GB/s | CPU ratio | cpu_reference M/s | glm M/s |")
     lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    sizes = sorted({(k[2], k[3]) for k in runs if k[0] in LABELS}, key=lambda sn: sn[0] * sn[1])
+    # The helix sizes of the sweeps (the adaptive runs on the long track carry a variant).
+    sizes = sorted({(k[2], k[3]) for k in runs if k[0] in LABELS and not k[4]},
+                   key=lambda sn: sn[0] * sn[1])
     for s, n in sizes:
         def get(path):
             return lookup(runs, path, "catmull-rom", s, n)
@@ -382,15 +573,19 @@ def markdown(context, runs, errors):
     # Memory at the largest sizes.
     lines.append("### Memory (largest size of each path)")
     lines.append("")
-    lines.append("| path | size | host buffers | device buffers | process peak RSS |")
-    lines.append("|---|---|---:|---:|---:|")
+    lines.append("| path | size | host buffers | device buffers (estimate) | device allocated (measured) | "
+                 "peak RSS during the run | peak - RSS at start |")
+    lines.append("|---|---|---:|---:|---:|---:|---:|")
     for path in ordered_paths(runs):
         candidates = [(k, b) for k, b in runs.items() if k[0] == path and not k[4]]
         if not candidates:
             continue
         (p, basis, s, n, _), b = max(candidates, key=lambda kb: kb[0][2] * kb[0][3])
+        measured = f"{b['device_alloc_bytes'] / 2**20:.1f} MiB" if "device_alloc_bytes" in b else "-"
+        growth = max(0.0, b.get("peak_rss_bytes", 0) - b.get("rss_at_start_bytes", 0))
         lines.append(f"| {p} | {basis} {s}x{n} | {b.get('host_bytes', 0) / 2**20:.1f} MiB | "
-                     f"{b.get('device_bytes', 0) / 2**20:.1f} MiB | {b.get('peak_rss_bytes', 0) / 2**20:.0f} MiB |")
+                     f"{b.get('device_bytes', 0) / 2**20:.1f} MiB | {measured} | "
+                     f"{b.get('peak_rss_bytes', 0) / 2**20:.0f} MiB | {growth / 2**20:.0f} MiB |")
     lines.append("")
 
     frames = {k: b for k, b in runs.items() if k[0] in ("gpu_upload_once", "gpu_upload_every_frame")}
@@ -407,6 +602,8 @@ def markdown(context, runs, errors):
             lines.append(f"| {s}x{n} | {once['real_time']:.2f} | {every['real_time']:.2f} | "
                          f"{every['upload_ns'] / 1e6:.2f} | {every['uploaded_bytes_per_frame'] / 2**20:.2f} MiB |")
         lines.append("")
+
+    lines.extend(adaptive_markdown(runs))
 
     if errors:
         lines.append("### Runs that reported an error (not measured)")

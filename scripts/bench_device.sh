@@ -13,9 +13,12 @@
 #   2. there:  VKS_GIT_COMMIT=<commit> bash scripts/bench_device.sh run
 #              (the call printed by step 1: carry ["out/device-kit", ".gl"]). Unpacks the
 #              loader if the machine has none, points it at the NVIDIA driver, runs the quick
-#              plan under a 270 s limit and writes to $OUT: bench.json, bench.txt, tables.md,
-#              device.txt and three charts (at most 8 files come back).
-#   Local dry run of step 2 (on lavapipe, only the anchor size, nothing unpacked):
+#              plan (the adaptive subdivision and tessellation runs included) under a 220 s
+#              limit and the bounded adaptive modes at 1e5 x 64 under 50 s more, and writes to
+#              $OUT: bench.json (both runs), bench.txt, tables.md, device.txt and four charts
+#              (the device tool brings back at most 8 files).
+#   Local dry run of step 2 (on lavapipe: the anchor size, one run of each adaptive kind,
+#   nothing unpacked):
 #              OUT=/tmp/device-out VKS_DEVICE_DRY_RUN=1 bash scripts/bench_device.sh run
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,6 +42,12 @@ prepare() {
     cp -L "$(ldd "$kit/vkspline_bench" | awk -v l="$lib" '$1 == l {print $3}')" "$kit/fallback/"
   done
   cp bench/plot.py "$kit/"
+  # The adaptive benchmarks' track (the course data sits beside the checkout, which does not
+  # travel): run points VKS_BENCH_TRACK at this copy.
+  local track
+  track=$("$kit/vkspline_bench" --list-plan | sed -n 's/^adaptive (long track \(.*\)), S x N:.*/\1/p')
+  [[ -f "$track" ]] || { echo "no track file '$track': set VKS_BENCH_TRACK to goodRide.sp" >&2; exit 1; }
+  cp "$track" "$kit/goodRide.sp"
   git rev-parse HEAD >"$kit/commit" 2>/dev/null || echo unknown >"$kit/commit"
 
   # The Vulkan loader, as the device README says (only libvulkan1: compute needs no EGL/GL).
@@ -80,6 +89,7 @@ run() {
     export LD_LIBRARY_PATH="$PWD/$kit/fallback:$LD_LIBRARY_PATH"
   fi
   export VKS_GIT_COMMIT=${VKS_GIT_COMMIT:-$(cat "$kit/commit")}
+  export VKS_BENCH_TRACK="$PWD/$kit/goodRide.sp"
 
   {
     echo "date: $(date -u +%FT%TZ)"
@@ -92,28 +102,51 @@ run() {
   cat "$OUT/device.txt"
 
   local filter=()
-  # The dry run only proves the plumbing: the anchor size of the GPU and fast CPU paths.
-  [[ "$dry" == 1 ]] && filter=(--benchmark_filter='^(gpu_evaluate|gpu_write_only|cpu_fast|cpu_memset)/[a-z-]+/100000x128/(iter|min)')
-  # Google Benchmark writes the JSON as runs finish; the limit keeps the call inside five
-  # minutes even if the device is slower than expected.
+  # The dry run only proves the plumbing: the anchor size of the GPU and fast CPU paths, and
+  # one adaptive pair, tessellation run and CPU subdivision on the carried track.
+  [[ "$dry" == 1 ]] && filter=(--benchmark_filter='^((gpu_evaluate|gpu_write_only|cpu_fast|cpu_memset)/[a-z-]+/100000x128/(iter|min)|(gpu_adaptive_flatness|gpu_tessellation|cpu_subdivide_flatness)/catmull-rom/100000x1/good_ride/(max_length/)?iter)')
+  # Google Benchmark writes the JSON as runs finish; the limits (220 s + 50 s) keep the call
+  # inside five minutes even if the device is slower than expected.
   set +e
-  timeout 270 "$kit/vkspline_bench" --quick "${filter[@]}" \
+  timeout 220 "$kit/vkspline_bench" --quick "${filter[@]}" \
     --benchmark_out="$OUT/bench.json" --benchmark_out_format=json 2>&1 | tee "$OUT/bench.txt"
   local status=${PIPESTATUS[0]}
+  # The bounded adaptive modes at 6.4 M vertices (the full plan's 1e5 x 64): on a GPU the
+  # quick plan's 1.6 M leave fixed costs visible; this is the size for the 10 G vertices/s
+  # target. Merged into bench.json below.
+  local large='^gpu_adaptive_(max_length|flatness|screen_flatness)/catmull-rom/100000x64/good_ride/iter'
+  [[ "$dry" == 1 ]] && large='^gpu_adaptive_flatness/catmull-rom/100000x64/good_ride/iter'
+  local scratch
+  scratch=$(mktemp -d)
+  timeout 50 "$kit/vkspline_bench" --benchmark_filter="$large" \
+    --benchmark_out="$scratch/large.json" --benchmark_out_format=json 2>&1 | tee -a "$OUT/bench.txt"
+  local large_status=${PIPESTATUS[0]}
   set -e
-  echo "vkspline_bench exit status: $status" | tee -a "$OUT/device.txt"
+  echo "vkspline_bench exit status: $status (1e5 x 64 adaptive: $large_status)" | tee -a "$OUT/device.txt"
 
-  # Tables and three charts, with whichever python3 has matplotlib there.
+  # Tables and four charts, with whichever python3 has matplotlib there.
   local python=""
   for p in /usr/bin/python3 python3; do
     if "$p" -c 'import matplotlib' 2>/dev/null; then python=$p; break; fi
   done
+  if [[ -n "$python" && -s "$OUT/bench.json" && -s "$scratch/large.json" ]]; then
+    "$python" - "$OUT/bench.json" "$scratch/large.json" <<'PY' ||
+import json, sys
+with open(sys.argv[1]) as f:
+    runs = json.load(f)
+with open(sys.argv[2]) as f:
+    runs["benchmarks"] += json.load(f)["benchmarks"]
+with open(sys.argv[1], "w") as f:
+    json.dump(runs, f, indent=1)
+PY
+      echo "could not merge the 1e5 x 64 runs (a JSON cut short?)" | tee -a "$OUT/device.txt"
+  fi
   if [[ -n "$python" && -s "$OUT/bench.json" ]]; then
     local plots
     plots=$(mktemp -d)
     "$python" "$kit/plot.py" "$OUT/bench.json" --out "$plots" --markdown "$OUT/tables.md" \
       >/dev/null || echo "plot.py failed (bench.json may be cut short)" | tee -a "$OUT/device.txt"
-    for chart in throughput fraction_of_ceiling anchor; do
+    for chart in throughput fraction_of_ceiling anchor adaptive; do
       [[ -f "$plots/$chart.png" ]] && cp "$plots/$chart.png" "$OUT/"
     done
   fi

@@ -1,7 +1,15 @@
 #version 460
-// The ceiling of evaluate.comp: the same dispatch shape, run length, push constants and
+// The ceiling of evaluate.comp: the same dispatch shape, run length, push constants, u and
 // output layout, but no gather and no cubic, only the stores. Timing both in one process
 // (Evaluator::time_dispatch) shows how far the evaluation is from the cost of writing.
+//
+// Each row holds six distinct values (u plus six different constants), as an evaluated row
+// holds six distinct coordinates: on lavapipe every 4-byte store is a per-lane scalar loop,
+// and rows of repeated values (this shader's first version wrote u, u, u, s, s, s) let the
+// compiler move each value out of its SIMD lane once instead of six times. The constants
+// differ, so no value folds into another (the SPIR-V keeps six OpFAdd and six stores; the
+// JIT code does six per-lane scalar adds), and u varies with j and the lane. Measured in
+// alternating processes on lavapipe: 3-6 % slower than the first version.
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 
@@ -30,14 +38,13 @@ void main() {
   if (segment == pc.final_segment && j_end == n_samples) j_end += 1;
 
   uint row = local_segment * n_samples + j_begin - pc.first_run * kRun;
-  const float s = float(segment);
   for (uint j = j_begin; j < j_end; ++j, ++row) {
-    const float u = float(j) * pc.inv_samples;
-    samples[row].position[0] = u;
-    samples[row].position[1] = u;
-    samples[row].position[2] = u;
-    samples[row].derivative[0] = s;
-    samples[row].derivative[1] = s;
-    samples[row].derivative[2] = s;
+    const float u = (j == n_samples) ? 1.0 : float(j) * pc.inv_samples;
+    samples[row].position[0] = u + 0.125;
+    samples[row].position[1] = u + 0.25;
+    samples[row].position[2] = u + 0.375;
+    samples[row].derivative[0] = u + 0.5;
+    samples[row].derivative[1] = u + 0.625;
+    samples[row].derivative[2] = u + 0.75;
   }
 }

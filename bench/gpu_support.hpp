@@ -1,0 +1,32 @@
+// What the GPU benchmark files share: the one context and evaluator (gpu_paths.cpp owns
+// them), the timing helpers, and the memory counters of a GPU run.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "gpu/context.hpp"
+#include "gpu/evaluator.hpp"
+#include "gpu/subdivider.hpp"
+
+namespace vks::bench {
+
+// Valid between a successful start_gpu() and stop_gpu().
+gpu::Context& gpu_context();
+gpu::Evaluator& gpu_evaluator();
+
+inline double ns_of(const gpu::DispatchTiming& t) {
+  return t.has_timestamps ? t.gpu_ns : t.wall_ns;
+}
+inline double ns_of(const gpu::SubdivisionTiming& t) {
+  return t.has_timestamps ? t.gpu_ns : t.wall_ns;
+}
+
+double median(std::vector<double> values);
+
+// Called by stop_gpu(): destroys the adaptive paths' GPU objects before the context.
+void stop_gpu_adaptive();
+
+}  // namespace vks::bench
