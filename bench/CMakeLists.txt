@@ -7,7 +7,7 @@ set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp cpu_subdivis
     long_track.cpp)
 if(TARGET engine_gpu)
   # device_memory.cpp wraps vkAllocateMemory/vkFreeMemory (dlsym RTLD_NEXT: CMAKE_DL_LIBS).
-  list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp device_memory.cpp)
+  list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp gpu_pieces.cpp device_memory.cpp)
 else()
   list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
 endif()

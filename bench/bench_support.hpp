@@ -149,5 +149,7 @@ void register_gpu_ratio(const Plan& plan);
 // The adaptive subdivision in every mode and tessellation on the long track, each paired with
 // its comparison (gpu_adaptive.cpp).
 void register_gpu_adaptive(const Plan& plan);
+// NURBS and centripetal Catmull-Rom pieces against the uniform cubic path (gpu_pieces.cpp).
+void register_gpu_pieces(const Plan& plan);
 
 }  // namespace vks::bench

@@ -212,6 +212,10 @@ gpu::Evaluator& gpu_evaluator() {
   return *g_gpu.evaluator;
 }
 
+bool gpu_started() {
+  return started();
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());

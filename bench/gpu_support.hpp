@@ -16,6 +16,8 @@ namespace vks::bench {
 // Valid between a successful start_gpu() and stop_gpu().
 gpu::Context& gpu_context();
 gpu::Evaluator& gpu_evaluator();
+// True after a successful start_gpu().
+bool gpu_started();
 
 inline double ns_of(const gpu::DispatchTiming& t) {
   return t.has_timestamps ? t.gpu_ns : t.wall_ns;

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     }
   }
   register_gpu_ratio(plan);
+  register_gpu_pieces(plan);
   register_cpu_ratio(plan);
   // The adaptive paths last: their curve is the long track, not the helix of the sweeps.
   register_gpu_adaptive(plan);

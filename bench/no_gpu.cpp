@@ -11,5 +11,6 @@ void add_gpu_context() {}
 void register_gpu_paths(const Plan&, BasisType, const Size&) {}
 void register_gpu_ratio(const Plan&) {}
 void register_gpu_adaptive(const Plan&) {}
+void register_gpu_pieces(const Plan&) {}
 
 }  // namespace vks::bench

@@ -9,6 +9,8 @@
 // stride); basis_rows, gather_offsets and source_count are not read. Each invocation owns a
 // run of consecutive samples of one piece, as in evaluate.comp: it loads the piece once.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+#define VKS_UNROLL_LOOPS
 #include "spline_layout.h"
 
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
@@ -35,7 +37,7 @@ void main() {
 
   Piece piece;
   const uint base = segment * (kDegree + 1u);
-  for (uint i = 0u; i <= kDegree; ++i) piece.q[i] = source[base + i];
+  [[unroll]] for (uint i = 0u; i <= kDegree; ++i) piece.q[i] = source[base + i];
 
   const uint n_samples = pc.samples_per_segment;
   const uint j_begin = run * kRun;

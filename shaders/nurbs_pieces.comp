@@ -49,8 +49,11 @@ float knot_difference(uint a, uint b) {
 
 // One level r >= 1 of the triangle with argument knot x (an index), on entries l = p .. r of
 // d, downwards so that d[l - 1] is still the previous level's (entry l holds point k - p + l).
+// The loop's trip count is the specialization constant (entries below r are skipped by a
+// guard, not by the bound), so it unrolls and d stays in registers (see rational.glsl).
 void blossom_level(inout vec4 d[VKS_MAX_PIECE_POINTS], uint k, uint r, uint x) {
-  for (uint l = kDegree; l >= r; --l) {
+  for (uint l = kDegree; l >= 1u; --l) {
+    if (l < r) continue;
     const uint i = k - kDegree + l;
     const uint j = i + kDegree + 1u - r;
     const float width = knot_difference(j, i);
@@ -71,7 +74,9 @@ void main() {
   for (uint m = 0u; m <= kDegree; ++m) {
     if (m > 0u) blossom_level(state, k, m, k);
     vec4 d[VKS_MAX_PIECE_POINTS] = state;
-    for (uint r = m + 1u; r <= kDegree; ++r) blossom_level(d, k, r, k + 1u);
+    for (uint r = 1u; r <= kDegree; ++r) {
+      if (r > m) blossom_level(d, k, r, k + 1u);
+    }
     pieces[base + kDegree - m] = d[kDegree];
   }
 }
