@@ -56,14 +56,20 @@ void main() {
   // An open curve ends with the last segment at u = 1: sample j = N of that segment.
   if (segment == pc.final_segment && j_end == n_samples) j_end += 1;
 
+  // The push constants the loop reads, loaded once: read inside the loop, each use is a
+  // load per lane on lavapipe.
+  const vec4 b0 = pc.basis_rows[0];
+  const vec4 b1 = pc.basis_rows[1];
+  const vec4 b2 = pc.basis_rows[2];
+  const vec4 b3 = pc.basis_rows[3];
+  const float inv_samples = pc.inv_samples;
+
   // Rows of this chunk start at run first_run of first_segment.
   uint row = local_segment * n_samples + j_begin - pc.first_run * kRun;
   for (uint j = j_begin; j < j_end; ++j, ++row) {
-    const float u = (j == n_samples) ? 1.0 : float(j) * pc.inv_samples;
-    const vec4 w = cubic_weights(pc.basis_rows[0], pc.basis_rows[1], pc.basis_rows[2],
-                                 pc.basis_rows[3], u);
-    const vec4 dw = cubic_derivative_weights(pc.basis_rows[0], pc.basis_rows[1],
-                                             pc.basis_rows[2], u);
+    const float u = (j == n_samples) ? 1.0 : float(j) * inv_samples;
+    const vec4 w = cubic_weights(b0, b1, b2, b3, u);
+    const vec4 dw = cubic_derivative_weights(b0, b1, b2, u);
     const vec3 p = cubic_combine(w, g0, g1, g2, g3);
     const vec3 d = cubic_combine(dw, g0, g1, g2, g3);
     samples[row].position[0] = p.x;

@@ -38,8 +38,9 @@ void main() {
   if (segment == pc.final_segment && j_end == n_samples) j_end += 1;
 
   uint row = local_segment * n_samples + j_begin - pc.first_run * kRun;
+  const float inv_samples = pc.inv_samples;  // loaded once (evaluate.comp says why)
   for (uint j = j_begin; j < j_end; ++j, ++row) {
-    const float u = (j == n_samples) ? 1.0 : float(j) * pc.inv_samples;
+    const float u = (j == n_samples) ? 1.0 : float(j) * inv_samples;
     samples[row].position[0] = u + 0.125;
     samples[row].position[1] = u + 0.25;
     samples[row].position[2] = u + 0.375;
