@@ -1,5 +1,5 @@
 // The evaluation shader of tubes: the cross-section swept along the curve. At the vertex's u
-// (recovered from integers as in tess_curve.tese) the centre p(u) and tangent, a frame
+// (recovered from integers as in tess_curve_eval.glsl) the centre p(u) and tangent, a frame
 // (side, up) around the tangent, and the profile point (s, t): position p + s side + t up,
 // normal n_s side + n_t up.
 //
@@ -9,12 +9,11 @@
 // engine's normal at each knot (frames[], e.g. a rotation-minimizing frame), interpolates it
 // linearly along the segment and projects it off the tangent: exact at the knots, so the
 // frames of neighbouring segments meet.
-#include "tess_common.glsl"
+#define VKS_TESS_CAPTURE_RECORD TubeVertex
+#include "tess_eval_common.glsl"
 
 layout(quads, equal_spacing, ccw) in;
 
-layout(location = 0) in vec3 tc_row[];
-layout(location = 1) patch in uvec4 tp_info;
 layout(location = 2) patch in vec3 tp_start;
 layout(location = 3) patch in vec3 tp_end;
 layout(location = 4) patch in vec3 tp_start_tangent;
@@ -22,16 +21,6 @@ layout(location = 5) patch in vec3 tp_end_tangent;
 layout(location = 6) patch in uint tp_end_shared;
 layout(location = 7) patch in float tp_speed[VKS_SPEED_BOUND_PIECES];
 
-layout(location = 0) out vec3 te_normal;
-
-layout(std430, set = 0, binding = VKS_TESS_BINDING_SEGMENTS) readonly buffer Segments {
-  TessSegment segments[];
-};
-#ifdef VKS_TESS_CAPTURE
-layout(std430, set = 0, binding = VKS_TESS_BINDING_CAPTURE) writeonly buffer Capture {
-  TubeVertex capture[];
-};
-#endif
 layout(std430, set = 0, binding = VKS_TESS_BINDING_PROFILE) readonly buffer Profile {
   vec4 profile[];  // xy: the point in (side, up) coordinates, zw: its normal
 };
@@ -76,9 +65,8 @@ void main() {
   const uint j = uint(round(gl_TessCoord.y * float(r)));  // 0..R; R is the seam, as 0
   const float u = vertex_u(i, n, tp_speed);
 
-  const vec3 g[4] = vec3[4](tc_row[0], tc_row[1], tc_row[2], tc_row[3]);
   vec3 p, d, dd;
-  evaluate(g, u, p, d, dd);
+  evaluate_patch(u, p, d, dd);
   if (i == 0u) {
     p = tp_start;
     d = tp_start_tangent;
@@ -109,16 +97,14 @@ void main() {
   te_normal = normal;
 
 #ifdef VKS_TESS_CAPTURE
-  {
-    const TessSegment plan = segments[k];
-    if (i <= plan.count) {
-      const uint record = (plan.slot_offset + i) * (r + 1u) + j;
-      capture[record].segment = plan.count == n ? k : VKS_TESS_MISMATCH;
-      capture[record].u = u;
-      capture[record].around = j;
-      capture[record].position = float[3](position.x, position.y, position.z);
-      capture[record].normal = float[3](normal.x, normal.y, normal.z);
-    }
+  uint slot, segment;
+  if (capture_slot(k, n, i, slot, segment)) {
+    const uint record = slot * (r + 1u) + j;
+    capture[record].segment = segment;
+    capture[record].u = u;
+    capture[record].around = j;
+    capture[record].position = float[3](position.x, position.y, position.z);
+    capture[record].normal = float[3](normal.x, normal.y, normal.z);
   }
 #endif
 }

@@ -36,7 +36,6 @@ endif()
 # Everything but main(), so the tests can drive the renderer directly.
 add_library(coaster_lib STATIC
   camera.cpp
-  graphics.cpp
   headless.cpp
   offscreen.cpp
   options.cpp

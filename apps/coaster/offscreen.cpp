@@ -1,6 +1,5 @@
 #include "offscreen.hpp"
 
-#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,16 +23,16 @@ OffscreenTarget::OffscreenTarget(gpu::Context& context, VkExtent2D extent)
                                 " is not between 1x1 and the device's " + std::to_string(limit) +
                                 "x" + std::to_string(context.limits().maxFramebufferHeight));
   }
-  color_ = Image(context, extent, kOffscreenColorFormat,
-                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                 VK_IMAGE_ASPECT_COLOR_BIT);
+  color_ = gpu::Image(context, extent, kOffscreenColorFormat,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                      VK_IMAGE_ASPECT_COLOR_BIT);
   // Depth is cleared at the start of every frame and never stored.
-  depth_ = Image(context, extent, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                 VK_IMAGE_ASPECT_DEPTH_BIT);
-  render_pass_ =
-      make_render_pass(context.device(), kOffscreenColorFormat, ColorDestination::Readback);
-  framebuffer_ =
-      make_framebuffer(context.device(), render_pass_.get(), color_.view(), depth_.view(), extent);
+  depth_ = gpu::Image(context, extent, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                      VK_IMAGE_ASPECT_DEPTH_BIT);
+  render_pass_ = gpu::make_render_pass(context.device(), kOffscreenColorFormat, kDepthFormat,
+                                       gpu::ColorDestination::Readback);
+  framebuffer_ = gpu::make_framebuffer(context.device(), render_pass_.get(),
+                                       {color_.view(), depth_.view()}, extent);
   readback_ = gpu::Buffer(context, VkDeviceSize{extent.width} * extent.height * 4,
                           VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::Readback);
 }
@@ -44,17 +43,8 @@ void OffscreenTarget::render(Renderer& renderer, const TrackMesh& mesh, const Fr
   renderer.set_uniforms(0, frame.uniforms);
   commands_.begin();
   const VkCommandBuffer cb = commands_.get();
-  std::array<VkClearValue, 2> clear{};
-  clear[0].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-  clear[1].depthStencil = {0.0f, 0};  // reverse-Z: 0 is infinitely far
-  VkRenderPassBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-  begin.renderPass = render_pass_.get();
-  begin.framebuffer = framebuffer_.get();
-  begin.renderArea = {{0, 0}, extent_};
-  begin.clearValueCount = static_cast<std::uint32_t>(clear.size());
-  begin.pClearValues = clear.data();
-  vkCmdBeginRenderPass(cb, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  gpu::begin_render_pass(cb, render_pass_.get(), framebuffer_.get(), extent_,
+                         {kFrameClearColor, kFrameClearDepth});
   renderer.draw(cb, 0, extent_, mesh, frame.draws);
   vkCmdEndRenderPass(cb);
   if (readback) {

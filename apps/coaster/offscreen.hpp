@@ -11,7 +11,7 @@
 #include "coaster_layout.h"
 #include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
-#include "graphics.hpp"
+#include "gpu/graphics.hpp"
 
 namespace vks::gpu {
 class Context;
@@ -22,6 +22,9 @@ namespace vks::coaster {
 class Renderer;
 class TrackMesh;
 struct FrameRequest;
+
+// The offscreen frames' colour: sRGB, as the swapchain's (the shaders work in linear light).
+inline constexpr VkFormat kOffscreenColorFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
 class OffscreenTarget {
  public:
@@ -44,10 +47,10 @@ class OffscreenTarget {
  private:
   gpu::Context* context_;
   VkExtent2D extent_;
-  Image color_;
-  Image depth_;
-  UniqueRenderPass render_pass_;
-  UniqueFramebuffer framebuffer_;
+  gpu::Image color_;
+  gpu::Image depth_;
+  gpu::UniqueRenderPass render_pass_;
+  gpu::UniqueFramebuffer framebuffer_;
   gpu::Buffer readback_;
   gpu::CommandBuffer commands_;  // last: destroyed first, after waiting for its work
 };

@@ -7,7 +7,7 @@
 #include "camera.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
-#include "graphics.hpp"
+#include "gpu/graphics.hpp"
 #include "scene.hpp"
 #include "spirv/coaster_ground_frag.h"
 #include "spirv/coaster_ground_vert.h"
@@ -27,49 +27,52 @@ static_assert(offsetof(layout::TrackPush, gather_offsets) == 64);
 static_assert(offsetof(layout::TrackPush, pass) == 88);
 static_assert(offsetof(layout::TrackPush, ground_z) == 112);
 
+namespace {
+
+// The track mesh's vertex buffer: layout::TrackVertex, position and normal.
+constexpr VkVertexInputBindingDescription kTrackBinding{0, sizeof(layout::TrackVertex),
+                                                        VK_VERTEX_INPUT_RATE_VERTEX};
+constexpr std::array<VkVertexInputAttributeDescription, 2> kTrackAttributes{
+    VkVertexInputAttributeDescription{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                      offsetof(layout::TrackVertex, position)},
+    VkVertexInputAttributeDescription{1, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                      offsetof(layout::TrackVertex, normal)}};
+
+}  // namespace
+
 Renderer::Renderer(gpu::Context& context, VkRenderPass render_pass, std::uint32_t slots)
     : device_(context.device()) {
-  VkDescriptorSetLayoutBinding binding{};
-  binding.binding = VKS_FRAME_BINDING_UNIFORMS;
-  binding.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-  binding.descriptorCount = 1;
-  binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  VkDescriptorSetLayoutCreateInfo set_create{};
-  set_create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  set_create.bindingCount = 1;
-  set_create.pBindings = &binding;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorSetLayout(device_, &set_create, nullptr, &set_layout));
-  set_layout_ = gpu::UniqueDescriptorSetLayout(device_, set_layout);
+  static_assert(VKS_FRAME_BINDING_UNIFORMS == 0, "the set's one binding");
+  set_layout_ = gpu::make_set_layout(device_, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1,
+                                     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
+  const VkDescriptorSetLayout set_layout = set_layout_.get();
+  layout_ = gpu::make_pipeline_layout(device_, set_layout);
+  const VkPipelineLayout pipeline_layout = layout_.get();
 
-  VkPipelineLayoutCreateInfo layout_create{};
-  layout_create.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  layout_create.setLayoutCount = 1;
-  layout_create.pSetLayouts = &set_layout;
-  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreatePipelineLayout(device_, &layout_create, nullptr, &pipeline_layout));
-  layout_ = gpu::UniquePipelineLayout(device_, pipeline_layout);
-
-  GraphicsPipelineSpec track;
+  gpu::GraphicsPipelineSpec track;
   track.vertex_spirv = kCoasterTrackVert;
   track.fragment_spirv = kCoasterTrackFrag;
-  track.track_vertices = true;
+  track.vertex_bindings = {&kTrackBinding, 1};
+  track.vertex_attributes = kTrackAttributes;
   track.cull = VK_CULL_MODE_BACK_BIT;  // closed tubes and boxes: their insides never show
-  track_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, track);
+  // Reverse-Z: nearer is greater.
+  track.depth_compare = VK_COMPARE_OP_GREATER;
+  track_ = gpu::make_graphics_pipeline(device_, pipeline_layout, render_pass, track);
 
-  GraphicsPipelineSpec ground;
+  gpu::GraphicsPipelineSpec ground;
   ground.vertex_spirv = kCoasterGroundVert;
   ground.fragment_spirv = kCoasterGroundFrag;
-  ground_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, ground);
+  ground.depth_compare = VK_COMPARE_OP_GREATER;
+  ground_ = gpu::make_graphics_pipeline(device_, pipeline_layout, render_pass, ground);
 
   // The sky at depth 0 passes only where nothing was drawn (the depth buffer still holds the
   // clear value 0); it writes no depth.
-  GraphicsPipelineSpec sky;
+  gpu::GraphicsPipelineSpec sky;
   sky.vertex_spirv = kCoasterSkyVert;
   sky.fragment_spirv = kCoasterSkyFrag;
   sky.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
   sky.depth_write = false;
-  sky_ = make_graphics_pipeline(device_, pipeline_layout, render_pass, sky);
+  sky_ = gpu::make_graphics_pipeline(device_, pipeline_layout, render_pass, sky);
 
   VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slots};
   VkDescriptorPoolCreateInfo pool_create{};
@@ -115,7 +118,7 @@ void Renderer::set_uniforms(std::uint32_t slot, const layout::FrameUniforms& uni
 
 void Renderer::draw(VkCommandBuffer commands, std::uint32_t slot, VkExtent2D extent,
                     const TrackMesh& mesh, const std::vector<DrawRange>& draws) const {
-  set_viewport(commands, extent);
+  gpu::set_viewport(commands, extent);
   const VkDescriptorSet set = sets_.at(slot);
   vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set, 0,
                           nullptr);

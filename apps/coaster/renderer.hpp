@@ -1,6 +1,6 @@
 // The coaster's frame: the track mesh, the ground and the sky, drawn into any render pass
-// made by make_render_pass (offscreen or swapchain), with per-frame uniforms as the only data
-// a frame sends to the GPU.
+// made by gpu::make_render_pass with a kDepthFormat depth attachment (offscreen or swapchain),
+// with per-frame uniforms as the only data a frame sends to the GPU.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -34,6 +34,15 @@ struct FrameRequest {
   std::vector<DrawRange> draws;
 };
 
+// The depth buffer of every coaster render pass: float, for reverse-Z (cleared to 0, the far
+// end; nearer is greater).
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+// What a frame's render pass clears to before Renderer::draw: black colour (the sky covers
+// it) and depth 0, infinitely far under reverse-Z.
+inline constexpr VkClearValue kFrameClearColor{.color = {{0.0f, 0.0f, 0.0f, 1.0f}}};
+inline constexpr VkClearValue kFrameClearDepth{.depthStencil = {0.0f, 0}};
+
 // Ties are left out of chunks farther than this (m): 9 cm of tie is under half a pixel there
 // at 720 lines and a 70 degree field of view.
 inline constexpr double kTieDrawDistance = 160.0;
@@ -56,7 +65,7 @@ class Renderer {
   // Bytes written by set_uniforms so far.
   std::uint64_t uniform_bytes() const { return uniform_bytes_; }
 
-  // Records the frame's draws; the render pass (cleared to depth 0) must be active.
+  // Records the frame's draws; the render pass (cleared to kFrameClearDepth) must be active.
   void draw(VkCommandBuffer commands, std::uint32_t slot, VkExtent2D extent, const TrackMesh& mesh,
             const std::vector<DrawRange>& draws) const;
 

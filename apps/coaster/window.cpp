@@ -25,7 +25,7 @@
 #include "core/basis.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/error.hpp"
-#include "graphics.hpp"
+#include "gpu/graphics.hpp"
 #include "offscreen.hpp"
 #include "renderer.hpp"
 #include "session.hpp"
@@ -36,6 +36,7 @@ namespace {
 constexpr std::uint32_t kFramesInFlight = 2;
 
 using UniqueFence = gpu::UniqueFence;
+using UniqueSemaphore = gpu::UniqueSemaphore;
 
 UniqueSemaphore make_semaphore(VkDevice device) {
   VkSemaphoreCreateInfo create{};
@@ -106,7 +107,8 @@ class Swapchain {
         }
       }
     }
-    render_pass_ = make_render_pass(context.device(), format_.format, ColorDestination::Present);
+    render_pass_ = gpu::make_render_pass(context.device(), format_.format, kDepthFormat,
+                                         gpu::ColorDestination::Present);
   }
   ~Swapchain() { release(); }
   Swapchain(const Swapchain&) = delete;
@@ -180,13 +182,13 @@ class Swapchain {
     VKS_CHECK(vkGetSwapchainImagesKHR(context_->device(), swapchain_, &count, nullptr));
     images_.resize(count);
     VKS_CHECK(vkGetSwapchainImagesKHR(context_->device(), swapchain_, &count, images_.data()));
-    depth_ = Image(*context_, extent_, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                   VK_IMAGE_ASPECT_DEPTH_BIT);
+    depth_ = gpu::Image(*context_, extent_, kDepthFormat,
+                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
     for (VkImage image : images_) {
-      views_.push_back(
-          make_image_view(context_->device(), image, format_.format, VK_IMAGE_ASPECT_COLOR_BIT));
-      framebuffers_.push_back(make_framebuffer(context_->device(), render_pass_.get(),
-                                               views_.back().get(), depth_.view(), extent_));
+      views_.push_back(gpu::make_image_view(context_->device(), image, format_.format,
+                                            VK_IMAGE_ASPECT_COLOR_BIT));
+      framebuffers_.push_back(gpu::make_framebuffer(context_->device(), render_pass_.get(),
+                                                    {views_.back().get(), depth_.view()}, extent_));
       rendered_.push_back(make_semaphore(context_->device()));
     }
   }
@@ -196,7 +198,7 @@ class Swapchain {
     rendered_.clear();
     framebuffers_.clear();
     views_.clear();
-    depth_ = Image();
+    depth_ = gpu::Image();
     images_.clear();
     if (swapchain_ != VK_NULL_HANDLE)
       vkDestroySwapchainKHR(context_->device(), swapchain_, nullptr);
@@ -208,15 +210,15 @@ class Swapchain {
   bool vsync_;
   VkSurfaceFormatKHR format_{};
   VkPresentModeKHR mode_ = VK_PRESENT_MODE_FIFO_KHR;
-  UniqueRenderPass render_pass_;
+  gpu::UniqueRenderPass render_pass_;
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
   VkExtent2D extent_{};
   std::uint32_t min_images_ = 2;
   bool copyable_ = false;
   std::vector<VkImage> images_;
-  Image depth_;
-  std::vector<UniqueImageView> views_;
-  std::vector<UniqueFramebuffer> framebuffers_;
+  gpu::Image depth_;
+  std::vector<gpu::UniqueImageView> views_;
+  std::vector<gpu::UniqueFramebuffer> framebuffers_;
   std::vector<UniqueSemaphore> rendered_;
 };
 
@@ -685,17 +687,8 @@ int run_window(const CoasterOptions& options, Scene& scene) {
       begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
       begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
       VKS_CHECK(vkBeginCommandBuffer(slot.commands, &begin));
-      std::array<VkClearValue, 2> clear{};
-      clear[0].color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-      clear[1].depthStencil = {0.0f, 0};
-      VkRenderPassBeginInfo pass{};
-      pass.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-      pass.renderPass = swapchain.render_pass();
-      pass.framebuffer = swapchain.framebuffer(image);
-      pass.renderArea = {{0, 0}, extent};
-      pass.clearValueCount = static_cast<std::uint32_t>(clear.size());
-      pass.pClearValues = clear.data();
-      vkCmdBeginRenderPass(slot.commands, &pass, VK_SUBPASS_CONTENTS_INLINE);
+      gpu::begin_render_pass(slot.commands, swapchain.render_pass(), swapchain.framebuffer(image),
+                             extent, {kFrameClearColor, kFrameClearDepth});
       renderer.draw(slot.commands, slot_index, extent, mesh, request.draws);
       ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), slot.commands);
       vkCmdEndRenderPass(slot.commands);

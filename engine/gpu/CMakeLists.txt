@@ -7,6 +7,7 @@ add_library(engine_gpu STATIC
   context.cpp
   error.cpp
   evaluator.cpp
+  graphics.cpp
   memory.cpp
   natural_solver.cpp
   pipeline.cpp

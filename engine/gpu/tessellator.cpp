@@ -1,7 +1,7 @@
 #include "gpu/tessellator.hpp"
-#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -18,7 +18,9 @@
 #include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
 #include "gpu/error.hpp"
+#include "gpu/graphics.hpp"
 #include "gpu/memory.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
@@ -68,12 +70,10 @@ static_assert(VKS_SPEED_BOUND_PIECES == kSpeedBoundPieces, "bounds.glsl mirrors 
 
 namespace {
 
-using UniqueImage = UniqueHandle<VkImage, vkDestroyImage>;
-using UniqueImageView = UniqueHandle<VkImageView, vkDestroyImageView>;
-using UniqueRenderPass = UniqueHandle<VkRenderPass, vkDestroyRenderPass>;
-using UniqueFramebuffer = UniqueHandle<VkFramebuffer, vkDestroyFramebuffer>;
-
 constexpr std::uint32_t kMinProfileVertices = 3;
+
+// Set 0 of the graphics pipelines, binding by binding (VKS_TESS_BINDING_*).
+using TessBindings = std::array<VkDescriptorBufferInfo, VKS_TESS_BINDING_COUNT>;
 constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
 // Every shader stage that reads the tessellation buffers.
@@ -94,84 +94,6 @@ void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
   vkCmdPipelineBarrier(commands, src_stage, dst_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
 }
 
-UniqueShaderModule create_module(VkDevice device, std::span<const std::uint32_t> spirv) {
-  VkShaderModuleCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  create.codeSize = spirv.size_bytes();
-  create.pCode = spirv.data();
-  VkShaderModule module = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateShaderModule(device, &create, nullptr, &module));
-  return UniqueShaderModule(device, module);
-}
-
-// Capture runs draw with rasterization discarded: a render pass without attachments.
-UniqueRenderPass create_capture_pass(VkDevice device) {
-  VkSubpassDescription subpass{};
-  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  VkRenderPassCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-  create.subpassCount = 1;
-  create.pSubpasses = &subpass;
-  VkRenderPass pass = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
-  return UniqueRenderPass(device, pass);
-}
-
-// Colour (cleared, then read back by a copy) and depth (cleared, discarded).
-UniqueRenderPass create_render_pass(VkDevice device, VkFormat depth_format) {
-  VkAttachmentDescription attachments[2]{};
-  attachments[0].format = kColorFormat;
-  attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
-  attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  attachments[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  attachments[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-  attachments[1] = attachments[0];
-  attachments[1].format = depth_format;
-  attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-  const VkAttachmentReference color{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  const VkAttachmentReference depth{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription subpass{};
-  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  subpass.colorAttachmentCount = 1;
-  subpass.pColorAttachments = &color;
-  subpass.pDepthStencilAttachment = &depth;
-  // In: the previous frame's copy of the colour and its depth writes come first. Out: the
-  // copy to the readback buffer reads what the subpass wrote.
-  VkSubpassDependency dependencies[2]{};
-  dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
-  dependencies[0].dstSubpass = 0;
-  dependencies[0].srcStageMask =
-      VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-  dependencies[0].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  dependencies[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                 VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
-                                 VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-  dependencies[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
-                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                                  VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  dependencies[1].srcSubpass = 0;
-  dependencies[1].dstSubpass = VK_SUBPASS_EXTERNAL;
-  dependencies[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-  dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
-  dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-  VkRenderPassCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-  create.attachmentCount = 2;
-  create.pAttachments = attachments;
-  create.subpassCount = 1;
-  create.pSubpasses = &subpass;
-  create.dependencyCount = 2;
-  create.pDependencies = dependencies;
-  VkRenderPass pass = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
-  return UniqueRenderPass(device, pass);
-}
-
 // The control and evaluation shaders of one domain and mode.
 struct StageCode {
   std::span<const std::uint32_t> control;
@@ -182,84 +104,16 @@ struct StageCode {
 // pipelines discard rasterization (their evaluation shader writes the capture buffer).
 UniquePipeline create_patch_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass pass,
                                      const StageCode& code, bool capture) {
-  const UniqueShaderModule vert = create_module(device, kTessGatherVert);
-  const UniqueShaderModule tesc = create_module(device, code.control);
-  const UniqueShaderModule tese = create_module(device, code.evaluation);
-  const UniqueShaderModule frag = create_module(device, kTessShadeFrag);
-
-  VkPipelineShaderStageCreateInfo stages[4]{};
-  const VkShaderStageFlagBits stage_bits[4] = {
-      VK_SHADER_STAGE_VERTEX_BIT, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
-      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, VK_SHADER_STAGE_FRAGMENT_BIT};
-  const VkShaderModule modules[4] = {vert.get(), tesc.get(), tese.get(), frag.get()};
-  for (int s = 0; s < 4; ++s) {
-    stages[s].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    stages[s].stage = stage_bits[s];
-    stages[s].module = modules[s];
-    stages[s].pName = "main";
-  }
-
-  VkPipelineVertexInputStateCreateInfo vertex_input{};
-  vertex_input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-  VkPipelineInputAssemblyStateCreateInfo assembly{};
-  assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-  assembly.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
-  VkPipelineTessellationStateCreateInfo tessellation{};
-  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
-  tessellation.patchControlPoints = 4;  // the four rows of G
-  VkPipelineViewportStateCreateInfo viewport{};
-  viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
-  viewport.viewportCount = 1;
-  viewport.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo raster{};
-  raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-  raster.rasterizerDiscardEnable = capture ? VK_TRUE : VK_FALSE;
-  raster.polygonMode = VK_POLYGON_MODE_FILL;
-  raster.cullMode = VK_CULL_MODE_NONE;  // tubes are seen from inside near the camera too
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  raster.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo multisample{};
-  multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineDepthStencilStateCreateInfo depth{};
-  depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
-  depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = VK_TRUE;
-  depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
-  VkPipelineColorBlendAttachmentState blend_attachment{};
-  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-  VkPipelineColorBlendStateCreateInfo blend{};
-  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-  blend.attachmentCount = 1;
-  blend.pAttachments = &blend_attachment;
-  const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dynamic{};
-  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-  dynamic.dynamicStateCount = 2;
-  dynamic.pDynamicStates = dynamic_states;
-
-  VkGraphicsPipelineCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-  create.stageCount = capture ? 3 : 4;  // no fragment shader when nothing is rasterized
-  create.pStages = stages;
-  create.pVertexInputState = &vertex_input;
-  create.pInputAssemblyState = &assembly;
-  create.pTessellationState = &tessellation;
-  create.pRasterizationState = &raster;
-  if (!capture) {
-    create.pViewportState = &viewport;
-    create.pMultisampleState = &multisample;
-    create.pDepthStencilState = &depth;
-    create.pColorBlendState = &blend;
-    create.pDynamicState = &dynamic;
-  }
-  create.layout = layout;
-  create.renderPass = pass;
-  create.subpass = 0;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &create, nullptr, &pipeline));
-  return UniquePipeline(device, pipeline);
+  GraphicsPipelineSpec spec;
+  spec.vertex_spirv = kTessGatherVert;
+  spec.tess_control_spirv = code.control;
+  spec.tess_evaluation_spirv = code.evaluation;
+  spec.patch_control_points = 4;  // the four rows of G
+  spec.rasterizer_discard = capture;
+  if (!capture) spec.fragment_spirv = kTessShadeFrag;  // none when nothing is rasterized
+  spec.cull = VK_CULL_MODE_NONE;  // tubes are seen from inside near the camera too
+  spec.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+  return make_graphics_pipeline(device, layout, pass, spec);
 }
 
 VkFormat choose_depth_format(VkPhysicalDevice physical) {
@@ -404,6 +258,22 @@ struct Tessellator::Prepared {
   bool solved = false;  // the source is current (after the first recorded count pass)
 
   explicit Prepared(Context& context) : compute_descriptors(context, 2, 2 * 8) {}
+
+  // The graphics set's buffers, whole, with `dummy` for those this call has none of (the
+  // capture binding too: allocate_graphics_sets puts each draw's range there). Call once the
+  // source is current.
+  TessBindings bindings(VkBuffer dummy) const {
+    const auto whole = [](VkBuffer buffer) {
+      return VkDescriptorBufferInfo{buffer, 0, VK_WHOLE_SIZE};
+    };
+    return {whole(source),
+            whole(params.get()),
+            whole(segments.get()),
+            whole(batches.get()),
+            whole(dummy),
+            whole(profile.get() ? profile.get() : dummy),
+            whole(frames.get() ? frames.get() : dummy)};
+  }
 };
 
 Tessellator::Tessellator(Context& context, const TessellatorOptions& options) : context_(&context) {
@@ -440,30 +310,15 @@ Tessellator::Tessellator(Context& context, const TessellatorOptions& options) : 
   Pipelines& p = *pipelines_;
   p.depth_format = choose_depth_format(context.physical_device());
 
-  VkDescriptorSetLayoutBinding bindings[VKS_TESS_BINDING_COUNT]{};
-  for (std::uint32_t b = 0; b < VKS_TESS_BINDING_COUNT; ++b) {
-    bindings[b].binding = b;
-    bindings[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    bindings[b].descriptorCount = 1;
-    bindings[b].stageFlags = kGraphicsStages;
-  }
-  VkDescriptorSetLayoutCreateInfo set{};
-  set.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  set.bindingCount = VKS_TESS_BINDING_COUNT;
-  set.pBindings = bindings;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorSetLayout(device, &set, nullptr, &set_layout));
-  p.set_layout = UniqueDescriptorSetLayout(device, set_layout);
-  VkPipelineLayoutCreateInfo layout{};
-  layout.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  layout.setLayoutCount = 1;
-  layout.pSetLayouts = &set_layout;
-  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreatePipelineLayout(device, &layout, nullptr, &pipeline_layout));
-  p.layout = UniquePipelineLayout(device, pipeline_layout);
+  p.set_layout = make_set_layout(device, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VKS_TESS_BINDING_COUNT,
+                                 kGraphicsStages);
+  p.layout = make_pipeline_layout(device, p.set_layout.get());
+  const VkPipelineLayout pipeline_layout = p.layout.get();
 
-  p.capture_pass = create_capture_pass(device);
-  p.render_pass = create_render_pass(device, p.depth_format);
+  p.capture_pass = make_attachmentless_render_pass(device);
+  // Colour (cleared, then read back by a copy) and depth (cleared, discarded).
+  p.render_pass =
+      make_render_pass(device, kColorFormat, p.depth_format, ColorDestination::Readback);
   const VkRenderPass capture = p.capture_pass.get();
   const VkRenderPass render = p.render_pass.get();
   p.curve_capture = create_patch_pipeline(device, pipeline_layout, capture,
@@ -663,7 +518,7 @@ struct GraphicsSets {
 // One set per capture range (or one with the dummy when nothing is captured).
 GraphicsSets allocate_graphics_sets(VkDevice device, VkDescriptorSetLayout layout,
                                     const std::vector<VkDescriptorBufferInfo>& captures,
-                                    const VkDescriptorBufferInfo (&fixed)[VKS_TESS_BINDING_COUNT]) {
+                                    const TessBindings& fixed) {
   GraphicsSets out;
   const auto count = static_cast<std::uint32_t>(captures.size());
   const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -742,22 +597,6 @@ void Tessellator::record_count_pass(VkCommandBuffer commands, Prepared& prepared
 }
 
 namespace {
-
-UniqueFramebuffer create_framebuffer(VkDevice device, VkRenderPass pass,
-                                     std::span<const VkImageView> views, std::uint32_t width,
-                                     std::uint32_t height) {
-  VkFramebufferCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
-  create.renderPass = pass;
-  create.attachmentCount = static_cast<std::uint32_t>(views.size());
-  create.pAttachments = views.data();
-  create.width = width;
-  create.height = height;
-  create.layers = 1;
-  VkFramebuffer framebuffer = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateFramebuffer(device, &create, nullptr, &framebuffer));
-  return UniqueFramebuffer(device, framebuffer);
-}
 
 // The smallest memory heap: the budget any one allocation must stay well inside.
 VkDeviceSize smallest_heap(const Context& context) {
@@ -843,20 +682,13 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const Plan& plan,
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                         MemoryUse::Readback);
   const VkBuffer dummy = p.dummy.get();
-  const VkDescriptorBufferInfo fixed[VKS_TESS_BINDING_COUNT] = {
-      {prepared.source, 0, VK_WHOLE_SIZE},
-      {prepared.params.get(), 0, VK_WHOLE_SIZE},
-      {prepared.segments.get(), 0, VK_WHOLE_SIZE},
-      {prepared.batches.get(), 0, VK_WHOLE_SIZE},
-      {dummy, 0, VK_WHOLE_SIZE},
-      {prepared.profile.get() ? prepared.profile.get() : dummy, 0, VK_WHOLE_SIZE},
-      {prepared.frames.get() ? prepared.frames.get() : dummy, 0, VK_WHOLE_SIZE}};
   std::vector<VkDescriptorBufferInfo> ranges;
   for (std::uint32_t b = 0; b < plan.batches; ++b) {
     ranges.push_back({captured.get(), offsets[b], batches[b].slot_count * slot_bytes});
   }
-  const GraphicsSets sets = allocate_graphics_sets(device, p.set_layout.get(), ranges, fixed);
-  const UniqueFramebuffer framebuffer = create_framebuffer(device, p.capture_pass.get(), {}, 1, 1);
+  const GraphicsSets sets =
+      allocate_graphics_sets(device, p.set_layout.get(), ranges, prepared.bindings(dummy));
+  const UniqueFramebuffer framebuffer = make_framebuffer(device, p.capture_pass.get(), {}, {1, 1});
 
   commands.begin();
   cb = commands.get();
@@ -866,12 +698,7 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const Plan& plan,
   vkCmdFillBuffer(cb, captured.get(), 0, VK_WHOLE_SIZE, 0xFFFFFFFFu);
   memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_TESSELLATION_EVALUATION_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
-  VkRenderPassBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-  begin.renderPass = p.capture_pass.get();
-  begin.framebuffer = framebuffer.get();
-  begin.renderArea.extent = {1, 1};
-  vkCmdBeginRenderPass(cb, &begin, VK_SUBPASS_CONTENTS_INLINE);
+  begin_render_pass(cb, p.capture_pass.get(), framebuffer.get(), {1, 1});
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
                     plan.tube ? p.tube_capture.get() : p.curve_capture.get());
   for (std::uint32_t b = 0; b < plan.batches; ++b) {
@@ -895,6 +722,24 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const Plan& plan,
   return out;
 }
 
+namespace {
+
+// `raw`'s records as Capture's vertices, with what every capture reports of its draws.
+template <typename Capture, typename Raw>
+Capture typed_capture(Raw& raw, bool closed) {
+  Capture out;
+  out.vertices.resize(raw.records.size() / sizeof(out.vertices[0]));
+  std::memcpy(out.vertices.data(), raw.records.data(), raw.records.size());
+  out.counts = std::move(raw.counts);
+  out.closed = closed;
+  out.draws = raw.draws;
+  out.max_instances = raw.max_instances;
+  out.clamped_segments = raw.clamped;
+  return out;
+}
+
+}  // namespace
+
 CurveCapture Tessellator::capture_curve(const ResidentCurve& curve, const CurveSpec& spec,
                                         const SubdivisionOptions& options) {
   const Plan p = plan(curve, spec, options, nullptr);
@@ -906,15 +751,8 @@ CurveCapture Tessellator::capture_curve(const ResidentCurve& curve, const CurveS
     if (p.natural) curve.natural_cache().closed.reset();  // the solve may not have run
     throw;
   }
-  CurveCapture out;
-  out.vertices.resize(raw.records.size() / sizeof(TessVertex));
-  std::memcpy(out.vertices.data(), raw.records.data(), raw.records.size());
-  out.counts = std::move(raw.counts);
+  CurveCapture out = typed_capture<CurveCapture>(raw, spec.closed);
   out.first = std::move(raw.first_slot);
-  out.closed = spec.closed;
-  out.draws = raw.draws;
-  out.max_instances = raw.max_instances;
-  out.clamped_segments = raw.clamped;
   return out;
 }
 
@@ -929,69 +767,12 @@ TubeCapture Tessellator::capture_tube(const ResidentCurve& curve, const CurveSpe
     if (p.natural) curve.natural_cache().closed.reset();
     throw;
   }
-  TubeCapture out;
-  out.vertices.resize(raw.records.size() / sizeof(TubeVertex));
-  std::memcpy(out.vertices.data(), raw.records.data(), raw.records.size());
-  out.counts = std::move(raw.counts);
+  TubeCapture out = typed_capture<TubeCapture>(raw, spec.closed);
   out.ring = p.ring;
   for (std::uint64_t slot : raw.first_slot) out.first.push_back(slot * p.ring);
   out.profile = p.profile;
-  out.closed = spec.closed;
-  out.draws = raw.draws;
-  out.max_instances = raw.max_instances;
-  out.clamped_segments = raw.clamped;
   return out;
 }
-
-namespace {
-
-// An offscreen colour + depth target with its framebuffer.
-struct Target {
-  UniqueMemory color_memory;  // each memory is declared before what is bound to it
-  UniqueImage color;
-  UniqueImageView color_view;
-  UniqueMemory depth_memory;
-  UniqueImage depth;
-  UniqueImageView depth_view;
-  UniqueFramebuffer framebuffer;
-};
-
-void create_attachment(Context& context, VkFormat format, VkImageUsageFlags usage,
-                       VkImageAspectFlags aspect, std::uint32_t width, std::uint32_t height,
-                       UniqueMemory& memory, UniqueImage& image, UniqueImageView& view) {
-  const VkDevice device = context.device();
-  VkImageCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-  create.imageType = VK_IMAGE_TYPE_2D;
-  create.format = format;
-  create.extent = {width, height, 1};
-  create.mipLevels = 1;
-  create.arrayLayers = 1;
-  create.samples = VK_SAMPLE_COUNT_1_BIT;
-  create.tiling = VK_IMAGE_TILING_OPTIMAL;
-  create.usage = usage;
-  create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  create.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage handle = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateImage(device, &create, nullptr, &handle));
-  image = UniqueImage(device, handle);
-  VkMemoryRequirements requirements{};
-  vkGetImageMemoryRequirements(device, handle, &requirements);
-  VkMemoryPropertyFlags flags = 0;
-  memory = allocate_memory(context, requirements, MemoryUse::DeviceLocal, &flags);
-  VKS_CHECK(vkBindImageMemory(device, handle, memory.get(), 0));
-  VkImageViewCreateInfo view_create{};
-  view_create.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  view_create.image = handle;
-  view_create.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  view_create.format = format;
-  view_create.subresourceRange = {aspect, 0, 1, 0, 1};
-  VkImageView view_handle = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateImageView(device, &view_create, nullptr, &view_handle));
-  view = UniqueImageView(device, view_handle);
-}
-
-}  // namespace
 
 RenderedFrame Tessellator::render(const ResidentCurve& curve, const CurveSpec& spec,
                                   const SubdivisionOptions& options, const RenderOptions& view,
@@ -1008,17 +789,15 @@ RenderedFrame Tessellator::render(const ResidentCurve& curve, const CurveSpec& s
   const VkDevice device = context.device();
   Prepared prepared = prepare(curve, p, false);
 
-  Target target;
-  create_attachment(context, kColorFormat,
+  // The offscreen target: colour (read back) and depth (cleared each frame, never stored).
+  const VkExtent2D extent{view.width, view.height};
+  const Image color(context, extent, kColorFormat,
                     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                    VK_IMAGE_ASPECT_COLOR_BIT, view.width, view.height, target.color_memory,
-                    target.color, target.color_view);
-  create_attachment(context, pipes.depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                    VK_IMAGE_ASPECT_DEPTH_BIT, view.width, view.height, target.depth_memory,
-                    target.depth, target.depth_view);
-  const VkImageView views[2] = {target.color_view.get(), target.depth_view.get()};
-  target.framebuffer =
-      create_framebuffer(device, pipes.render_pass.get(), views, view.width, view.height);
+                    VK_IMAGE_ASPECT_COLOR_BIT);
+  const Image depth(context, extent, pipes.depth_format,
+                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+  const UniqueFramebuffer framebuffer =
+      make_framebuffer(device, pipes.render_pass.get(), {color.view(), depth.view()}, extent);
   const VkDeviceSize pixel_bytes = VkDeviceSize{view.width} * view.height * 4;
   const Buffer pixels =
       view.read_pixels
@@ -1026,14 +805,6 @@ RenderedFrame Tessellator::render(const ResidentCurve& curve, const CurveSpec& s
           : Buffer();
 
   const VkBuffer dummy = pipes.dummy.get();
-  const VkDescriptorBufferInfo fixed[VKS_TESS_BINDING_COUNT] = {
-      {prepared.source, 0, VK_WHOLE_SIZE},
-      {prepared.params.get(), 0, VK_WHOLE_SIZE},
-      {prepared.segments.get(), 0, VK_WHOLE_SIZE},
-      {prepared.batches.get(), 0, VK_WHOLE_SIZE},
-      {dummy, 0, VK_WHOLE_SIZE},
-      {prepared.profile.get() ? prepared.profile.get() : dummy, 0, VK_WHOLE_SIZE},
-      {prepared.frames.get() ? prepared.frames.get() : dummy, 0, VK_WHOLE_SIZE}};
   // The render modules declare no capture buffer: one set serves every draw.
   std::optional<GraphicsSets> sets;  // allocated once the source is known (Natural: solved)
 
@@ -1068,29 +839,17 @@ RenderedFrame Tessellator::render(const ResidentCurve& curve, const CurveSpec& s
       if (queries) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, queries.get(), 1);
       count_to_draw_barrier(cb);
       if (!sets) {
-        VkDescriptorBufferInfo sources[VKS_TESS_BINDING_COUNT];
-        std::copy(std::begin(fixed), std::end(fixed), sources);
-        sources[VKS_TESS_BINDING_SOURCE].buffer = prepared.source;
         sets = allocate_graphics_sets(device, pipes.set_layout.get(), {{dummy, 0, VK_WHOLE_SIZE}},
-                                      sources);
+                                      prepared.bindings(dummy));
       }
 
-      VkClearValue clear[2]{};
-      clear[0].color = {{0.05f, 0.07f, 0.12f, 1.0f}};
-      clear[1].depthStencil = {1.0f, 0};
-      VkRenderPassBeginInfo begin{};
-      begin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-      begin.renderPass = pipes.render_pass.get();
-      begin.framebuffer = target.framebuffer.get();
-      begin.renderArea.extent = {view.width, view.height};
-      begin.clearValueCount = 2;
-      begin.pClearValues = clear;
-      vkCmdBeginRenderPass(cb, &begin, VK_SUBPASS_CONTENTS_INLINE);
-      const VkViewport viewport{
-          0.0f, 0.0f, static_cast<float>(view.width), static_cast<float>(view.height), 0.0f, 1.0f};
-      const VkRect2D scissor{{0, 0}, {view.width, view.height}};
-      vkCmdSetViewport(cb, 0, 1, &viewport);
-      vkCmdSetScissor(cb, 0, 1, &scissor);
+      VkClearValue background{};
+      background.color = {{0.05f, 0.07f, 0.12f, 1.0f}};
+      VkClearValue depth_clear{};
+      depth_clear.depthStencil = {1.0f, 0};
+      begin_render_pass(cb, pipes.render_pass.get(), framebuffer.get(), extent,
+                        {background, depth_clear});
+      set_viewport(cb, extent);
       vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
                         tube ? pipes.tube_render.get() : pipes.curve_render.get());
       vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.layout.get(), 0, 1,
@@ -1105,8 +864,8 @@ RenderedFrame Tessellator::render(const ResidentCurve& curve, const CurveSpec& s
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         copy.imageExtent = {view.width, view.height, 1};
-        vkCmdCopyImageToBuffer(cb, target.color.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               pixels.get(), 1, &copy);
+        vkCmdCopyImageToBuffer(cb, color.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, pixels.get(),
+                               1, &copy);
         memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                        VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
       }

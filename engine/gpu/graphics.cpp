@@ -1,15 +1,16 @@
-#include "graphics.hpp"
+#include "gpu/graphics.hpp"
 
 #include <array>
+#include <stdexcept>
+#include <vector>
 
-#include "coaster_layout.h"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 #include "gpu/memory.hpp"
 
-namespace vks::coaster {
+namespace vks::gpu {
 
-Image::Image(gpu::Context& context, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage,
+Image::Image(Context& context, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage,
              VkImageAspectFlags aspect)
     : extent_(extent), format_(format) {
   const VkDevice device = context.device();
@@ -31,7 +32,7 @@ Image::Image(gpu::Context& context, VkExtent2D extent, VkFormat format, VkImageU
 
   VkMemoryRequirements requirements{};
   vkGetImageMemoryRequirements(device, image, &requirements);
-  memory_ = gpu::allocate_memory(context, requirements, gpu::MemoryUse::DeviceLocal, nullptr);
+  memory_ = allocate_memory(context, requirements, MemoryUse::DeviceLocal, nullptr);
   VKS_CHECK(vkBindImageMemory(device, image, memory_.get(), 0));
   view_ = make_image_view(device, image, format, aspect);
 }
@@ -49,7 +50,7 @@ UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,
   return UniqueImageView(device, view);
 }
 
-UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format,
+UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format, VkFormat depth_format,
                                   ColorDestination destination) {
   const bool readback = destination == ColorDestination::Readback;
   std::array<VkAttachmentDescription, 2> attachments{};
@@ -64,7 +65,7 @@ UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format,
   color.finalLayout =
       readback ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   VkAttachmentDescription& depth = attachments[1];
-  depth.format = kDepthFormat;
+  depth.format = depth_format;
   depth.samples = VK_SAMPLE_COUNT_1_BIT;
   depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
@@ -124,14 +125,26 @@ UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format,
   return UniqueRenderPass(device, pass);
 }
 
-UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass, VkImageView color,
-                                   VkImageView depth, VkExtent2D extent) {
-  const std::array<VkImageView, 2> views{color, depth};
+UniqueRenderPass make_attachmentless_render_pass(VkDevice device) {
+  VkSubpassDescription subpass{};
+  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  VkRenderPassCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
+  create.subpassCount = 1;
+  create.pSubpasses = &subpass;
+  VkRenderPass pass = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
+  return UniqueRenderPass(device, pass);
+}
+
+UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass,
+                                   std::initializer_list<VkImageView> attachments,
+                                   VkExtent2D extent) {
   VkFramebufferCreateInfo create{};
   create.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
   create.renderPass = render_pass;
-  create.attachmentCount = static_cast<std::uint32_t>(views.size());
-  create.pAttachments = views.data();
+  create.attachmentCount = static_cast<std::uint32_t>(attachments.size());
+  create.pAttachments = attachments.begin();
   create.width = extent.width;
   create.height = extent.height;
   create.layers = 1;
@@ -140,53 +153,102 @@ UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass, Vk
   return UniqueFramebuffer(device, framebuffer);
 }
 
-namespace {
+void begin_render_pass(VkCommandBuffer commands, VkRenderPass render_pass,
+                       VkFramebuffer framebuffer, VkExtent2D extent,
+                       std::initializer_list<VkClearValue> clear_values) {
+  VkRenderPassBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
+  begin.renderPass = render_pass;
+  begin.framebuffer = framebuffer;
+  begin.renderArea = {{0, 0}, extent};
+  begin.clearValueCount = static_cast<std::uint32_t>(clear_values.size());
+  begin.pClearValues = clear_values.begin();
+  vkCmdBeginRenderPass(commands, &begin, VK_SUBPASS_CONTENTS_INLINE);
+}
 
-gpu::UniqueShaderModule make_module(VkDevice device, std::span<const std::uint32_t> spirv) {
+void set_viewport(VkCommandBuffer commands, VkExtent2D extent) {
+  const VkViewport viewport{
+      0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, extent};
+  vkCmdSetViewport(commands, 0, 1, &viewport);
+  vkCmdSetScissor(commands, 0, 1, &scissor);
+}
+
+UniqueShaderModule make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv) {
   VkShaderModuleCreateInfo create{};
   create.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
   create.codeSize = spirv.size_bytes();
   create.pCode = spirv.data();
   VkShaderModule module = VK_NULL_HANDLE;
   VKS_CHECK(vkCreateShaderModule(device, &create, nullptr, &module));
-  return gpu::UniqueShaderModule(device, module);
+  return UniqueShaderModule(device, module);
 }
 
-}  // namespace
+UniqueDescriptorSetLayout make_set_layout(VkDevice device, VkDescriptorType type,
+                                          std::uint32_t count, VkShaderStageFlags stages) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
+  for (std::uint32_t b = 0; b < count; ++b) {
+    bindings[b].binding = b;
+    bindings[b].descriptorType = type;
+    bindings[b].descriptorCount = 1;
+    bindings[b].stageFlags = stages;
+  }
+  VkDescriptorSetLayoutCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  create.bindingCount = count;
+  create.pBindings = bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreateDescriptorSetLayout(device, &create, nullptr, &layout));
+  return UniqueDescriptorSetLayout(device, layout);
+}
 
-gpu::UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
-                                           VkRenderPass render_pass,
-                                           const GraphicsPipelineSpec& spec) {
-  const gpu::UniqueShaderModule vertex = make_module(device, spec.vertex_spirv);
-  const gpu::UniqueShaderModule fragment = make_module(device, spec.fragment_spirv);
-  std::array<VkPipelineShaderStageCreateInfo, 2> stages{};
-  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vertex.get();
-  stages[0].pName = "main";
-  stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = fragment.get();
-  stages[1].pName = "main";
+UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout set_layout) {
+  VkPipelineLayoutCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  create.setLayoutCount = 1;
+  create.pSetLayouts = &set_layout;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VKS_CHECK(vkCreatePipelineLayout(device, &create, nullptr, &layout));
+  return UniquePipelineLayout(device, layout);
+}
 
-  const VkVertexInputBindingDescription binding{0, sizeof(layout::TrackVertex),
-                                                VK_VERTEX_INPUT_RATE_VERTEX};
-  const std::array<VkVertexInputAttributeDescription, 2> attributes{
-      VkVertexInputAttributeDescription{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
-                                        offsetof(layout::TrackVertex, position)},
-      VkVertexInputAttributeDescription{1, 0, VK_FORMAT_R32G32B32A32_SFLOAT,
-                                        offsetof(layout::TrackVertex, normal)}};
+UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
+                                      VkRenderPass render_pass, const GraphicsPipelineSpec& spec) {
+  const bool tessellated = !spec.tess_control_spirv.empty();
+  if (tessellated == spec.tess_evaluation_spirv.empty()) {
+    throw std::logic_error("make_graphics_pipeline: give both tessellation shaders or neither");
+  }
+  // The modules are only needed until the pipeline exists.
+  std::vector<UniqueShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  auto add_stage = [&](VkShaderStageFlagBits stage, std::span<const std::uint32_t> spirv) {
+    if (spirv.empty()) return;
+    modules.push_back(make_shader_module(device, spirv));
+    VkPipelineShaderStageCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    info.stage = stage;
+    info.module = modules.back().get();
+    info.pName = "main";
+    stages.push_back(info);
+  };
+  add_stage(VK_SHADER_STAGE_VERTEX_BIT, spec.vertex_spirv);
+  add_stage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, spec.tess_control_spirv);
+  add_stage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, spec.tess_evaluation_spirv);
+  add_stage(VK_SHADER_STAGE_FRAGMENT_BIT, spec.fragment_spirv);
+
   VkPipelineVertexInputStateCreateInfo input{};
   input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-  if (spec.track_vertices) {
-    input.vertexBindingDescriptionCount = 1;
-    input.pVertexBindingDescriptions = &binding;
-    input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
-    input.pVertexAttributeDescriptions = attributes.data();
-  }
+  input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(spec.vertex_bindings.size());
+  input.pVertexBindingDescriptions = spec.vertex_bindings.data();
+  input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(spec.vertex_attributes.size());
+  input.pVertexAttributeDescriptions = spec.vertex_attributes.data();
   VkPipelineInputAssemblyStateCreateInfo assembly{};
   assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-  assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  assembly.topology =
+      tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkPipelineTessellationStateCreateInfo tessellation{};
+  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
+  tessellation.patchControlPoints = spec.patch_control_points;
 
   VkPipelineViewportStateCreateInfo viewport{};
   viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
@@ -195,11 +257,12 @@ gpu::UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout lay
 
   VkPipelineRasterizationStateCreateInfo raster{};
   raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+  raster.rasterizerDiscardEnable = spec.rasterizer_discard ? VK_TRUE : VK_FALSE;
   raster.polygonMode = VK_POLYGON_MODE_FILL;
   raster.cullMode = spec.cull;
-  // The projection flips y for Vulkan's downward framebuffer y, so the image is upright and a
-  // face that winds counter-clockwise as seen (the meshes' outsides) is counter-clockwise in
-  // Vulkan's sense too (its area formula carries the sign for y pointing down).
+  // Counter-clockwise in Vulkan's sense, whose area formula carries the sign for y pointing
+  // down: under a projection that flips y (the coaster's), a face that winds counter-clockwise
+  // as seen is front.
   raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   raster.lineWidth = 1.0f;
 
@@ -234,26 +297,21 @@ gpu::UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout lay
   create.pStages = stages.data();
   create.pVertexInputState = &input;
   create.pInputAssemblyState = &assembly;
-  create.pViewportState = &viewport;
+  if (tessellated) create.pTessellationState = &tessellation;
   create.pRasterizationState = &raster;
-  create.pMultisampleState = &multisample;
-  create.pDepthStencilState = &depth;
-  create.pColorBlendState = &blend;
-  create.pDynamicState = &dynamic;
+  if (!spec.rasterizer_discard) {
+    create.pViewportState = &viewport;
+    create.pMultisampleState = &multisample;
+    create.pDepthStencilState = &depth;
+    create.pColorBlendState = &blend;
+    create.pDynamicState = &dynamic;
+  }
   create.layout = layout;
   create.renderPass = render_pass;
   create.subpass = 0;
   VkPipeline pipeline = VK_NULL_HANDLE;
   VKS_CHECK(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &create, nullptr, &pipeline));
-  return gpu::UniquePipeline(device, pipeline);
+  return UniquePipeline(device, pipeline);
 }
 
-void set_viewport(VkCommandBuffer commands, VkExtent2D extent) {
-  const VkViewport viewport{
-      0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, extent};
-  vkCmdSetViewport(commands, 0, 1, &viewport);
-  vkCmdSetScissor(commands, 0, 1, &scissor);
-}
-
-}  // namespace vks::coaster
+}  // namespace vks::gpu
