@@ -54,7 +54,7 @@ Plan make_plan(bool quick) {
   plan.recursive_iterations = quick ? 2 : 5;
   plan.cpu_subdivide_iterations = quick ? 1 : 3;
   plan.adaptive_items =
-      quick ? std::vector<std::uint32_t>{} : std::vector<std::uint32_t>{4, 8, 32, 64, 128};
+      quick ? std::vector<std::uint32_t>{} : std::vector<std::uint32_t>{4, 8, 16, 64, 128};
   plan.tessellation_modes =
       quick ? std::vector<SubdivisionMode>{SubdivisionMode::MaxLength}
             : std::vector<SubdivisionMode>{SubdivisionMode::MaxLength, SubdivisionMode::Flatness,

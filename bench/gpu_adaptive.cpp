@@ -139,7 +139,8 @@ void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::
   state.counters["gpu_ns"] = median(adaptive_ns);
   state.counters["wall_ns"] = median(adaptive_wall);
   state.counters["submissions"] = submissions;
-  state.counters["items_per_invocation"] = items != 0 ? items : VKS_ITEMS_PER_INVOCATION;
+  state.counters["items_per_invocation"] =
+      items != 0 ? items : gpu::SubdividerOptions::kDefaultItemsPerInvocation;
   state.counters["uniform_samples_per_segment"] = uniform_n;
   state.counters["uniform_points"] = static_cast<double>(uniform_points);
   state.counters["uniform_points_per_second"] =

@@ -18,6 +18,14 @@
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
 layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
 
+// The bounded mode (VKS_SUBDIVIDE_*) of the count and emit pipelines, one pipeline per mode
+// (gpu::Subdivider builds each on first use). A specialization constant, not params.mode:
+// lavapipe executes both sides of a branch inside a loop under the lane mask, so with the
+// mode read at run time every item paid every mode's arithmetic. The passes that take no
+// mode (Recursive's) leave it at its default. Constant id 2, after VKS_SPEC_DEGREE (1):
+// engine/gpu/subdivider.cpp passes {items, degree, mode}.
+layout(constant_id = VKS_SPEC_SUBDIVIDE_MODE) const uint kMode = VKS_SUBDIVIDE_RECURSIVE;
+
 layout(std430, set = 0, binding = VKS_SUBDIVIDE_BINDING_PARAMS) restrict readonly buffer Params {
   SubdivideParams params;
 };
@@ -48,14 +56,16 @@ struct Geometry {
   vec3 g0, g1, g2, g3;
 };
 
-// (base + offset) mod n. The index never reaches 2n for a valid curve (a closed curve wraps
-// once at its end), so a subtraction replaces the integer modulo, which lavapipe computes
-// lane by lane; the modulo stays as the fallback for anything else.
+// (base + offset) mod n for base + offset < 2n, which holds for every curve the host accepts
+// (point_count_error): base = stride k <= n - stride for a closed curve and offsets <= 3
+// < n (CatmullRom and BSpline need n >= 3, Bezier 3m, Hermite 2m >= 4; Natural's n is 2 x
+// its >= 3 points). A closed curve wraps once at its end, so one subtraction does: min picks
+// index - n when index >= n and index itself otherwise (index - n wraps past 2^32 - n).
+// Branch free: lavapipe runs an `if` for every lane whatever the mask, and the integer modulo
+// this replaced (a division per lane) was 8 % of the emit pass's samples.
 vec3 gather_row(uint base, uint offset) {
-  uint index = base + offset;
-  if (index >= g_source_count) index -= g_source_count;
-  if (index >= g_source_count) index %= g_source_count;
-  return source[index].xyz;
+  const uint index = base + offset;
+  return source[min(index, index - g_source_count)].xyz;
 }
 
 Geometry gather_geometry(uint segment) {
@@ -65,6 +75,57 @@ Geometry gather_geometry(uint segment) {
   g.g1 = gather_row(base, g_gather_offsets.y);
   g.g2 = gather_row(base, g_gather_offsets.z);
   g.g3 = gather_row(base, g_gather_offsets.w);
+  return g;
+}
+
+// --- Consecutive segments share rows: a pass that walks them loads only the new ones ---
+//
+// Every basis gathers a permutation of the rows stride k + 0..3 (gather_rule: offsets
+// (0, 1, 2, 3) or (0, 2, 1, 3); the host checks), so segment k + 1 shares 4 - stride rows
+// with segment k: Catmull-Rom and B-spline load one row a segment instead of four. On
+// lavapipe a load that no lane takes still walks the 8 lanes, but skips the memory access and
+// its bounds check, which is what a gather costs.
+struct Rows {
+  vec3 r[4];  // source row (stride k + t) mod n, t = 0..3
+};
+
+Rows gather_rows(uint segment) {
+  const uint base = g_gather_stride * segment;
+  Rows rows;
+  for (uint t = 0u; t < 4u; ++t) rows.r[t] = gather_row(base, t);
+  return rows;
+}
+
+// The rows of `segment`, which is `previous` or the one after it (the final entry of an
+// open curve repeats the last segment), from those of `previous`.
+Rows next_rows(Rows rows, uint previous, uint segment) {
+  const uint shift = (segment - previous) * g_gather_stride;  // 0 or the stride (1..3)
+  const uint base = g_gather_stride * segment;
+  Rows next;
+  for (uint t = 0u; t < 4u; ++t) {
+    const uint from = t + shift;
+    vec3 row = from == 1u ? rows.r[1] : rows.r[0];
+    row = from == 2u ? rows.r[2] : row;
+    row = from == 3u ? rows.r[3] : row;
+    if (from >= 4u) row = gather_row(base, t);
+    next.r[t] = row;
+  }
+  return next;
+}
+
+vec3 pick_row(Rows rows, uint t) {
+  vec3 row = t == 1u ? rows.r[1] : rows.r[0];
+  row = t == 2u ? rows.r[2] : row;
+  return t == 3u ? rows.r[3] : row;
+}
+
+// The segment's geometry in gather order: gather_geometry(segment) from its rows.
+Geometry geometry_of(Rows rows) {
+  Geometry g;
+  g.g0 = pick_row(rows, g_gather_offsets.x);
+  g.g1 = pick_row(rows, g_gather_offsets.y);
+  g.g2 = pick_row(rows, g_gather_offsets.z);
+  g.g3 = pick_row(rows, g_gather_offsets.w);
   return g;
 }
 
@@ -102,6 +163,79 @@ float max_length_measure(Bezier b) {
   float s[VKS_SPEED_BOUND_PIECES];
   speed_bounds(b, s);
   return max_length_measure(s, params.line_length);
+}
+
+// --- MaxLength's break points, laid out for the emit loop ---
+//
+// u_i = S^-1(i S(1) / n) as bounds.glsl's max_length_break computes it, bit for bit, with
+// the per-segment part out of the per-vertex path. max_length_break walks the pieces and
+// divides at the first m with target <= below_m + piece_m; lavapipe runs every piece's test
+// and division for every vertex (an `if` inside a loop is not skipped). Here a segment keeps
+// its pieces piece_m = s_m / K (8 floats: what the emit loop copies from entry to entry), a
+// vertex forms the running sums below_m with the same roundings in the same order (so
+// below_(m+1) is exactly the sum max_length_break compares with, and below_K is
+// speed_bound_total), then eight compares and selects and one division.
+struct BreakTable {
+  float piece[VKS_SPEED_BOUND_PIECES];  // s_m / K
+};
+
+BreakTable break_table(float s[VKS_SPEED_BOUND_PIECES]) {
+  BreakTable t;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
+    precise float piece = s[m] * kBoundPieceWidth;
+    t.piece[m] = piece;
+  }
+  return t;
+}
+
+// The count pass stores every segment's table (2 vec4: pieces 0-3, 4-7) for the emit pass,
+// which would otherwise compute it again for each run that reaches the segment (the speed
+// bounds were a sixth of the MaxLength emit on lavapipe; two loads cost a quarter of that).
+// VKS_*_BINDING_TABLES (gpu::Subdivider binds it in every mode).
+// Specialization constant 3, false only for a curve whose tables do not fit one storage
+// buffer (more than maxStorageBufferRange / 32 segments): then the emit computes them.
+layout(constant_id = VKS_SPEC_STORED_TABLES) const bool kStoredTables = true;
+
+// --- The offsets in two levels ---
+//
+// Each count invocation owns a block of kRun consecutive entries: it writes their exclusive
+// scan within the block (in place of the counts) and the block's total to blocks[], and only
+// blocks[] goes through the GPU scan (kRun times fewer values: at 1e5 segments the scan of
+// the counts took a tenth of the MaxLength run on lavapipe). Entry e starts at output vertex
+// blocks[e / kRun] + offsets[e]. Sums saturate at VKS_SCAN_SATURATED, as the scan's do
+// (saturating addition of non-negative values is associative: the same offsets, or the same
+// saturated total, as one scan of the counts).
+
+uint saturating_add(uint a, uint b) {
+  const uint s = a + b;
+  return s < a ? VKS_SCAN_SATURATED : s;
+}
+
+// max_length_break(s, speed_bound_total(s), n, i) for i < n, from the segment's table.
+float table_break(BreakTable t, uint n, uint i) {
+  float below[VKS_SPEED_BOUND_PIECES + 1];
+  precise float sum = 0.0;
+  below[0] = sum;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
+    sum += t.piece[m];
+    below[m + 1u] = sum;
+  }
+  precise float target = (below[VKS_SPEED_BOUND_PIECES] * float(i)) / float(n);
+  // The first m with target <= below_(m+1), else the last piece (as max_length_break): found
+  // from the top down with selects.
+  const uint last = VKS_SPEED_BOUND_PIECES - 1u;
+  float m = float(last);
+  float base = below[last];
+  float piece = t.piece[last];
+  for (int k = int(last) - 1; k >= 0; --k) {
+    const bool hit = target <= below[k + 1];
+    m = hit ? float(k) : m;
+    base = hit ? below[k] : base;
+    piece = hit ? t.piece[k] : piece;
+  }
+  precise float within = piece > 0.0 ? clamp((target - base) / piece, 0.0, 1.0) : 0.0;
+  precise float u = (m + within) * kBoundPieceWidth;
+  return i == 0u ? 0.0 : u;
 }
 
 bool screen_measure(Bezier b, out float x) {

@@ -2,9 +2,17 @@
 // Bounded modes, pass 1: the closed-form line count of every segment.
 //
 // Reads:  params, source[] (the gather source)
-// Writes: counts[S + final]   lines of segment k (>= 1), entry S = 1 for an open curve's
-//                             final vertex; VKS_SCAN_SATURATED where no count fits
+// Writes: counts[S + final]   entry k's first vertex within its block of kRun entries (the
+//                             two-level offsets of subdivide_common.glsl): the sum of the
+//                             block's counts before it. The count of segment k is its lines
+//                             (>= 1), of entry S (an open curve's final vertex) 1, and
+//                             VKS_SCAN_SATURATED where no count fits (sums saturate)
+//         blocks[(S + final) / kRun]  each block's total, for the scan
+//         tables[2 S]          MaxLength: segment k's speed-bound pieces s_m / K (BreakTable)
 //         header.segments_behind_camera (ScreenFlatness, atomic)
+//
+// One invocation a block: consecutive segments share rows (Rows), and the mode is a
+// specialization constant (kMode), so a segment pays for its own mode's measure only.
 //
 // Each count comes from the segment's Bezier form b = C . G (C = Mbez^-1 B from the host):
 // MaxLength ceil(S(1) / L) with the piecewise speed bound, Flatness Wang's formula,
@@ -21,13 +29,27 @@ layout(std430, set = 0, binding = VKS_COUNT_BINDING_COUNTS) restrict writeonly b
 layout(std430, set = 0, binding = VKS_COUNT_BINDING_HEADER) restrict buffer Header {
   SubdivideHeader header;
 };
+layout(std430, set = 0, binding = VKS_COUNT_BINDING_BLOCKS) restrict writeonly buffer Blocks {
+  uint blocks[];  // the total of each block of kRun entries (scanned next)
+};
+layout(std430, set = 0, binding = VKS_COUNT_BINDING_TABLES) restrict writeonly buffer Tables {
+  vec4 tables[];  // MaxLength: segment k's BreakTable at 2k, 2k + 1
+};
 layout(push_constant) uniform Push { SubdividePush pc; };
 
-uint segment_count_of(uint k) {
-  const Bezier b = bezier_form(gather_geometry(k));
-  switch (params.mode) {
-    case VKS_SUBDIVIDE_MAX_LENGTH:
-      return count_of(max_length_measure(b));
+uint segment_count_of(uint k, Geometry g) {
+  const Bezier b = bezier_form(g);
+  switch (kMode) {
+    case VKS_SUBDIVIDE_MAX_LENGTH: {
+      float s[VKS_SPEED_BOUND_PIECES];
+      speed_bounds(b, s);
+      if (kStoredTables) {
+        const BreakTable t = break_table(s);
+        tables[2u * k] = vec4(t.piece[0], t.piece[1], t.piece[2], t.piece[3]);
+        tables[2u * k + 1u] = vec4(t.piece[4], t.piece[5], t.piece[6], t.piece[7]);
+      }
+      return count_of(max_length_measure(s, params.line_length));
+    }
     case VKS_SUBDIVIDE_FLATNESS:
       return count_of(flatness_measure(b, params.tolerance));
     case VKS_SUBDIVIDE_SCREEN_FLATNESS: {
@@ -44,7 +66,19 @@ void main() {
   load_params();
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count);
+  // Consecutive segments: each loads only the rows it does not share with the one before.
+  const uint last_segment = params.segment_count - 1u;
+  uint segment = min(begin, last_segment);
+  Rows rows = gather_rows(segment);
+  uint sum = 0u;  // the block's exclusive scan (subdivide_common.glsl, two levels)
   for (uint k = begin; k < end; ++k) {
-    counts[k] = k < params.segment_count ? segment_count_of(k) : params.final_vertex;
+    uint count = params.final_vertex;
+    if (k < params.segment_count) count = segment_count_of(k, geometry_of(rows));
+    counts[k] = sum;
+    sum = saturating_add(sum, count);
+    const uint previous = segment;
+    segment = min(k + 1u, last_segment);
+    rows = next_rows(rows, previous, segment);
   }
+  if (begin < end) blocks[begin / kRun] = sum;
 }

@@ -39,7 +39,7 @@ FlatnessPlan flatness_plan(Piece piece) {
   FlatnessPlan plan;
   plan.split = false;
   plan.in_front = true;
-  bool screen = params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS;
+  bool screen = kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS;
   float tolerance = params.tolerance;
   float x;
   if (screen && !plan_measure(piece, true, tolerance, x)) {
@@ -82,6 +82,45 @@ float flatness_break(FlatnessPlan plan, uint i) {
     first += plan.sub[m];
   }
   return 1.0;
+}
+
+// flatness_break laid out for the emit loop, as table_break is for max_length_break
+// (subdivide_common.glsl): a piece keeps its plan's split flag, total and sub-piece counts,
+// and a vertex forms the sub-pieces' first lines (the same uint sums flatness_break walks),
+// then both u and a select, eight compares, one division.
+struct BreakPlan {
+  bool split;
+  uint total;
+  uint sub[VKS_SPEED_BOUND_PIECES];
+};
+
+BreakPlan break_plan(FlatnessPlan plan) {
+  BreakPlan t;
+  t.split = plan.split;
+  t.total = plan.total;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) t.sub[m] = plan.sub[m];
+  return t;
+}
+
+// flatness_break(plan, i) for i < plan.total, from the piece's BreakPlan.
+float plan_break(BreakPlan t, uint i) {
+  precise float uniform_u = float(i) / float(t.total);
+  uint first[VKS_SPEED_BOUND_PIECES + 1];  // first[m] = sub[0] + ... + sub[m - 1]
+  first[0] = 0u;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) first[m + 1u] = first[m] + t.sub[m];
+  // The first m with i < first[m] + sub[m] = first[m + 1], else the last sub-piece.
+  const uint last = VKS_SPEED_BOUND_PIECES - 1u;
+  float m = float(last);
+  uint base = first[last];
+  uint sub = t.sub[last];
+  for (int k = int(last) - 1; k >= 0; --k) {
+    const bool hit = i < first[k + 1];
+    m = hit ? float(k) : m;
+    base = hit ? first[k] : base;
+    sub = hit ? t.sub[k] : sub;
+  }
+  precise float split_u = (m + float(i - base) / float(sub)) * kBoundPieceWidth;
+  return t.split ? split_u : uniform_u;
 }
 
 #endif

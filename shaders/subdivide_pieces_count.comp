@@ -1,7 +1,8 @@
 #version 460
 // Bounded modes over pieces (NURBS, parameterized Catmull-Rom), pass 1: the closed-form line
-// count of every piece. subdivide_count.comp's contract with pieces in place of the gather
-// source: params.gather_stride = p + 1, piece k's points at source[k (p + 1) + j].
+// count of every piece. subdivide_count.comp's contract (the two-level offsets, MaxLength's
+// tables) with pieces in place of the gather source: params.gather_stride = p + 1, piece k's
+// points at source[k (p + 1) + j].
 //
 // MaxLength ceil(S(1) / L) with the piecewise speed bound of three halvings, Flatness
 // ceil(sqrt(R2 / 8T)) over the piece or the sum over its 8 sub-pieces where that is fewer
@@ -24,16 +25,27 @@ layout(std430, set = 0, binding = VKS_COUNT_BINDING_COUNTS) restrict writeonly b
 layout(std430, set = 0, binding = VKS_COUNT_BINDING_HEADER) restrict buffer Header {
   SubdivideHeader header;
 };
+layout(std430, set = 0, binding = VKS_COUNT_BINDING_BLOCKS) restrict writeonly buffer Blocks {
+  uint blocks[];  // the total of each block of kRun entries (scanned next)
+};
+layout(std430, set = 0, binding = VKS_COUNT_BINDING_TABLES) restrict writeonly buffer Tables {
+  vec4 tables[];  // MaxLength: piece k's BreakTable at 2k, 2k + 1
+};
 layout(push_constant) uniform Push { SubdividePush pc; };
 
 uint piece_count_of(uint k) {
   const Piece piece = load_piece(k);
-  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
     float s[VKS_SPEED_BOUND_PIECES];
     piece_speed_bounds(piece, s);
+    if (kStoredTables) {
+      const BreakTable t = break_table(s);
+      tables[2u * k] = vec4(t.piece[0], t.piece[1], t.piece[2], t.piece[3]);
+      tables[2u * k + 1u] = vec4(t.piece[4], t.piece[5], t.piece[6], t.piece[7]);
+    }
     return count_of(max_length_measure(s, params.line_length));
   }
-  if (params.mode == VKS_SUBDIVIDE_FLATNESS || params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
+  if (kMode == VKS_SUBDIVIDE_FLATNESS || kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     const FlatnessPlan plan = flatness_plan(piece);
     if (!plan.in_front) atomicAdd(header.segments_behind_camera, 1u);
     return plan.total;
@@ -45,7 +57,12 @@ void main() {
   load_params();
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count);
+  uint sum = 0u;  // the block's exclusive scan (subdivide_common.glsl, two levels)
   for (uint k = begin; k < end; ++k) {
-    counts[k] = k < params.segment_count ? piece_count_of(k) : params.final_vertex;
+    uint count = params.final_vertex;
+    if (k < params.segment_count) count = piece_count_of(k);
+    counts[k] = sum;
+    sum = saturating_add(sum, count);
   }
+  if (begin < end) blocks[begin / kRun] = sum;
 }

@@ -1,8 +1,9 @@
 #version 460
 // Bounded modes over pieces, last pass: every vertex at its offset (subdivide_emit.comp's
-// contract and search, with pieces in place of the gather source). u is MaxLength's break
-// S^-1(i S(1) / n) on the pieces' speed bounds or the flatness plan's break; C(u) as evaluate_pieces.comp
-// computes it, so the evaluator's error bound applies to every vertex.
+// contract, search and loop structure, with pieces in place of the gather source). u is
+// MaxLength's break S^-1(i S(1) / n) on the pieces' speed bounds or the flatness plan's
+// break; C(u) as evaluate_pieces.comp computes it, so the evaluator's error bound applies to
+// every vertex.
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 
@@ -13,82 +14,203 @@ layout(constant_id = VKS_SPEC_DEGREE) const uint kDegree = 3u;
 #include "subdivide_pieces_common.glsl"
 
 layout(std430, set = 0, binding = VKS_EMIT_BINDING_OFFSETS) restrict readonly buffer Offsets {
-  uint offsets[];
+  uint offsets[];  // entry e's first vertex within its block of kRun entries
+};
+layout(std430, set = 0, binding = VKS_EMIT_BINDING_BLOCKS) restrict readonly buffer Blocks {
+  uint blocks[];  // each block's first vertex (subdivide_common.glsl, two levels)
 };
 layout(std430, set = 0, binding = VKS_EMIT_BINDING_HEADER) restrict readonly buffer Header {
   SubdivideHeader header;
 };
-layout(std430, set = 0, binding = VKS_EMIT_BINDING_VERTICES) restrict writeonly buffer Vertices {
+// Two views of the one output (no `restrict`: they alias): by field, and four vertices as
+// five uvec4.
+layout(std430, set = 0, binding = VKS_EMIT_BINDING_VERTICES) writeonly buffer Vertices {
   GpuVertex vertices[];
+};
+layout(std430, set = 0, binding = VKS_EMIT_BINDING_VERTICES) writeonly buffer VertexQuads {
+  uvec4 quads[];
+};
+layout(std430, set = 0, binding = VKS_EMIT_BINDING_TABLES) restrict readonly buffer Tables {
+  vec4 tables[];  // MaxLength: piece k's BreakTable at 2k, 2k + 1 (the count pass's)
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
 
+// One entry as the vertex loop copies it (subdivide_emit.comp's Entry): where it ends, the
+// piece, and its break table or plan. Its segment is min(entry, S - 1).
+struct Entry {
+  uint next;
+  Piece piece;
+  BreakTable table;  // MaxLength
+  BreakPlan plan;    // Flatness, ScreenFlatness: plan.total = its count (the count pass's plan)
+};
+
+Entry prepare(uint e, uint first, uint next) {
+  Entry a;
+  a.next = next;
+  const uint k = min(e, params.segment_count - 1u);
+  a.piece = load_piece(k);
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
+    if (kStoredTables) {
+      // An entry of one vertex needs no table (its u is 0): loads no lane takes are cheap.
+      vec4 lo = vec4(0.0);
+      vec4 hi = vec4(0.0);
+      if (next - first > 1u) {
+        lo = tables[2u * k];
+        hi = tables[2u * k + 1u];
+      }
+      for (uint m = 0u; m < 4u; ++m) {
+        a.table.piece[m] = lo[m];
+        a.table.piece[m + 4u] = hi[m];
+      }
+    } else {
+      float s[VKS_SPEED_BOUND_PIECES];
+      piece_speed_bounds(a.piece, s);
+      a.table = break_table(s);
+    }
+  } else {
+    a.plan = break_plan(flatness_plan(a.piece));
+  }
+  return a;
+}
+
+GpuVertex vertex_of(uint v, uint entry, uint first, Entry a) {
+  const uint segments = params.segment_count;
+  const uint i = v - first;
+  float u;
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
+    u = table_break(a.table, a.next - first, i);
+  } else {
+    u = plan_break(a.plan, i);
+  }
+  u = entry == segments ? 1.0 : u;
+  const vec3 p = piece_position(a.piece, u);
+  GpuVertex x;
+  x.segment = min(entry, segments - 1u);
+  x.u = u;
+  x.position[0] = p.x;
+  x.position[1] = p.y;
+  x.position[2] = p.z;
+  return x;
+}
+
+uvec4 words(GpuVertex x) {
+  return uvec4(x.segment, floatBitsToUint(x.u), floatBitsToUint(x.position[0]),
+               floatBitsToUint(x.position[1]));
+}
+
+// Where entry e starts in the output (blocks[e / kRun] + offsets[e]), total past the last.
+uint start_of(uint e, uint entries, uint total) {
+  return e < entries ? saturating_add(blocks[e / kRun], offsets[e]) : total;
+}
+
 void main() {
   load_params();
+  // Vertices this chunk really holds: the chunk may reach past the end of the output.
   const uint present = header.vertex_count - min(pc.chunk_first, header.vertex_count);
   const uint limit = min(pc.chunk_count, present);
   const uint j_begin = pc.first + gl_GlobalInvocationID.x * kRun;
   if (j_begin >= limit) return;
   const uint j_end = min(j_begin + kRun, limit);
-  const uint segments = params.segment_count;
-  const uint entries = segments + params.final_vertex;
-  const bool max_length = params.mode == VKS_SUBDIVIDE_MAX_LENGTH;
+  const uint entries = params.segment_count + params.final_vertex;
+  const uint total = header.total;
 
+  // The entry of v, the largest e with start_of(e) <= v: the block, then the entry in it.
   uint v = pc.chunk_first + j_begin;
+  const uint block_count = (entries + kRun - 1u) / kRun;
   uint lo = 0u;
-  uint hi = entries - 1u;
+  uint hi = block_count - 1u;
+  while (lo < hi) {
+    const uint mid = hi - (hi - lo) / 2u;  // the upper middle: lo < mid <= hi
+    if (blocks[mid] <= v) {
+      lo = mid;
+    } else {
+      hi = mid - 1u;
+    }
+  }
+  const uint block_first = blocks[lo];
+  const uint within = v - block_first;
+  hi = min(lo * kRun + kRun, entries) - 1u;
+  lo = lo * kRun;
   while (lo < hi) {
     const uint mid = hi - (hi - lo) / 2u;
-    if (offsets[mid] <= v) {
+    if (offsets[mid] <= within) {
       lo = mid;
     } else {
       hi = mid - 1u;
     }
   }
 
+  // Every bounded count is at least 1, so a vertex crosses into at most the next entry.
   uint entry = lo;
-  uint first_of_entry = offsets[entry];
-  uint next = entry + 1u < entries ? offsets[entry + 1u] : header.total;
-  uint segment = min(entry, segments - 1u);
-  Piece piece = load_piece(segment);
-  float s[VKS_SPEED_BOUND_PIECES];
-  float total_bound = 0.0;
-  FlatnessPlan plan;
-  if (max_length) {
-    piece_speed_bounds(piece, s);
-    total_bound = speed_bound_total(s);
-  } else if (entry < segments) {
-    plan = flatness_plan(piece);
-  }
-  for (uint j = j_begin; j < j_end; ++j, ++v) {
-    if (v == next) {
-      ++entry;
-      first_of_entry = next;
-      next = entry + 1u < entries ? offsets[entry + 1u] : header.total;
-      segment = min(entry, segments - 1u);
-      piece = load_piece(segment);
-      if (max_length) {
-        piece_speed_bounds(piece, s);
-        total_bound = speed_bound_total(s);
-      } else if (entry < segments) {
-        plan = flatness_plan(piece);
+  uint first = block_first + offsets[lo];
+  uint j = j_begin;
+  if (kRun % 4u != 0u) {  // runs do not start on a quad: one vertex at a time
+    Entry a = prepare(entry, first, start_of(entry + 1u, entries, total));
+    for (; j < j_end; ++j, ++v) {
+      if (v == a.next) {
+        ++entry;
+        first = a.next;
+        a = prepare(entry, first, start_of(entry + 1u, entries, total));
       }
+      vertices[j] = vertex_of(v, entry, first, a);
     }
-    const uint i = v - first_of_entry;
-    const uint n = next - first_of_entry;
-    float u;
-    if (entry == segments) {
-      u = 1.0;
-    } else if (max_length) {
-      u = max_length_break(s, total_bound, n, i);
-    } else {
-      u = flatness_break(plan, i);  // plan.total == n: the count pass computed the same plan
+    return;
+  }
+  // Whole quads: a run that ends the chunk ends its last quad in the output buffer's padding
+  // (the host allocates whole quads, and chunks of a multiple of 4 vertices before the last),
+  // with up to 3 vertices that belong to no one. Never past the buffer.
+  const uint j_stop =
+      j_end == limit ? max(j_begin, min((j_end + 3u) & ~3u, (quads.length() / 5u) * 4u)) : j_end;
+  // Rounds: the entry v is in and the three after it (a, b, c, d), then every quad inside them.
+  // A run that reaches past them (through several short entries) prepares the next ones in
+  // another round; only then does the loop run again, and four entries of at least one vertex
+  // each always hold the next quad.
+  for (;;) {
+    // Where entries + 1 .. + 4 end: their blocks are at most two (kRun >= 4).
+    const uint block_a = blocks[min((entry + 1u) / kRun, block_count - 1u)];
+    const uint block_b = blocks[min((entry + 4u) / kRun, block_count - 1u)];
+    uint ends[4];
+    for (uint k = 0u; k < 4u; ++k) {
+      const uint e = entry + 1u + k;
+      const uint block = e / kRun == (entry + 1u) / kRun ? block_a : block_b;
+      ends[k] = e < entries ? saturating_add(block, offsets[min(e, entries - 1u)]) : total;
     }
-    const vec3 p = piece_position(piece, u);
-    vertices[j].segment = segment;
-    vertices[j].u = u;
-    vertices[j].position[0] = p.x;
-    vertices[j].position[1] = p.y;
-    vertices[j].position[2] = p.z;
+    Entry a = prepare(entry, first, ends[0]);
+    Entry b = prepare(entry + 1u, ends[0], ends[1]);
+    Entry c = prepare(entry + 2u, ends[1], ends[2]);
+    Entry d = prepare(entry + 3u, ends[2], ends[3]);
+    const uint prepared_end = d.next;  // the first vertex past the prepared entries
+    // Quads up to j_stop when the prepared entries hold the rest of the run (the padding's
+    // vertices need none), else as many whole quads as they hold: at least one, since then
+    // all four are entries of the curve (the max only guards against offsets that are not
+    // the scan of counts >= 1: the loop ends whatever the data).
+    const uint j_quads = prepared_end - v >= j_end - min(j, j_end)
+                             ? j_stop
+                             : min(j_stop, j + max(4u, (prepared_end - v) & ~3u));
+    for (; j < j_quads; j += 4u) {
+      GpuVertex x[4];
+      for (uint r = 0u; r < 4u; ++r, ++v) {
+        if (v == a.next) {
+          ++entry;
+          first = a.next;
+          a = b;
+          b = c;
+          c = d;
+        }
+        x[r] = vertex_of(v, entry, first, a);
+      }
+      const uint q = (j / 4u) * 5u;
+      quads[q + 0u] = words(x[0]);
+      quads[q + 1u] = uvec4(floatBitsToUint(x[0].position[2]), words(x[1]).xyz);
+      quads[q + 2u] = uvec4(words(x[1]).w, floatBitsToUint(x[1].position[2]), words(x[2]).xy);
+      quads[q + 3u] = uvec4(words(x[2]).zw, floatBitsToUint(x[2].position[2]), x[3].segment);
+      quads[q + 4u] = uvec4(words(x[3]).yzw, floatBitsToUint(x[3].position[2]));
+    }
+    if (j >= j_stop) break;
+    // The next round starts at the entry of vertex v.
+    if (v == a.next) {
+      ++entry;
+      first = a.next;
+    }
   }
 }

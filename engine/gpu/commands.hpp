@@ -35,4 +35,12 @@ class CommandBuffer {
   bool pending_ = false;
 };
 
+// One global memory barrier: `src_access` writes of `src_stage` before `dst_access` of
+// `dst_stage`.
+void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
+                    VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
+                    VkAccessFlags dst_access);
+// One compute pass's writes before the next pass's reads and writes.
+void compute_barrier(VkCommandBuffer commands);
+
 }  // namespace vks::gpu

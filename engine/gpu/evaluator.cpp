@@ -28,16 +28,6 @@ namespace {
 constexpr VkDeviceSize kDefaultChunkBytes = VkDeviceSize{64} << 20;
 constexpr std::uint32_t kMaxSamplesPerSegment = 1u << 24;  // j must be exact in float32
 
-void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
-                    VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
-                    VkAccessFlags dst_access) {
-  VkMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  barrier.srcAccessMask = src_access;
-  barrier.dstAccessMask = dst_access;
-  vkCmdPipelineBarrier(commands, src_stage, dst_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-}
-
 // One dispatch's share of the evaluation: runs [run_begin, run_begin + run_count) of the
 // global run list (segment-major), rows [row_begin, row_begin + row_count).
 struct Chunk {

@@ -8,6 +8,7 @@
 
 #include "core/basis.hpp"
 #include "core/error.hpp"
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/resident_curve.hpp"
@@ -49,13 +50,9 @@ void run_once(Context& context, const ComputePipeline& pipeline,
     pipeline.bind(cb, set, &push);
     const std::uint32_t groups = (push.piece_count + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
     vkCmdDispatch(cb, groups, 1, 1);
-    VkMemoryBarrier barrier{};
-    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
-                         1, &barrier, 0, nullptr, 0, nullptr);
+    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
   });
 }
 
@@ -158,12 +155,8 @@ std::vector<glm::vec4> ResidentPieces::read_pieces() const {
   context_->submit_and_wait([&](VkCommandBuffer cb) {
     const VkBufferCopy copy{0, 0, bytes};
     vkCmdCopyBuffer(cb, pieces_.get(), readback.get(), 1, &copy);
-    VkMemoryBarrier barrier{};
-    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
+    memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
   });
   readback.invalidate_for_host_reads();
   std::memcpy(out.data(), readback.mapped(), bytes);

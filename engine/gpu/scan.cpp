@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "spline_layout.h"
 
@@ -20,17 +21,6 @@ static_assert(VKS_SCAN_BLOCK == 256, "the scan tests cross the block size 256 an
 
 std::uint64_t block_count(std::uint64_t count) {
   return (count + VKS_SCAN_BLOCK - 1) / VKS_SCAN_BLOCK;
-}
-
-// Compute writes of one step before the compute reads and writes of the next.
-void compute_barrier(VkCommandBuffer commands) {
-  VkMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-  vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0,
-                       nullptr);
 }
 
 }  // namespace

@@ -75,21 +75,20 @@ namespace {
 
 constexpr VkDeviceSize kDefaultChunkBytes = VkDeviceSize{64} << 20;
 
-void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
-                    VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
-                    VkAccessFlags dst_access) {
-  VkMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  barrier.srcAccessMask = src_access;
-  barrier.dstAccessMask = dst_access;
-  vkCmdPipelineBarrier(commands, src_stage, dst_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-}
+// The bounded emit passes write four vertices at a time (80 bytes as five uvec4 stores:
+// subdivide_emit.comp), the last quad of an output into the buffer's padding. So every buffer
+// they write holds a whole number of quads, and a chunk before the last a multiple of 4
+// vertices (which also keeps a padded chunk within maxStorageBufferRange).
+constexpr std::uint64_t kQuadVertices = 4;
 
-// One pass's writes before the next pass's reads and writes.
-void compute_barrier(VkCommandBuffer commands) {
-  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+// The count and emit passes bind two buffers more than spline_layout.h's binding counts
+// (subdivide_common.glsl): the MaxLength break tables at VKS_*_BINDING_COUNT and the block
+// totals of the two-level offsets after them.
+constexpr std::uint32_t kCountBindings = VKS_COUNT_BINDING_COUNT;
+constexpr std::uint32_t kEmitBindings = VKS_EMIT_BINDING_COUNT;
+
+std::uint64_t padded_vertices(std::uint64_t vertices) {
+  return (vertices + kQuadVertices - 1) / kQuadVertices * kQuadVertices;
 }
 
 // The header (and the scan's total, which it holds) to the indirect dispatch, later compute
@@ -168,19 +167,27 @@ struct Subdivider::Plan {
   std::uint64_t segments = 0;
   std::uint64_t entries = 0;  // segments plus the final vertex of an open curve
   std::uint64_t max_vertices = 0;
+  // MaxLength: the count pass stores each segment's break table for the emit pass (false when
+  // they do not fit one storage buffer: then the emit computes them).
+  bool stored_tables = false;
 };
 
+// The count and emit pipelines of one source kind (uniform cubics, or pieces of one degree)
+// per bounded mode, each built on first use: the mode is a specialization constant
+// (VKS_SPEC_SUBDIVIDE_MODE in subdivide_common.glsl), so the other modes' branches compile
+// out, which on lavapipe is the difference between paying for one mode and for all three.
+// Slot kModeCount: MaxLength without stored break tables (Plan::stored_tables).
 struct Subdivider::PieceStage {
-  ComputePipeline count;
-  ComputePipeline emit;
+  std::array<std::unique_ptr<ComputePipeline>, kModeCount + 1> count;
+  std::array<std::unique_ptr<ComputePipeline>, kModeCount + 1> emit;
 };
 
 struct Subdivider::Pipelines {
   NaturalSolver natural;
   ExclusiveScan scan;
-  ComputePipeline count;
   ComputePipeline finish;
-  ComputePipeline emit;
+  PieceStage cubic;  // subdivide_count.comp, subdivide_emit.comp
+  Buffer tables;     // tables_for()
   // Pieces (subdivide_pieces_*.comp) per degree, built on first use.
   std::array<std::unique_ptr<PieceStage>, VKS_MAX_PIECE_DEGREE + 1> pieces;
   // Recursive mode, built on its first use (five more shader compilations).
@@ -253,22 +260,36 @@ struct Subdivider::EmitTarget {
 struct Subdivider::BoundedRun {
   const Plan* plan = nullptr;
   Buffer params;  // host-written parameter block
-  Buffer counts;  // counts, then (scanned in place) offsets: uint[entries]
+  // The two-level offsets (subdivide_common.glsl): uint[entries], each entry's first vertex
+  // within its block of `run` entries (the count pass scans its block), and uint[blocks],
+  // each block's total, then (scanned in place) its first vertex.
+  Buffer counts;
+  Buffer blocks;
   Buffer header;
+  // MaxLength: every segment's break table, its speed-bound pieces s_m / K (kSpeedBoundPieces
+  // floats), which the count pass computes and the emit pass reads instead of computing them
+  // again for each run that reaches the segment: Subdivider::tables_for's buffer.
+  VkBuffer tables = VK_NULL_HANDLE;
   DescriptorPool descriptors;
   std::unique_ptr<ExclusiveScan::Recording> scan;
   VkBuffer source = VK_NULL_HANDLE;
 
-  BoundedRun(Context& context, const Plan& p)
+  BoundedRun(Context& context, const Plan& p, std::uint32_t run)
       : plan(&p),
         params(context, sizeof(layout::SubdivideParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                MemoryUse::Upload),
         counts(context, std::max<VkDeviceSize>(p.entries * sizeof(std::uint32_t), 16),
                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal),
+        blocks(context, std::max<VkDeviceSize>(block_count(p, run) * sizeof(std::uint32_t), 16),
+               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal),
         header(host_header(context)),
         // natural, count, finish, and emit sets for up to three outputs (two stream slots or
         // one resident / timing buffer)
-        descriptors(context, 8, 8 * VKS_EMIT_BINDING_COUNT) {}
+        descriptors(context, 8, 8 * kEmitBindings) {}
+
+  static std::uint64_t block_count(const Plan& p, std::uint32_t run) {
+    return (p.entries + run - 1) / run;
+  }
 };
 
 struct Subdivider::RecursiveRun {
@@ -326,7 +347,9 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options)
     }
   }
   bytes = std::min<VkDeviceSize>(bytes, context.limits().maxStorageBufferRange);
-  chunk_vertices_ = std::max<std::uint64_t>(bytes / sizeof(GpuVertex), 1);
+  chunk_vertices_ = bytes / sizeof(GpuVertex);
+  if (chunk_vertices_ >= kQuadVertices) chunk_vertices_ -= chunk_vertices_ % kQuadVertices;
+  chunk_vertices_ = std::max<std::uint64_t>(chunk_vertices_, 1);
 
   const MemoryTypeChoice device_local =
       choose_memory_type(context.memory_properties(), ~0u, MemoryUse::DeviceLocal);
@@ -345,13 +368,13 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options)
 
   const std::uint32_t specialization[] = {run_};
   pipelines_.reset(new Pipelines{
-      NaturalSolver(context), ExclusiveScan(context),
-      ComputePipeline(context, kSubdivideCountComp, VKS_COUNT_BINDING_COUNT,
-                      sizeof(layout::SubdividePush), specialization),
+      NaturalSolver(context),
+      ExclusiveScan(context),
       ComputePipeline(context, kSubdivideFinishComp, VKS_FINISH_BINDING_COUNT, 0, specialization),
-      ComputePipeline(context, kSubdivideEmitComp, VKS_EMIT_BINDING_COUNT,
-                      sizeof(layout::SubdividePush), specialization),
-      {}, nullptr});
+      {},
+      Buffer(),
+      {},
+      nullptr});
 }
 
 Subdivider::~Subdivider() = default;
@@ -386,6 +409,17 @@ Subdivider::Plan Subdivider::plan(const ResidentCurve& curve, const CurveSpec& s
   }
 
   write_curve_constants(p.params, curve_constants(spec, n));
+  // The count and emit passes take segment k + 1's shared rows from segment k's
+  // (subdivide_common.glsl, Rows): the gather offsets must be a permutation of 0..3.
+  unsigned rows_seen = 0;
+  for (int r = 0; r < 4; ++r) {
+    const std::uint32_t offset = p.params.gather_offsets[r];
+    if (offset < 4) rows_seen |= 1u << offset;
+  }
+  if (rows_seen != 0xfu) {
+    throw std::logic_error("the gather offsets of " + std::string(basis_name(spec.basis)) +
+                           " are not a permutation of 0..3");
+  }
   fill_mode(p, options);
   return p;
 }
@@ -421,6 +455,9 @@ Subdivider::Plan Subdivider::plan(const ResidentPieces& pieces,
 }
 
 void Subdivider::fill_mode(Plan& p, const SubdivisionOptions& options) const {
+  p.stored_tables =
+      options.mode == SubdivisionMode::MaxLength &&
+      p.segments * kSpeedBoundPieces * sizeof(float) <= context_->limits().maxStorageBufferRange;
   layout::SubdivideParams& q = p.params;
   q.segment_count = static_cast<std::uint32_t>(p.segments);
   q.final_vertex = p.closed ? 0u : 1u;
@@ -466,11 +503,45 @@ void Subdivider::forget_source(const Plan& plan) const {
 }
 
 const ComputePipeline& Subdivider::count_pipeline(const Plan& plan) {
-  return plan.pieces != nullptr ? piece_stage(plan.pieces->degree()).count : pipelines_->count;
+  return bounded_pipeline(plan, false);
 }
 
 const ComputePipeline& Subdivider::emit_pipeline(const Plan& plan) {
-  return plan.pieces != nullptr ? piece_stage(plan.pieces->degree()).emit : pipelines_->emit;
+  return bounded_pipeline(plan, true);
+}
+
+// The count (emit = false) or emit pipeline for the plan's source and mode, built on first
+// use with the specialization {items per invocation, degree, mode, stored tables}: constant
+// ids 0 (VKS_SPEC_ITEMS_PER_INVOCATION), 1 (VKS_SPEC_DEGREE; the uniform cubics' shaders
+// declare no degree, so the entry is ignored there), 2 (VKS_SPEC_SUBDIVIDE_MODE) and 3
+// (VKS_SPEC_STORED_TABLES, subdivide_common.glsl).
+const ComputePipeline& Subdivider::bounded_pipeline(const Plan& plan, bool emit) {
+  const std::uint32_t mode = plan.params.mode;
+  if (mode == VKS_SUBDIVIDE_RECURSIVE || mode >= kModeCount) {
+    throw std::logic_error("the bounded passes have no pipeline for mode " + std::to_string(mode));
+  }
+  const bool pieces = plan.pieces != nullptr;
+  const int degree = pieces ? plan.pieces->degree() : 0;
+  PieceStage& stage = pieces ? piece_stage(degree) : pipelines_->cubic;
+  const bool computed_tables = mode == VKS_SUBDIVIDE_MAX_LENGTH && !plan.stored_tables;
+  std::unique_ptr<ComputePipeline>& slot =
+      (emit ? stage.emit : stage.count)[computed_tables ? kModeCount : mode];
+  if (!slot) {
+    const std::uint32_t specialization[] = {run_, static_cast<std::uint32_t>(degree), mode,
+                                            computed_tables ? 0u : 1u};
+    std::span<const std::uint32_t> spirv;
+    if (pieces) {
+      spirv = emit ? std::span<const std::uint32_t>(kSubdividePiecesEmitComp)
+                   : std::span<const std::uint32_t>(kSubdividePiecesCountComp);
+    } else {
+      spirv = emit ? std::span<const std::uint32_t>(kSubdivideEmitComp)
+                   : std::span<const std::uint32_t>(kSubdivideCountComp);
+    }
+    slot =
+        std::make_unique<ComputePipeline>(*context_, spirv, emit ? kEmitBindings : kCountBindings,
+                                          sizeof(layout::SubdividePush), specialization);
+  }
+  return *slot;
 }
 
 Subdivider::PieceStage& Subdivider::piece_stage(int degree) {
@@ -479,14 +550,7 @@ Subdivider::PieceStage& Subdivider::piece_stage(int degree) {
                       std::to_string(VKS_MAX_PIECE_DEGREE) + ")");
   }
   std::unique_ptr<PieceStage>& slot = pipelines_->pieces[static_cast<std::size_t>(degree)];
-  if (!slot) {
-    const std::uint32_t specialization[] = {run_, static_cast<std::uint32_t>(degree)};
-    slot.reset(new PieceStage{
-        ComputePipeline(*context_, kSubdividePiecesCountComp, VKS_COUNT_BINDING_COUNT,
-                        sizeof(layout::SubdividePush), specialization),
-        ComputePipeline(*context_, kSubdividePiecesEmitComp, VKS_EMIT_BINDING_COUNT,
-                        sizeof(layout::SubdividePush), specialization)});
-  }
+  if (!slot) slot = std::make_unique<PieceStage>();
   return *slot;
 }
 
@@ -506,8 +570,9 @@ void Subdivider::dispatch_items(VkCommandBuffer commands, const ComputePipeline&
 // --- Bounded modes -----------------------------------------------------------------------
 
 std::unique_ptr<Subdivider::BoundedRun> Subdivider::start_bounded(const Plan& plan,
-                                                                  std::uint64_t capacity) const {
-  auto run = std::make_unique<BoundedRun>(*context_, plan);
+                                                                  std::uint64_t capacity) {
+  auto run = std::make_unique<BoundedRun>(*context_, plan, run_);
+  run->tables = tables_for(plan);
   layout::SubdivideParams params = plan.params;
   params.capacity = static_cast<std::uint32_t>(capacity);
   std::memcpy(run->params.mapped(), &params, sizeof(params));
@@ -515,18 +580,37 @@ std::unique_ptr<Subdivider::BoundedRun> Subdivider::start_bounded(const Plan& pl
   return run;
 }
 
+// The MaxLength break tables' buffer, kept from call to call and grown as needed (16 unused
+// bytes when the plan stores none): a fresh one per call paid its first-touch page faults inside
+// the count pass on lavapipe, 1,500 of them and 8 ms at 1e5 segments, more than the
+// subdivision itself when every segment is one line. Calls do not overlap (one at a time per
+// Subdivider), and each waits for its GPU work, so one buffer serves them all.
+VkBuffer Subdivider::tables_for(const Plan& plan) {
+  const VkDeviceSize bytes =
+      plan.stored_tables ? plan.segments * kSpeedBoundPieces * sizeof(float) : 16;
+  Buffer& tables = pipelines_->tables;
+  if (tables.get() == VK_NULL_HANDLE || tables.size() < bytes) {
+    tables = Buffer();  // free the old one first
+    tables = Buffer(*context_, std::max<VkDeviceSize>(bytes, 16),
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+  }
+  return tables.get();
+}
+
 // count -> scan -> finish. Ends with the header visible to the indirect dispatch, compute
 // and the host.
 void Subdivider::record_bounded_counts(VkCommandBuffer commands, BoundedRun& run) {
   const Pipelines& p = *pipelines_;
   const ComputePipeline& count = count_pipeline(*run.plan);
-  const VkDescriptorSet count_set = run.descriptors.allocate(
-      count, {run.params.get(), run.source, run.counts.get(), run.header.get()});
+  const VkDescriptorSet count_set =
+      run.descriptors.allocate(count, {run.params.get(), run.source, run.counts.get(),
+                                       run.header.get(), run.tables, run.blocks.get()});
   layout::SubdividePush push{};
   push.count = static_cast<std::uint32_t>(run.plan->entries);
   dispatch_items(commands, count, count_set, push, run.plan->entries);
   compute_barrier(commands);
-  run.scan = p.scan.record(commands, run.counts.get(), run.plan->entries);
+  // The count pass scanned each block of run_ entries; the blocks' totals remain.
+  run.scan = p.scan.record(commands, run.blocks.get(), BoundedRun::block_count(*run.plan, run_));
   const VkDescriptorSet finish_set = run.descriptors.allocate(
       p.finish, {run.params.get(), run.scan->total_buffer(), run.header.get()});
   p.finish.bind(commands, finish_set, nullptr);
@@ -693,7 +777,7 @@ void Subdivider::record_emit(VkCommandBuffer commands, BoundedRun* bounded, Recu
     if (target.sets.empty()) {
       target.sets.push_back(bounded->descriptors.allocate(
           emit, {bounded->params.get(), bounded->source, bounded->counts.get(),
-                 bounded->header.get(), target.output}));
+                 bounded->header.get(), target.output, bounded->tables, bounded->blocks.get()}));
     }
     push.count = push.chunk_count;
     dispatch_items(commands, emit, target.sets[0], push, chunk_count);
@@ -777,7 +861,8 @@ GpuSubdivisionSummary Subdivider::stream(const Plan& p, const VertexCallback& co
     // The vertices, chunk by chunk: one slot computes while the callback reads the other.
     const std::uint64_t total = summary.vertex_count;
     const std::uint64_t chunks = (total + chunk_vertices_ - 1) / chunk_vertices_;
-    const VkDeviceSize capacity = std::min(total, chunk_vertices_) * sizeof(GpuVertex);
+    const VkDeviceSize capacity =
+        padded_vertices(std::min(total, chunk_vertices_)) * sizeof(GpuVertex);
     struct Slot {
       Buffer output;
       Buffer readback;
@@ -881,8 +966,10 @@ ResidentPolyline Subdivider::subdivide_resident(const ResidentPieces& pieces,
 ResidentPolyline Subdivider::resident(const Plan& p, std::uint64_t capacity,
                                       GpuSubdivisionSummary* summary) {
   if (capacity == 0) throw std::invalid_argument("a resident polyline needs a capacity above 0");
+  // Whole quads (padded_vertices) within one storage buffer.
   const std::uint64_t max_capacity = std::min<std::uint64_t>(
-      context_->limits().maxStorageBufferRange / sizeof(GpuVertex), VKS_SCAN_SATURATED - 1);
+      context_->limits().maxStorageBufferRange / sizeof(GpuVertex) / kQuadVertices * kQuadVertices,
+      VKS_SCAN_SATURATED - 1);
   if (capacity > max_capacity) {
     throw std::length_error("a resident polyline of " + std::to_string(capacity) +
                             " vertices exceeds one storage buffer (at most " +
@@ -891,7 +978,7 @@ ResidentPolyline Subdivider::resident(const Plan& p, std::uint64_t capacity,
   ResidentPolyline out;
   out.context_ = context_;
   out.capacity_ = capacity;
-  out.vertices_ = Buffer(*context_, capacity * sizeof(GpuVertex),
+  out.vertices_ = Buffer(*context_, padded_vertices(capacity) * sizeof(GpuVertex),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                          MemoryUse::DeviceLocal);
@@ -933,7 +1020,7 @@ ResidentPolyline Subdivider::resident(const Plan& p, std::uint64_t capacity,
         if (target.sets.empty()) {
           target.sets.push_back(run->descriptors.allocate(
               emit, {run->params.get(), run->source, run->counts.get(), run->header.get(),
-                     target.output}));
+                     target.output, run->tables, run->blocks.get()}));
         }
         layout::SubdividePush push{};
         push.chunk_count = static_cast<std::uint32_t>(capacity);
@@ -1001,8 +1088,8 @@ SubdivisionTiming Subdivider::time_plan(const Plan& p, int repetitions) {
       summary = check_total(p, read_header_of(bounded->header), 0);
     }
     const std::uint64_t total = summary.vertex_count;
-    const VkDeviceSize bytes =
-        std::max<VkDeviceSize>(std::min(total, chunk_vertices_) * sizeof(GpuVertex), 16);
+    const VkDeviceSize bytes = std::max<VkDeviceSize>(
+        padded_vertices(std::min(total, chunk_vertices_)) * sizeof(GpuVertex), 16);
     if (!output || output->size() < bytes) {
       output.emplace(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
     }

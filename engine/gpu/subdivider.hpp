@@ -44,8 +44,13 @@ using VertexCallback =
     std::function<void(std::span<const GpuVertex> vertices, std::uint64_t first)>;
 
 struct SubdividerOptions {
-  // Items (segments, intervals, vertices) each invocation handles in a row.
-  std::uint32_t items_per_invocation = VKS_ITEMS_PER_INVOCATION;
+  // Items (segments, intervals, vertices) each invocation handles in a row. 32 rather than
+  // the shaders' VKS_ITEMS_PER_INVOCATION (16): the bounded emit pass prepares the entries a
+  // run crosses once per run, and on lavapipe 32 beat 16 by 8-25 % and, for MaxLength, 64 and
+  // 128 by 10-15 % (docs/SUBDIVISION.md). A multiple of 4 lets the emit write whole quads of
+  // vertices; any other run length takes them one at a time.
+  std::uint32_t items_per_invocation = kDefaultItemsPerInvocation;
+  static constexpr std::uint32_t kDefaultItemsPerInvocation = 32;
   // The largest output chunk in bytes; 0 picks min(maxStorageBufferRange, 64 MiB, 1/8 of
   // the smallest heap), as the evaluator does. Tests force it small to exercise chunking.
   VkDeviceSize max_chunk_bytes = 0;
@@ -178,6 +183,8 @@ class Subdivider {
   void forget_source(const Plan& plan) const;
   const ComputePipeline& count_pipeline(const Plan& plan);
   const ComputePipeline& emit_pipeline(const Plan& plan);
+  const ComputePipeline& bounded_pipeline(const Plan& plan, bool emit);
+  static constexpr std::uint32_t kModeCount = VKS_SUBDIVIDE_SCREEN_FLATNESS + 1;
   struct PieceStage;
   PieceStage& piece_stage(int degree);
   GpuSubdivisionSummary stream(const Plan& plan, const VertexCallback& consume);
@@ -187,7 +194,8 @@ class Subdivider {
   SubdivisionTiming time_plan(const Plan& plan, int repetitions);
   void dispatch_items(VkCommandBuffer commands, const ComputePipeline& pipeline,
                       VkDescriptorSet set, layout::SubdividePush push, std::uint64_t items) const;
-  std::unique_ptr<BoundedRun> start_bounded(const Plan& plan, std::uint64_t capacity) const;
+  std::unique_ptr<BoundedRun> start_bounded(const Plan& plan, std::uint64_t capacity);
+  VkBuffer tables_for(const Plan& plan);
   void record_bounded_counts(VkCommandBuffer commands, BoundedRun& run);
   std::unique_ptr<RecursiveRun> run_recursive(const Plan& plan, std::uint64_t capacity,
                                               Submitter& submitter);

@@ -84,16 +84,6 @@ constexpr VkPipelineStageFlags kGeometryStages =
     VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_TESSELLATION_CONTROL_SHADER_BIT |
     VK_PIPELINE_STAGE_TESSELLATION_EVALUATION_SHADER_BIT;
 
-void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
-                    VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
-                    VkAccessFlags dst_access) {
-  VkMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  barrier.srcAccessMask = src_access;
-  barrier.dstAccessMask = dst_access;
-  vkCmdPipelineBarrier(commands, src_stage, dst_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-}
-
 // The control and evaluation shaders of one domain and mode.
 struct StageCode {
   std::span<const std::uint32_t> control;

@@ -166,6 +166,10 @@ struct ScanPush {
 // overhead dominates one-item invocations (LAVAPIPE.md).
 #define VKS_ITEMS_PER_INVOCATION 16
 #define VKS_SPEC_ITEMS_PER_INVOCATION 0
+// Further specialization constants of the bounded count / emit pipelines (ids 1..3: the
+// pieces' degree VKS_SPEC_DEGREE below, the mode, whether the MaxLength tables are stored).
+#define VKS_SPEC_SUBDIVIDE_MODE 2
+#define VKS_SPEC_STORED_TABLES 3
 
 // Bindings of the subdivide_*.comp shaders that read the curve (set 0): 0 and 1 always the
 // parameter block and the gather source, then per shader.
@@ -174,7 +178,9 @@ struct ScanPush {
 // subdivide_count.comp
 #define VKS_COUNT_BINDING_COUNTS 2
 #define VKS_COUNT_BINDING_HEADER 3
-#define VKS_COUNT_BINDING_COUNT 4
+#define VKS_COUNT_BINDING_TABLES 4  // MaxLength: each segment's 8 speed-bound pieces
+#define VKS_COUNT_BINDING_BLOCKS 5  // the block totals of the two-level offsets
+#define VKS_COUNT_BINDING_COUNT 6
 // subdivide_finish.comp (params, the scan's total, header)
 #define VKS_FINISH_BINDING_TOTAL 1
 #define VKS_FINISH_BINDING_HEADER 2
@@ -183,7 +189,9 @@ struct ScanPush {
 #define VKS_EMIT_BINDING_OFFSETS 2
 #define VKS_EMIT_BINDING_HEADER 3
 #define VKS_EMIT_BINDING_VERTICES 4
-#define VKS_EMIT_BINDING_COUNT 5
+#define VKS_EMIT_BINDING_TABLES 5
+#define VKS_EMIT_BINDING_BLOCKS 6
+#define VKS_EMIT_BINDING_COUNT 7
 // subdivide_split.comp
 #define VKS_SPLIT_BINDING_INTERVALS 2
 #define VKS_SPLIT_BINDING_FLAGS 3
