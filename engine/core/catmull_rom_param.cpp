@@ -58,7 +58,12 @@ std::array<double, 3> catmull_rom_intervals(const Vec3& p0, const Vec3& p1, cons
 
 Segment catmull_rom_segment(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3,
                             double alpha) {
-  const auto [d0, d1, d2] = catmull_rom_intervals(p0, p1, p2, p3, alpha);
+  return catmull_rom_segment(p0, p1, p2, p3, catmull_rom_intervals(p0, p1, p2, p3, alpha));
+}
+
+Segment catmull_rom_segment(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3,
+                            const std::array<double, 3>& intervals) {
+  const auto [d0, d1, d2] = intervals;
   // The Barry-Goldman cubic on [t1, t2] is the Hermite cubic from p1 to p2 whose tangents
   // (per unit t) are the pyramid's end derivatives
   //   m1 = (p1 - p0)/d0 - (p2 - p0)/(d0 + d1) + (p2 - p1)/d1

@@ -39,6 +39,10 @@ std::array<double, 3> catmull_rom_intervals(const Vec3& p0, const Vec3& p1, cons
 // (not checked here: the curve functions below check it).
 Segment catmull_rom_segment(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3,
                             double alpha);
+// The same for given knot intervals d_0, d_1, d_2 (>= 0): what the GPU computes from its own,
+// rounded intervals (its error bound perturbs them).
+Segment catmull_rom_segment(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3,
+                            const std::array<double, 3>& intervals);
 
 // Every segment of the curve: open n >= 4 points give n - 3 segments, closed n >= 3 give n
 // (indices wrap). Throws SplineError for too few points, a non-finite coordinate or an alpha

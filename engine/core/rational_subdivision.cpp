@@ -129,29 +129,6 @@ std::string piece_error(const BezierPiece& piece, std::size_t k) {
   return {};
 }
 
-Vec3 position(const BezierPiece& piece, double u) {
-  return rational_de_casteljau(piece.points, u).position;
-}
-
-// As subdivision.cpp's recursion, on a piece: depth-first, emitting the left end of every
-// accepted line, so u comes out sorted.
-void recurse(const BezierPiece& piece, double u0, const Vec3& p0, double u1, const Vec3& p1,
-             std::uint32_t depth, const SubdivisionOptions& options, std::vector<double>& out,
-             bool& hit_limit, std::uint64_t budget) {
-  if (glm::length(p1 - p0) > options.length) {
-    if (depth < options.max_depth) {
-      const double um = 0.5 * (u0 + u1);
-      const Vec3 pm = position(piece, um);
-      recurse(piece, u0, p0, um, pm, depth + 1, options, out, hit_limit, budget);
-      recurse(piece, um, pm, u1, p1, depth + 1, options, out, hit_limit, budget);
-      return;
-    }
-    hit_limit = true;
-  }
-  if (out.size() >= budget) throw std::length_error("budget");
-  out.push_back(u0);
-}
-
 }  // namespace
 
 RationalBound rational_bound(std::span<const Vec4> q) {
@@ -295,87 +272,40 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
       throw SplineError(error);
     }
   }
-  const std::size_t segments = pieces.size();
-  Subdivision result;
-  result.counts.resize(segments);
   // Rational: a weight differs from the first (a polynomial curve's pieces have equal weights,
   // and keep the polynomial formulas: Wang's uniform steps).
   bool rational = false;
   for (const BezierPiece& piece : pieces) {
     for (const Vec4& q : piece.points) rational = rational || q.w != pieces[0].points[0].w;
   }
-  std::vector<FlatnessPlan> plans;
+  const bool flatness = options.mode == SubdivisionMode::Flatness ||
+                        options.mode == SubdivisionMode::ScreenFlatness;
+  std::vector<FlatnessPlan> plans(flatness ? pieces.size() : 0);
 
-  // Count first (closed form) so the total is known, and refused if too large, before
-  // anything is allocated. Recursive keeps its break points.
-  std::vector<std::vector<double>> recursive_breaks;
-  std::uint64_t total = closed ? 0 : 1;
-  for (std::size_t k = 0; k < segments; ++k) {
-    const std::span<const Vec4> q = pieces[k].points;
-    std::uint32_t n = 0;
-    switch (options.mode) {
-      case SubdivisionMode::MaxLength:
-        n = rational_max_length_count(q, options.length);
-        break;
-      case SubdivisionMode::Flatness:
-      case SubdivisionMode::ScreenFlatness: {
-        plans.push_back(rational_flatness_plan(q, options, rational));
-        n = plans.back().total;
-        if (!plans.back().in_front) ++result.segments_behind_camera;
-        break;
-      }
-      case SubdivisionMode::Recursive: {
-        std::vector<double> breaks;
-        bool hit = false;
-        try {
-          recurse(pieces[k], 0.0, position(pieces[k], 0.0), 1.0, position(pieces[k], 1.0), 0,
-                  options, breaks, hit, options.max_vertices - total);
-        } catch (const std::length_error&) {
-          total = options.max_vertices + 1;  // reported below, like the bounded modes
-        }
-        result.segments_at_depth_limit += hit ? 1 : 0;
-        n = static_cast<std::uint32_t>(breaks.size());
-        recursive_breaks.push_back(std::move(breaks));
-        break;
-      }
+  SubdivisionSource source;
+  source.segments = pieces.size();
+  source.position = [&](std::size_t k, double u) {
+    return rational_de_casteljau(pieces[k].points, u).position;
+  };
+  source.lines = [&](std::size_t k) {
+    SegmentLines out;
+    if (flatness) {
+      plans[k] = rational_flatness_plan(pieces[k].points, options, rational);
+      out.lines = plans[k].total;
+      out.behind_camera = !plans[k].in_front;
+    } else {
+      out.lines = rational_max_length_count(pieces[k].points, options.length);
     }
-    result.counts[k] = n;
-    total += n;
-    if (total > options.max_vertices) {
-      throw std::length_error("the subdivision would emit more than " +
-                              std::to_string(options.max_vertices) +
-                              " vertices; use a larger length or tolerance");
-    }
-  }
-
-  result.vertices.reserve(total);
-  for (std::size_t k = 0; k < segments; ++k) {
-    const std::uint32_t n = result.counts[k];
-    const auto bounds = options.mode == SubdivisionMode::MaxLength
-                            ? rational_speed_bounds(pieces[k].points)
-                            : std::array<double, kSpeedBoundPieces>{};
+    return out;
+  };
+  source.breaks = [&](std::size_t k, std::uint32_t n, std::vector<double>& u) {
+    const auto bounds = flatness ? std::array<double, kSpeedBoundPieces>{}
+                                 : rational_speed_bounds(pieces[k].points);
     for (std::uint32_t i = 0; i < n; ++i) {
-      double u = 0.0;
-      switch (options.mode) {
-        case SubdivisionMode::MaxLength:
-          u = max_length_break(bounds, n, i);
-          break;
-        case SubdivisionMode::Flatness:
-        case SubdivisionMode::ScreenFlatness:
-          u = flatness_plan_break(plans[k], i);
-          break;
-        case SubdivisionMode::Recursive:
-          u = recursive_breaks[k][i];
-          break;
-      }
-      result.vertices.push_back({static_cast<std::uint32_t>(k), u, position(pieces[k], u)});
+      u.push_back(flatness ? flatness_plan_break(plans[k], i) : max_length_break(bounds, n, i));
     }
-  }
-  if (!closed && segments > 0) {
-    const auto last = static_cast<std::uint32_t>(segments - 1);
-    result.vertices.push_back({last, 1.0, position(pieces[last], 1.0)});
-  }
-  return result;
+  };
+  return subdivide_segments(source, closed, options);
 }
 
 }  // namespace vks

@@ -7,6 +7,7 @@
 #include <glm/vec4.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace vks {
 namespace {
@@ -25,15 +26,15 @@ void check_positive(double value, const char* what) {
 }
 
 // Recursion depth-first: emits the left end of every accepted line, so u comes out sorted.
-void recurse(const ReferenceEvaluator& curve, std::size_t k, double u0, const Vec3& p0, double u1,
+void recurse(const std::function<Vec3(double)>& at, double u0, const Vec3& p0, double u1,
              const Vec3& p1, std::uint32_t depth, const SubdivisionOptions& options,
              std::vector<double>& out, bool& hit_limit, std::uint64_t budget) {
   if (glm::length(p1 - p0) > options.length) {
     if (depth < options.max_depth) {
       const double um = 0.5 * (u0 + u1);
-      const Vec3 pm = curve.at(k, um).position;
-      recurse(curve, k, u0, p0, um, pm, depth + 1, options, out, hit_limit, budget);
-      recurse(curve, k, um, pm, u1, p1, depth + 1, options, out, hit_limit, budget);
+      const Vec3 pm = at(um);
+      recurse(at, u0, p0, um, pm, depth + 1, options, out, hit_limit, budget);
+      recurse(at, um, pm, u1, p1, depth + 1, options, out, hit_limit, budget);
       return;
     }
     hit_limit = true;
@@ -175,10 +176,10 @@ void validate(const SubdivisionOptions& options) {
   }
 }
 
-Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
-                      const SubdivisionOptions& options) {
-  validate(options);
-  const std::size_t segments = curve.segment_count();
+Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
+                               const SubdivisionOptions& options) {
+  const std::size_t segments = source.segments;
+  const bool recursive = options.mode == SubdivisionMode::Recursive;
   Subdivision result;
   result.counts.resize(segments);
 
@@ -188,37 +189,23 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
   std::uint64_t total = closed ? 0 : 1;
   for (std::size_t k = 0; k < segments; ++k) {
     std::uint32_t n = 0;
-    switch (options.mode) {
-      case SubdivisionMode::MaxLength:
-        n = max_length_count(curve.bezier(k), options.length);
-        break;
-      case SubdivisionMode::Flatness:
-        n = flatness_count(curve.bezier(k), options.tolerance);
-        break;
-      case SubdivisionMode::ScreenFlatness: {
-        const ScreenBound bound = screen_bound(curve.bezier(k), options.screen);
-        if (bound.in_front) {
-          n = screen_flatness_count(bound, options.tolerance);
-        } else {
-          n = flatness_count(curve.bezier(k), options.screen.fallback_tolerance);
-          ++result.segments_behind_camera;
-        }
-        break;
+    if (recursive) {
+      const auto at = [&](double u) { return source.position(k, u); };
+      std::vector<double> breaks;
+      bool hit = false;
+      try {
+        recurse(at, 0.0, at(0.0), 1.0, at(1.0), 0, options, breaks, hit,
+                options.max_vertices - total);
+      } catch (const std::length_error&) {
+        total = options.max_vertices + 1;  // reported below, like the bounded modes
       }
-      case SubdivisionMode::Recursive: {
-        std::vector<double> breaks;
-        bool hit = false;
-        try {
-          recurse(curve, k, 0.0, curve.at(k, 0.0).position, 1.0, curve.at(k, 1.0).position, 0,
-                  options, breaks, hit, options.max_vertices - total);
-        } catch (const std::length_error&) {
-          total = options.max_vertices + 1;  // reported below, like the bounded modes
-        }
-        result.segments_at_depth_limit += hit ? 1 : 0;
-        n = static_cast<std::uint32_t>(breaks.size());
-        recursive_breaks.push_back(std::move(breaks));
-        break;
-      }
+      result.segments_at_depth_limit += hit ? 1 : 0;
+      n = static_cast<std::uint32_t>(breaks.size());
+      recursive_breaks.push_back(std::move(breaks));
+    } else {
+      const SegmentLines lines = source.lines(k);
+      n = lines.lines;
+      if (lines.behind_camera) ++result.segments_behind_camera;
     }
     result.counts[k] = n;
     total += n;
@@ -230,33 +217,66 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
   }
 
   result.vertices.reserve(total);
+  std::vector<double> breaks;
   for (std::size_t k = 0; k < segments; ++k) {
-    const std::uint32_t n = result.counts[k];
-    const auto bounds = options.mode == SubdivisionMode::MaxLength
-                            ? speed_bounds(curve.bezier(k))
-                            : std::array<double, kSpeedBoundPieces>{};
-    for (std::uint32_t i = 0; i < n; ++i) {
-      double u = 0.0;
-      switch (options.mode) {
-        case SubdivisionMode::MaxLength:
-          u = max_length_break(bounds, n, i);
-          break;
-        case SubdivisionMode::Flatness:
-        case SubdivisionMode::ScreenFlatness:
-          u = static_cast<double>(i) / static_cast<double>(n);
-          break;
-        case SubdivisionMode::Recursive:
-          u = recursive_breaks[k][i];
-          break;
-      }
-      result.vertices.push_back({static_cast<std::uint32_t>(k), u, curve.at(k, u).position});
+    if (recursive) {
+      breaks = std::move(recursive_breaks[k]);
+    } else {
+      breaks.clear();
+      source.breaks(k, result.counts[k], breaks);
+    }
+    for (const double u : breaks) {
+      result.vertices.push_back({static_cast<std::uint32_t>(k), u, source.position(k, u)});
     }
   }
   if (!closed && segments > 0) {
     const auto last = static_cast<std::uint32_t>(segments - 1);
-    result.vertices.push_back({last, 1.0, curve.at(last, 1.0).position});
+    result.vertices.push_back({last, 1.0, source.position(last, 1.0)});
   }
   return result;
+}
+
+Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
+                      const SubdivisionOptions& options) {
+  validate(options);
+  SubdivisionSource source;
+  source.segments = curve.segment_count();
+  source.position = [&](std::size_t k, double u) { return curve.at(k, u).position; };
+  source.lines = [&](std::size_t k) {
+    SegmentLines out;
+    switch (options.mode) {
+      case SubdivisionMode::MaxLength:
+        out.lines = max_length_count(curve.bezier(k), options.length);
+        break;
+      case SubdivisionMode::Flatness:
+        out.lines = flatness_count(curve.bezier(k), options.tolerance);
+        break;
+      case SubdivisionMode::ScreenFlatness: {
+        const ScreenBound bound = screen_bound(curve.bezier(k), options.screen);
+        if (bound.in_front) {
+          out.lines = screen_flatness_count(bound, options.tolerance);
+        } else {
+          out.lines = flatness_count(curve.bezier(k), options.screen.fallback_tolerance);
+          out.behind_camera = true;
+        }
+        break;
+      }
+      case SubdivisionMode::Recursive:
+        break;
+    }
+    return out;
+  };
+  source.breaks = [&](std::size_t k, std::uint32_t n, std::vector<double>& u) {
+    const auto bounds = options.mode == SubdivisionMode::MaxLength
+                            ? speed_bounds(curve.bezier(k))
+                            : std::array<double, kSpeedBoundPieces>{};
+    for (std::uint32_t i = 0; i < n; ++i) {
+      u.push_back(options.mode == SubdivisionMode::MaxLength
+                      ? max_length_break(bounds, n, i)
+                      : static_cast<double>(i) / static_cast<double>(n));
+    }
+  };
+  return subdivide_segments(source, closed, options);
 }
 
 }  // namespace vks

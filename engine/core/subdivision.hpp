@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <glm/mat4x4.hpp>
 #include <vector>
 
@@ -80,6 +81,28 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
 // Throws std::invalid_argument when `options` cannot describe a subdivision (the checks of
 // subdivide(), shared with the GPU path).
 void validate(const SubdivisionOptions& options);
+
+// The driver subdivide() and subdivide_pieces() (core/rational_subdivision.hpp) share: what a
+// family of segments says about itself, and the one loop that turns it into vertices.
+struct SegmentLines {
+  std::uint32_t lines = 0;     // n >= 1 (bounded modes)
+  bool behind_camera = false;  // ScreenFlatness: counted in segments_behind_camera
+};
+struct SubdivisionSource {
+  std::size_t segments = 0;
+  // p(u) of segment k (every mode; Recursive tests chords between these).
+  std::function<Vec3(std::size_t k, double u)> position;
+  // Bounded modes: the lines of segment k, then its break points u_0 = 0 < ... < u_n-1 (one
+  // call per segment, after every segment was counted).
+  std::function<SegmentLines(std::size_t k)> lines;
+  std::function<void(std::size_t k, std::uint32_t n, std::vector<double>& u)> breaks;
+};
+// Counts every segment first (closed form, or the midpoint recursion for Recursive), refuses a
+// total above options.max_vertices with std::length_error before allocating, then emits the
+// vertices segment by segment; an open curve ends with (last segment, u = 1). Precondition:
+// validate(options) passed.
+Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
+                               const SubdivisionOptions& options);
 
 // --- The closed-form bounds, per segment, on the segment's Bezier points b0..b3 ---
 

@@ -18,6 +18,30 @@ segments() {
   esac
 }
 
+# c.csv and g.csv (sample rows of the CPU and GPU backends) hold the same rows in the same
+# order, with values within float32 evaluation error: a scale-relative 1e-5 (the derived bound
+# is checked sample by sample in gpu_tests).
+same_samples() {
+  local name=$1
+  cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
+  cmp -s "$work/ck" "$work/gk" || fail "$name: GPU rows differ from CPU rows"
+  paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$name" '
+    NR == 1 { next }
+    { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a }
+      for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
+    END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
+          exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$name: values differ"
+}
+
+# Exit 77 (skipped) without a Vulkan device, except under CI=true, where that fails. Leaves
+# `vkspline info`'s output in $work/info.
+need_device() {
+  if ! "$vkspline" info >"$work/info" 2>&1; then
+    [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
+    echo "no Vulkan device: skipped"; exit 77
+  fi
+}
+
 case $test_name in
   samples_every_course_track_with_every_applicable_basis)
     [[ -d $usc/splines ]] || { echo "course tracks not found at $usc: skipped"; exit 77; }
@@ -116,10 +140,7 @@ case $test_name in
   gpu_backend_gives_the_cpu_rows)
     # Same rows in the same order; values within float32 evaluation error (the derived bound
     # is checked sample by sample in gpu_tests; here a scale-relative 1e-5 suffices).
-    if ! "$vkspline" info >"$work/info" 2>&1; then
-      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
-      echo "no Vulkan device: skipped"; exit 77
-    fi
+    need_device
     tracks=("$source_dir/tracks/showcase.json")
     [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp" "$usc/splines/circle.sp")
     for track in "${tracks[@]}"; do
@@ -127,24 +148,14 @@ case $test_name in
         "$vkspline" sample "$track" --basis $basis -n 5 --out "$work/c.csv" 2>/dev/null || fail "cpu $track"
         "$vkspline" sample "$track" --basis $basis -n 5 --backend gpu --validation \
           --out "$work/g.csv" 2>"$work/err" || fail "gpu $track $basis: $(cat "$work/err")"
-        cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
-        cmp -s "$work/ck" "$work/gk" || fail "$track $basis: GPU rows differ from CPU rows"
-        paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$track $basis" '
-          NR == 1 { next }
-          { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a } 
-            for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
-          END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
-                exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$track $basis: values differ"
+        same_samples "$track $basis"
       done
     done
     ;;
   tess_backend_gives_the_compute_vertices)
     # The hardware tessellator and the compute subdivider share the bounds and the
     # evaluation: the same CSV byte for byte, and the CPU reference's rows and u.
-    if ! "$vkspline" info >"$work/info" 2>&1; then
-      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
-      echo "no Vulkan device: skipped"; exit 77
-    fi
+    need_device
     tracks=("$source_dir/tracks/showcase.json")
     [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp")
     for track in "${tracks[@]}"; do
@@ -166,23 +177,13 @@ case $test_name in
   gpu_backend_samples_nurbs_and_parameterized_catmull_rom)
     # NURBS and alpha Catmull-Rom curves go to the GPU as pieces: the CPU's rows, values
     # within float32 evaluation error, and the circle still on the circle.
-    if ! "$vkspline" info >"$work/info" 2>&1; then
-      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
-      echo "no Vulkan device: skipped"; exit 77
-    fi
+    need_device
     for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
       "$vkspline" sample "$track" -n 7 --out "$work/c.csv" 2>/dev/null || fail "cpu $name"
       "$vkspline" sample "$track" -n 7 --backend gpu --validation --out "$work/g.csv" 2>"$work/err" ||
         fail "gpu $name: $(cat "$work/err")"
-      cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
-      cmp -s "$work/ck" "$work/gk" || fail "$name: GPU rows differ from CPU rows"
-      paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$name" '
-        NR == 1 { next }
-        { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a }
-          for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
-        END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
-              exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$name: values differ"
+      same_samples "$name"
     done
     "$vkspline" sample "$source_dir/tracks/nurbs_circle.json" -n 64 --backend gpu --out "$work/g.csv" 2>/dev/null
     awk -F, 'NR > 1 { r = sqrt($4 * $4 + $5 * $5); d = r - 1; d = d < 0 ? -d : d; if (d > w) w = d }
@@ -192,10 +193,7 @@ case $test_name in
   gpu_tessellates_nurbs_and_parameterized_catmull_rom)
     # The GPU subdivider on pieces: the CPU reference's vertex count and rows; the
     # tessellation-shader backend refuses such curves, naming the curve and the way out.
-    if ! "$vkspline" info >"$work/info" 2>&1; then
-      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"
-      echo "no Vulkan device: skipped"; exit 77
-    fi
+    need_device
     for name in nurbs_circle centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
       for mode in "--max-length 0.05" "--tolerance 0.001"; do

@@ -43,10 +43,11 @@ std::vector<std::vector<Vec4>> levels(const std::vector<Vec4>& q, double u) {
   return out;
 }
 
-// The Catmull-Rom piece for given intervals (catmull_rom_segment's formula with d given), and
-// the magnitudes of the two tangent terms of its inner points (for the arithmetic's error).
+// The Catmull-Rom piece for given intervals (the library's), and the magnitudes of the two
+// tangent terms of its inner points (catmull_rom_param.cpp's formula), for the arithmetic's
+// error.
 struct CrPiece {
-  std::array<Vec3, 4> b;
+  Segment b;
   Vec3 out_terms{0.0};
   Vec3 in_terms{0.0};
 };
@@ -57,14 +58,12 @@ Vec3 ratio(const Vec3& v, double d) {
   return d > 0.0 ? v / d : Vec3(0.0);
 }
 CrPiece cr_piece(const std::array<Vec3, 4>& p, const std::array<double, 3>& d) {
-  const Vec3 t1 = ratio(p[1] - p[0], d[0]) * d[1] * ratio(d[1], d[0] + d[1]);
-  const Vec3 t2 = (p[2] - p[1]) * ratio(d[0], d[0] + d[1]);
-  const Vec3 t3 = (p[2] - p[1]) * ratio(d[2], d[1] + d[2]);
-  const Vec3 t4 = ratio(p[3] - p[2], d[2]) * d[1] * ratio(d[1], d[1] + d[2]);
   CrPiece out;
-  out.b = {p[1], p[1] + (t1 + t2) / 3.0, p[2] - (t3 + t4) / 3.0, p[2]};
-  out.out_terms = abs3(t1) + abs3(t2);
-  out.in_terms = abs3(t3) + abs3(t4);
+  out.b = catmull_rom_segment(p[0], p[1], p[2], p[3], d);
+  out.out_terms = abs3(ratio(p[1] - p[0], d[0]) * d[1] * ratio(d[1], d[0] + d[1])) +
+                  abs3((p[2] - p[1]) * ratio(d[0], d[0] + d[1]));
+  out.in_terms = abs3((p[2] - p[1]) * ratio(d[2], d[1] + d[2])) +
+                 abs3(ratio(p[3] - p[2], d[2]) * d[1] * ratio(d[1], d[1] + d[2]));
   return out;
 }
 
@@ -114,10 +113,8 @@ PiecesBound PiecesBound::catmull_rom(std::span<const Vec3> points, double alpha,
                                    points[(k + 3) % n]};
     const std::array<double, 3> d = catmull_rom_intervals(p[0], p[1], p[2], p[3], alpha);
     const CrPiece exact = cr_piece(p, d);
-    // The reference must be the library's own segment (this formula is its mirror).
-    const Segment library = catmull_rom_segment(p[0], p[1], p[2], p[3], alpha);
     std::vector<Vec4> q(4);
-    for (int j = 0; j < 4; ++j) q[static_cast<std::size_t>(j)] = Vec4(library[j], 1.0);
+    for (int j = 0; j < 4; ++j) q[static_cast<std::size_t>(j)] = Vec4(exact.b[static_cast<std::size_t>(j)], 1.0);
     out.pieces_.push_back(q);
 
     std::array<double, 3> delta{};

@@ -298,7 +298,6 @@ TEST_F(PiecesTest, catmull_rom_alpha_within_the_derived_bound) {
         const std::uint64_t before = context().bytes_uploaded();
         const gpu::ResidentPieces resident = gpu::ResidentPieces::catmull_rom(curve, alpha, closed);
         EXPECT_EQ(context().bytes_uploaded(), before) << "the points are resident";
-        EXPECT_EQ(resident.uploaded_bytes(), 0u);
         const PiecesBound bound = PiecesBound::catmull_rom(points, alpha, closed);
         std::ostringstream label;
         label << "catmull-rom alpha " << alpha << (closed ? ", closed" : ", open") << ", shape " << shape;
