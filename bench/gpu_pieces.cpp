@@ -26,8 +26,8 @@ namespace {
 
 struct Kind {
   std::string name;
-  int degree = 3;          // NURBS degree (unused for centripetal)
-  bool rational = false;   // NURBS weights in 0.5..2 (else 1)
+  int degree = 3;         // NURBS degree (unused for centripetal)
+  bool rational = false;  // NURBS weights in 0.5..2 (else 1)
   bool centripetal = false;
 };
 
@@ -40,7 +40,8 @@ void bm_pieces(benchmark::State& state, Kind kind, Size size) {
   // has n - p spans: take S + p points of the same helix.
   std::vector<Vec3> points = helix_points(uniform_basis, size.segments);
   const gpu::ResidentCurve uniform(context, points);
-  std::vector<Vec3> nurbs_points = helix_points(BasisType::BSpline, size.segments + static_cast<std::uint64_t>(kind.degree) - 3);
+  std::vector<Vec3> nurbs_points =
+      helix_points(BasisType::BSpline, size.segments + static_cast<std::uint64_t>(kind.degree) - 3);
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<gpu::ResidentPieces> pieces;
   std::unique_ptr<gpu::ResidentCurve> centripetal_points;
@@ -57,7 +58,8 @@ void bm_pieces(benchmark::State& state, Kind kind, Size size) {
     }
     const NurbsCurve curve(kind.degree, nurbs_points, weights,
                            uniform_knots(kind.degree, nurbs_points.size()));
-    pieces = std::make_unique<gpu::ResidentPieces>(gpu::ResidentPieces::nurbs(context, curve, false));
+    pieces =
+        std::make_unique<gpu::ResidentPieces>(gpu::ResidentPieces::nurbs(context, curve, false));
   }
   const double prepare_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -85,7 +87,8 @@ void bm_pieces(benchmark::State& state, Kind kind, Size size) {
   state.counters["samples_per_segment"] = size.samples;
   state.counters["points"] = rows;
   report_memory(state, 0.0,
-                static_cast<double>(pieces->piece_count() * static_cast<std::size_t>(pieces->degree() + 1) * 16));
+                static_cast<double>(pieces->piece_count() *
+                                    static_cast<std::size_t>(pieces->degree() + 1) * 16));
 }
 
 }  // namespace
@@ -101,8 +104,9 @@ void register_gpu_pieces(const Plan& plan) {
     kinds.push_back({"nurbs7-rational", 7, true, false});
   }
   for (const Kind& kind : kinds) {
-    benchmark::RegisterBenchmark(run_name("ratio_gpu_pieces_vs_uniform", kind.name, kAnchor).c_str(),
-                                 bm_pieces, kind, kAnchor)
+    benchmark::RegisterBenchmark(
+        run_name("ratio_gpu_pieces_vs_uniform", kind.name, kAnchor).c_str(), bm_pieces, kind,
+        kAnchor)
         ->UseManualTime()
         ->Iterations(plan.ratio_iterations)
         ->Unit(benchmark::kMillisecond);

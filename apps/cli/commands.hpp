@@ -15,10 +15,10 @@ struct SampleOptions {
   CurveOptions curve;
   std::size_t per_segment = 16;
   std::string backend = "cpu";
-  std::string out;     // empty or "-": standard output
+  std::string out;  // empty or "-": standard output
   std::string format = "csv";
-  std::string svg;     // empty: no picture
-  int device = -1;     // GPU backend: device index, -1 = automatic
+  std::string svg;          // empty: no picture
+  int device = -1;          // GPU backend: device index, -1 = automatic
   bool validation = false;  // GPU backend: the Khronos validation layer; a message fails
 };
 int run_sample(const SampleOptions& options);
@@ -37,7 +37,7 @@ struct TessellateOptions {
   std::uint32_t max_depth = 20;
   std::string backend = "cpu";
   std::string out;
-  int device = -1;  // GPU backend: device index, -1 = automatic
+  int device = -1;          // GPU backend: device index, -1 = automatic
   bool validation = false;  // GPU backend: the Khronos validation layer; a message fails
 };
 int run_tessellate(const TessellateOptions& options);

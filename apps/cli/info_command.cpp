@@ -16,7 +16,8 @@ int run_info(const InfoOptions& options) {
     std::printf("%s\n", gpu::format_device_info(device).c_str());
   }
   gpu::ContextOptions context_options;
-  if (options.device >= 0) context_options.device_index = static_cast<std::uint32_t>(options.device);
+  if (options.device >= 0)
+    context_options.device_index = static_cast<std::uint32_t>(options.device);
   const gpu::Context context(context_options);
   std::printf("chosen: %s\n", context.selection().c_str());
   return 0;

@@ -10,13 +10,14 @@
 namespace {
 
 void add_curve_options(CLI::App& command, vks::cli::CurveOptions& options) {
-  command.add_option("track", options.track,
-                     "Track file: a classic .sp spline, a classic track list (e.g. track.txt) "
-                     "or a vkspline .json track")
+  command
+      .add_option("track", options.track,
+                  "Track file: a classic .sp spline, a classic track list (e.g. track.txt) "
+                  "or a vkspline .json track")
       ->required();
-  command.add_option("--basis", options.basis,
-                     "Spline type: " + vks::basis_name_list() +
-                         " (default: the file's, else catmull-rom)");
+  command.add_option(
+      "--basis", options.basis,
+      "Spline type: " + vks::basis_name_list() + " (default: the file's, else catmull-rom)");
   command.add_option("--tension", options.tension,
                      "Catmull-Rom tension s: the tangent at p_i is s (p_i+1 - p_i-1) "
                      "(default: the file's, else 0.5)");
@@ -38,16 +39,19 @@ int main(int argc, char** argv) {
 
   vks::cli::SampleOptions sample;
   CLI::App* sample_cmd = app.add_subcommand(
-      "sample", "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
-                "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)");
+      "sample",
+      "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
+      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)");
   add_curve_options(*sample_cmd, sample.curve);
-  sample_cmd->add_option("--per-segment,-n", sample.per_segment,
-                         "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
-                         "end of an open curve")
+  sample_cmd
+      ->add_option("--per-segment,-n", sample.per_segment,
+                   "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
+                   "end of an open curve")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  sample_cmd->add_option("--backend", sample.backend,
-                         "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
+  sample_cmd
+      ->add_option("--backend", sample.backend,
+                   "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
       ->capture_default_str();
   sample_cmd->add_option("--device", sample.device,
                          "GPU backend: the Vulkan device index from 'vkspline info' (default: "
@@ -55,24 +59,27 @@ int main(int argc, char** argv) {
   sample_cmd->add_flag("--validation", sample.validation,
                        "GPU backend: enable the Khronos validation layer; any message fails");
   sample_cmd->add_option("--out,-o", sample.out, "Output file (default: standard output)");
-  sample_cmd->add_option("--format", sample.format,
-                         "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
-                         "CSV's row order (see README)")
+  sample_cmd
+      ->add_option("--format", sample.format,
+                   "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
+                   "CSV's row order (see README)")
       ->capture_default_str();
   sample_cmd->add_option("--svg", sample.svg,
                          "Also write a picture of the curves and their control points (SVG)");
 
   vks::cli::CheckOptions check;
   CLI::App* check_cmd = app.add_subcommand(
-      "check", "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
-               "joint, and a summary");
+      "check",
+      "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
+      "joint, and a summary");
   add_curve_options(*check_cmd, check.curve);
   check_cmd->add_flag("--joints", check.joints, "List every joint, not only notable ones");
 
   vks::cli::TessellateOptions tessellate;
-  CLI::App* tessellate_cmd = app.add_subcommand(
-      "tessellate", "Subdivide every curve adaptively into a polyline and write CSV rows "
-                    "curve,segment,u,x,y,z of its vertices in order");
+  CLI::App* tessellate_cmd =
+      app.add_subcommand("tessellate",
+                         "Subdivide every curve adaptively into a polyline and write CSV rows "
+                         "curve,segment,u,x,y,z of its vertices in order");
   add_curve_options(*tessellate_cmd, tessellate.curve);
   auto* max_length = tessellate_cmd->add_option(
       "--max-length", tessellate.max_length,
@@ -85,12 +92,14 @@ int main(int argc, char** argv) {
       "The classic recursion: split at the midpoint of u while the ends are more than L apart");
   max_length->excludes(tolerance)->excludes(recursive);
   tolerance->excludes(recursive);
-  tessellate_cmd->add_option("--max-depth", tessellate.max_depth,
-                             "Recursion depth limit (--recursive)")
+  tessellate_cmd
+      ->add_option("--max-depth", tessellate.max_depth, "Recursion depth limit (--recursive)")
       ->capture_default_str()
       ->check(CLI::Range(0, 40));
-  tessellate_cmd->add_option("--backend", tessellate.backend, "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
-                             "tess (the hardware tessellator, captured)")
+  tessellate_cmd
+      ->add_option("--backend", tessellate.backend,
+                   "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
+                   "tess (the hardware tessellator, captured)")
       ->capture_default_str();
   tessellate_cmd->add_option("--device", tessellate.device,
                              "GPU backend: the Vulkan device index from 'vkspline info'");

@@ -34,8 +34,8 @@ class Progress {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(500)) return;
     last_ = now;
-    std::fprintf(stderr, "\rsampling: %3.0f%%", 100.0 * static_cast<double>(done) /
-                                                     static_cast<double>(total_));
+    std::fprintf(stderr, "\rsampling: %3.0f%%",
+                 100.0 * static_cast<double>(done) / static_cast<double>(total_));
   }
   void done() {
     if (enabled_) std::fprintf(stderr, "\rsampling: 100%%\n");
@@ -81,7 +81,8 @@ void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segme
 void sample_gpu(const std::vector<ReferenceCurve>& curves, const SampleOptions& options,
                 SampleWriter& writer, Progress& progress) {
   gpu::ContextOptions context_options;
-  if (options.device >= 0) context_options.device_index = static_cast<std::uint32_t>(options.device);
+  if (options.device >= 0)
+    context_options.device_index = static_cast<std::uint32_t>(options.device);
   context_options.validation = options.validation;
   gpu::Context context(context_options);
   std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
@@ -190,9 +191,8 @@ int run_sample(const SampleOptions& options) {
   const bool to_stdout = options.out.empty() || options.out == "-";
   std::fprintf(stderr, "%s: %zu curve(s), %llu rows (%zu per segment, backend %s)%s%s\n",
                options.curve.track.c_str(), reference.curves.size(),
-               static_cast<unsigned long long>(total), options.per_segment,
-               options.backend.c_str(), to_stdout ? "" : " written to ",
-               to_stdout ? "" : options.out.c_str());
+               static_cast<unsigned long long>(total), options.per_segment, options.backend.c_str(),
+               to_stdout ? "" : " written to ", to_stdout ? "" : options.out.c_str());
   if (!options.svg.empty()) {
     const std::string title =
         reference.track.name.empty() ? options.curve.track : reference.track.name;

@@ -74,7 +74,8 @@ void BufferedOutput::finish() {
   if (owns_file_) {
     const int rc = std::fclose(file_);
     file_ = nullptr;
-    if (rc != 0) throw std::runtime_error("closing '" + path_ + "' failed: " + std::strerror(errno));
+    if (rc != 0)
+      throw std::runtime_error("closing '" + path_ + "' failed: " + std::strerror(errno));
   }
 }
 

@@ -12,9 +12,9 @@
 namespace vks::cli {
 namespace {
 
-constexpr double kPanel = 420.0;   // panel size in SVG units
-constexpr double kMargin = 24.0;   // inside each panel
-constexpr double kTitle = 40.0;    // height of the title band
+constexpr double kPanel = 420.0;  // panel size in SVG units
+constexpr double kMargin = 24.0;  // inside each panel
+constexpr double kTitle = 40.0;   // height of the title band
 constexpr std::array<const char*, 6> kColours = {"#d62728", "#1f77b4", "#2ca02c",
                                                  "#9467bd", "#ff7f0e", "#8c564b"};
 
@@ -24,18 +24,27 @@ struct View {
   int vertical;    // coordinate index shown bottom to top
 };
 constexpr std::array<View, 3> kViews = {{{"top (x right, y up)", 0, 1},
-                                        {"front (x right, z up)", 0, 2},
-                                        {"side (y right, z up)", 1, 2}}};
+                                         {"front (x right, z up)", 0, 2},
+                                         {"side (y right, z up)", 1, 2}}};
 
 std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -60,8 +69,8 @@ void write_svg(const std::string& path, const std::string& title,
   svg.precision(6);
   const double width = kPanel * 3.0;
   const double height = kPanel + kTitle;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-      << height << "\" viewBox=\"0 0 " << width << ' ' << height << "\">\n"
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << ' ' << height << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"12\" y=\"26\" font-family=\"sans-serif\" font-size=\"18\">" << escape(title)
       << "</text>\n";

@@ -1,7 +1,7 @@
 #include <charconv>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -131,7 +131,8 @@ Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const Tessellat
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ReferenceCurve& curve = curves[c];
-    const gpu::VertexCallback consume = [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
+    const gpu::VertexCallback consume = [&](std::span<const gpu::GpuVertex> vertices,
+                                            std::uint64_t) {
       VertexWriter& writer = out.get();
       for (const gpu::GpuVertex& v : vertices) writer.row(c, v.segment, shortest(v.u), v.position);
     };
@@ -177,7 +178,8 @@ Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const Tessella
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const Spline& spline = *curves[c].spline;
     const gpu::ResidentCurve resident(*context, spline.points());
-    const gpu::CurveCapture capture = tessellator.capture_curve(resident, spline.spec(), subdivision);
+    const gpu::CurveCapture capture =
+        tessellator.capture_curve(resident, spline.spec(), subdivision);
     VertexWriter& writer = out.get();
     for (const gpu::TessVertex& v : capture.polyline()) {
       writer.row(c, v.segment, shortest(v.u), v.position);

@@ -53,8 +53,8 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
     NurbsCurve nurbs = make_nurbs(curve);
     out.kind = Kind::Nurbs;
     out.closed = curve.spec.closed;
-    out.description = "nurbs degree " + std::to_string(nurbs.degree()) +
-                      (out.closed ? ", periodic" : ", open");
+    out.description =
+        "nurbs degree " + std::to_string(nurbs.degree()) + (out.closed ? ", periodic" : ", open");
     out.rational_ = bezier_pieces(nurbs);
     out.nurbs = std::move(nurbs);
     return out;
@@ -63,8 +63,8 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
     Curve adjusted = curve;
     adjusted.spec.closed = resolve_spec(curve, options).closed;
     out.closed = adjusted.spec.closed;
-    out.description = "catmull-rom alpha " + std::to_string(curve.alpha) +
-                      (out.closed ? ", closed" : ", open");
+    out.description =
+        "catmull-rom alpha " + std::to_string(curve.alpha) + (out.closed ? ", closed" : ", open");
     out.polynomial_ = make_catmull_rom(adjusted);
     out.kind = Kind::CatmullRomAlpha;
     out.alpha = curve.alpha;
@@ -76,8 +76,10 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
   uniform.alpha = 0.0;
   const Spline spline = make_spline(uniform, resolve_spec(curve, options));
   out.closed = spline.spec().closed;
-  out.description = std::string(basis_name(spline.spec().basis)) + (out.closed ? ", closed" : ", open");
-  for (std::size_t k = 0; k < spline.segment_count(); ++k) out.polynomial_.push_back(spline.bezier(k));
+  out.description =
+      std::string(basis_name(spline.spec().basis)) + (out.closed ? ", closed" : ", open");
+  for (std::size_t k = 0; k < spline.segment_count(); ++k)
+    out.polynomial_.push_back(spline.bezier(k));
   out.spline = spline;
   return out;
 }

@@ -58,7 +58,9 @@ class ReferenceCurve {
   std::optional<NurbsCurve> nurbs;
   double alpha = 0.0;
 
-  std::size_t segment_count() const { return polynomial_.empty() ? rational_.size() : polynomial_.size(); }
+  std::size_t segment_count() const {
+    return polynomial_.empty() ? rational_.size() : polynomial_.size();
+  }
   CurvePoint at(std::size_t segment, double u) const;
   // The segments as (rational) Bezier pieces, what vks::subdivide_pieces takes (weights 1
   // for the polynomial kinds).

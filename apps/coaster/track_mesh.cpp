@@ -1,5 +1,4 @@
 #include "track_mesh.hpp"
-#include "gpu/curve_constants.hpp"
 
 #include <array>
 #include <cstddef>
@@ -8,6 +7,7 @@
 
 #include "coaster_layout.h"
 #include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
 #include "gpu/resident_curve.hpp"
 #include "scene.hpp"
 #include "spirv/coaster_track_comp.h"

@@ -10,7 +10,9 @@ namespace vks {
 namespace {
 
 // The shared header lists rows; GLM's constructor takes columns, so transpose once.
-glm::dmat4 from_rows(const glm::dmat4& rows_as_columns) { return glm::transpose(rows_as_columns); }
+glm::dmat4 from_rows(const glm::dmat4& rows_as_columns) {
+  return glm::transpose(rows_as_columns);
+}
 
 struct NameEntry {
   BasisType basis;
@@ -97,8 +99,8 @@ std::size_t min_points(BasisType basis, bool closed) {
 
 std::optional<std::string> point_count_error(BasisType basis, std::size_t n, bool closed) {
   const std::size_t min = min_points(basis, closed);
-  const std::string kind = std::string(closed ? "a closed " : "an open ") +
-                           std::string(basis_name(basis)) + " curve";
+  const std::string kind =
+      std::string(closed ? "a closed " : "an open ") + std::string(basis_name(basis)) + " curve";
   if (n < min) {
     return kind + " needs at least " + std::to_string(min) + " control points, got " +
            std::to_string(n);

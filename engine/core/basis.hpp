@@ -23,9 +23,9 @@ enum class BasisType : std::uint32_t {
   Natural = 4,     // interpolating C2 cubic with uniform knots (tridiagonal solve)
 };
 
-inline constexpr std::array<BasisType, 5> kAllBases = {
-    BasisType::Hermite, BasisType::Bezier, BasisType::CatmullRom, BasisType::BSpline,
-    BasisType::Natural};
+inline constexpr std::array<BasisType, 5> kAllBases = {BasisType::Hermite, BasisType::Bezier,
+                                                       BasisType::CatmullRom, BasisType::BSpline,
+                                                       BasisType::Natural};
 
 inline constexpr double kDefaultTension = 0.5;
 

@@ -51,8 +51,7 @@ ContinuityReport analyze_continuity(const Spline& spline, double rel_tolerance) 
     if (!joint.zero_tangent) {
       const double cosine = std::clamp(glm::dot(a.d1, b.d1) / (la * lb), -1.0, 1.0);
       // atan2 of the cross and dot keeps precision for tiny angles, where acos does not.
-      const double angle =
-          std::atan2(glm::length(glm::cross(a.d1, b.d1)) / (la * lb), cosine);
+      const double angle = std::atan2(glm::length(glm::cross(a.d1, b.d1)) / (la * lb), cosine);
       joint.g1_angle_deg = angle * 180.0 / std::numbers::pi;
     }
     c0 = c0 && joint.c0_jump <= tol0;
@@ -76,8 +75,9 @@ std::string ContinuityReport::summary() const {
   std::ostringstream out;
   if (joints.empty()) return "one segment: no joints (a single cubic is C-infinity)";
   auto worst_joint = [&](double JointReport::*field) {
-    const auto it = std::max_element(joints.begin(), joints.end(),
-                                     [&](const auto& a, const auto& b) { return a.*field < b.*field; });
+    const auto it =
+        std::max_element(joints.begin(), joints.end(),
+                         [&](const auto& a, const auto& b) { return a.*field < b.*field; });
     return std::to_string(it->left) + "/" + std::to_string(it->right);
   };
   switch (parametric_order) {

@@ -12,7 +12,8 @@ namespace {
 double norm1(const glm::dmat4& m) {
   double best = 0.0;
   for (int c = 0; c < 4; ++c) {
-    best = std::max(best, std::abs(m[c][0]) + std::abs(m[c][1]) + std::abs(m[c][2]) + std::abs(m[c][3]));
+    best = std::max(best,
+                    std::abs(m[c][0]) + std::abs(m[c][1]) + std::abs(m[c][2]) + std::abs(m[c][3]));
   }
   return best;
 }

@@ -162,7 +162,8 @@ std::array<std::vector<Vec4>, kSpeedBoundPieces> rational_sub_pieces(std::span<c
   checked_size(q);
   const std::array<Points<Vec4>, kSpeedBoundPieces> subs = sub_pieces(q);
   std::array<std::vector<Vec4>, kSpeedBoundPieces> out;
-  for (std::size_t m = 0; m < subs.size(); ++m) out[m].assign(subs[m].begin(), subs[m].begin() + static_cast<std::ptrdiff_t>(q.size()));
+  for (std::size_t m = 0; m < subs.size(); ++m)
+    out[m].assign(subs[m].begin(), subs[m].begin() + static_cast<std::ptrdiff_t>(q.size()));
   return out;
 }
 
@@ -187,7 +188,8 @@ std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance)
 
 FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOptions& options,
                                     bool rational) {
-  if (options.mode != SubdivisionMode::Flatness && options.mode != SubdivisionMode::ScreenFlatness) {
+  if (options.mode != SubdivisionMode::Flatness &&
+      options.mode != SubdivisionMode::ScreenFlatness) {
     throw std::invalid_argument("rational_flatness_plan is for Flatness and ScreenFlatness");
   }
   checked_bound(q);
@@ -278,8 +280,8 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
   for (const BezierPiece& piece : pieces) {
     for (const Vec4& q : piece.points) rational = rational || q.w != pieces[0].points[0].w;
   }
-  const bool flatness = options.mode == SubdivisionMode::Flatness ||
-                        options.mode == SubdivisionMode::ScreenFlatness;
+  const bool flatness =
+      options.mode == SubdivisionMode::Flatness || options.mode == SubdivisionMode::ScreenFlatness;
   std::vector<FlatnessPlan> plans(flatness ? pieces.size() : 0);
 
   SubdivisionSource source;

@@ -86,10 +86,10 @@ std::uint32_t rational_flatness_count(std::span<const Vec4> q, double tolerance)
 // combinations), and if rounding said otherwise the piece would keep its uniform steps.
 // A polynomial curve (rational = false) always keeps the whole piece's steps: Wang's formula.
 struct FlatnessPlan {
-  std::uint32_t total = 0;  // lines of the piece
-  bool split = false;       // per sub-piece
+  std::uint32_t total = 0;                             // lines of the piece
+  bool split = false;                                  // per sub-piece
   std::array<std::uint32_t, kSpeedBoundPieces> sub{};  // split: lines of sub-piece m
-  bool in_front = true;     // ScreenFlatness: false when the piece fell back to object space
+  bool in_front = true;  // ScreenFlatness: false when the piece fell back to object space
 };
 FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOptions& options,
                                     bool rational);

@@ -45,8 +45,8 @@ Segment Spline::geometry(std::size_t k) const {
   }
   const GatherRule rule = gather_rule(spec_.basis);
   const std::size_t base = rule.stride * k;
-  return {wrap(base + rule.offsets[0]), wrap(base + rule.offsets[1]),
-          wrap(base + rule.offsets[2]), wrap(base + rule.offsets[3])};
+  return {wrap(base + rule.offsets[0]), wrap(base + rule.offsets[1]), wrap(base + rule.offsets[2]),
+          wrap(base + rule.offsets[3])};
 }
 
 Segment Spline::bezier(std::size_t k) const {

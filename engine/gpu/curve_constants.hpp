@@ -35,7 +35,8 @@ inline CurveConstants curve_constants(const CurveSpec& spec, std::size_t point_c
     }
   }
   const GatherRule rule = gather_rule(spec.basis);
-  out.gather_offsets = glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
+  out.gather_offsets =
+      glm::uvec4(rule.offsets[0], rule.offsets[1], rule.offsets[2], rule.offsets[3]);
   out.gather_stride = rule.stride;
   const bool natural = spec.basis == BasisType::Natural;
   out.source_count = static_cast<std::uint32_t>(natural ? 2 * point_count : point_count);

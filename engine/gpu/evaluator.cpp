@@ -1,5 +1,4 @@
 #include "gpu/evaluator.hpp"
-#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,6 +13,7 @@
 #include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
 #include "gpu/error.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
@@ -125,7 +125,8 @@ Evaluator::Evaluator(Context& context, const EvaluatorOptions& options)
                                     sizeof(layout::EvaluatePush), specialization),
                     ComputePipeline(context, write_only_spirv(), VKS_EVALUATE_BINDING_COUNT,
                                     sizeof(layout::EvaluatePush), specialization),
-                    NaturalSolver(context), {}});
+                    NaturalSolver(context),
+                    {}});
 }
 
 Evaluator::~Evaluator() = default;
@@ -201,10 +202,13 @@ SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
                              std::uint32_t samples_per_segment, const SampleCallback& consume) {
   const Plan p = plan(curve, spec, samples_per_segment);
   try {
-    return stream(p, pipelines_->evaluate, [&](VkCommandBuffer commands, DescriptorPool& descriptors) {
-      if (!p.natural) return curve.points_buffer();
-      return pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
-    }, consume);
+    return stream(
+        p, pipelines_->evaluate,
+        [&](VkCommandBuffer commands, DescriptorPool& descriptors) {
+          if (!p.natural) return curve.points_buffer();
+          return pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
+        },
+        consume);
   } catch (...) {
     // The tangents may not have been computed; recompute next time.
     if (p.natural) curve.natural_cache().closed.reset();
@@ -215,8 +219,9 @@ SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
 SampleGrid Evaluator::sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
                              const SampleCallback& consume) {
   const Plan p = plan(pieces, samples_per_segment);
-  return stream(p, pieces_pipeline(pieces.degree()),
-                [&](VkCommandBuffer, DescriptorPool&) { return pieces.pieces_buffer(); }, consume);
+  return stream(
+      p, pieces_pipeline(pieces.degree()),
+      [&](VkCommandBuffer, DescriptorPool&) { return pieces.pieces_buffer(); }, consume);
 }
 
 SampleGrid Evaluator::stream(const Plan& p, const ComputePipeline& pipeline,
@@ -301,10 +306,11 @@ SampleGrid Evaluator::stream(const Plan& p, const ComputePipeline& pipeline,
 std::vector<GpuSample> Evaluator::sample_all(const ResidentPieces& pieces,
                                              std::uint32_t samples_per_segment) {
   std::vector<GpuSample> out;
-  sample(pieces, samples_per_segment, [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
-    if (first_row != out.size()) throw std::logic_error("chunks arrived out of order");
-    out.insert(out.end(), rows.begin(), rows.end());
-  });
+  sample(pieces, samples_per_segment,
+         [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
+           if (first_row != out.size()) throw std::logic_error("chunks arrived out of order");
+           out.insert(out.end(), rows.begin(), rows.end());
+         });
   return out;
 }
 
@@ -347,8 +353,8 @@ DispatchTiming Evaluator::time_dispatch(const ResidentPieces& pieces,
   return time_plan(p, pipeline, pieces.pieces_buffer(), repetitions);
 }
 
-DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeline,
-                                    VkBuffer source, int repetitions) {
+DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeline, VkBuffer source,
+                                    int repetitions) {
   DescriptorPool descriptors(*context_, 1, 2);
   const Buffer output(*context_, p.max_chunk_rows() * sizeof(GpuSample),
                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);

@@ -115,7 +115,8 @@ class Evaluator {
   // uploaded. Throws std::invalid_argument for N out of range or pieces of another context.
   SampleGrid sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
                     const SampleCallback& consume);
-  std::vector<GpuSample> sample_all(const ResidentPieces& pieces, std::uint32_t samples_per_segment);
+  std::vector<GpuSample> sample_all(const ResidentPieces& pieces,
+                                    std::uint32_t samples_per_segment);
   // Kernel::WriteOnly times the same write-only shader as for the uniform cubics (the rows
   // and their stores are the same).
   DispatchTiming time_dispatch(const ResidentPieces& pieces, std::uint32_t samples_per_segment,

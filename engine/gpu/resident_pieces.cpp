@@ -12,9 +12,9 @@
 #include "gpu/context.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/resident_curve.hpp"
-#include "spline_layout.h"
 #include "spirv/catmull_rom_pieces_comp.h"
 #include "spirv/nurbs_pieces_comp.h"
+#include "spline_layout.h"
 
 namespace vks::gpu {
 namespace {
@@ -58,8 +58,10 @@ void run_once(Context& context, const ComputePipeline& pipeline,
 
 Buffer make_pieces_buffer(Context& context, std::size_t pieces, int degree) {
   const VkDeviceSize bytes = pieces * static_cast<VkDeviceSize>(degree + 1) * sizeof(glm::vec4);
-  check_fits(context, bytes, std::to_string(pieces) + " pieces of degree " + std::to_string(degree));
-  return Buffer(context, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+  check_fits(context, bytes,
+             std::to_string(pieces) + " pieces of degree " + std::to_string(degree));
+  return Buffer(context, bytes,
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                 MemoryUse::DeviceLocal);
 }
 
@@ -101,8 +103,10 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
   }
   out.piece_count_ = spans.size();
 
-  check_fits(context, points.size() * sizeof(glm::vec4), std::to_string(points.size()) + " control points");
-  check_fits(context, knot_pairs.size() * sizeof(glm::vec2), std::to_string(knot_pairs.size()) + " knots");
+  check_fits(context, points.size() * sizeof(glm::vec4),
+             std::to_string(points.size()) + " control points");
+  check_fits(context, knot_pairs.size() * sizeof(glm::vec2),
+             std::to_string(knot_pairs.size()) + " knots");
   out.sources_[0] = upload(context, points, out.uploaded_bytes_);
   out.sources_[1] = upload(context, knot_pairs, out.uploaded_bytes_);
   out.sources_[2] = upload(context, spans, out.uploaded_bytes_);
@@ -122,8 +126,10 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
 
 ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double alpha, bool closed) {
   if (!(alpha > 0.0 && alpha <= 1.0)) {
-    throw SplineError("the GPU's parameterized Catmull-Rom takes alpha in (0, 1] (0 is the uniform "
-                      "basis), got " + std::to_string(alpha));
+    throw SplineError(
+        "the GPU's parameterized Catmull-Rom takes alpha in (0, 1] (0 is the uniform "
+        "basis), got " +
+        std::to_string(alpha));
   }
   const std::size_t n = points.point_count();
   if (auto error = point_count_error(BasisType::CatmullRom, n, closed)) throw SplineError(*error);

@@ -1,5 +1,4 @@
 #include "gpu/subdivider.hpp"
-#include "gpu/curve_constants.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,6 +16,7 @@
 #include "core/error.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
 #include "gpu/error.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
@@ -940,8 +940,8 @@ std::vector<GpuVertex> Subdivider::subdivide_all(const ResidentPieces& pieces,
 
 std::vector<GpuVertex> Subdivider::collect(const Plan& p, GpuSubdivisionSummary* summary) {
   std::vector<GpuVertex> out;
-  const GpuSubdivisionSummary s = stream(
-      p, [&](std::span<const GpuVertex> vertices, std::uint64_t first) {
+  const GpuSubdivisionSummary s =
+      stream(p, [&](std::span<const GpuVertex> vertices, std::uint64_t first) {
         if (first != out.size()) throw std::logic_error("chunks arrived out of order");
         out.insert(out.end(), vertices.begin(), vertices.end());
       });

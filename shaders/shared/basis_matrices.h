@@ -9,6 +9,9 @@
 #ifndef VKSPLINE_BASIS_MATRICES_H
 #define VKSPLINE_BASIS_MATRICES_H
 
+// The rows stay one to a line, aligned.
+// clang-format off
+
 // Hermite, G = (p0, p1, t0, t1).
 #define VKS_HERMITE_ROWS \
    2.0, -2.0,  1.0,  1.0, \
@@ -43,5 +46,7 @@
    3.0, -6.0,  3.0,  0.0, \
   -3.0,  0.0,  3.0,  0.0, \
    1.0,  4.0,  1.0,  0.0
+
+// clang-format on
 
 #endif

@@ -36,9 +36,9 @@ using mat4 = glm::mat4;
 #define VKS_RAIL_RADIUS 0.065
 #define VKS_SPINE_DROP 0.45  // the spine's centre below the rails' centres
 #define VKS_SPINE_RADIUS 0.15
-#define VKS_TUBE_COUNT 3     // two rails and the spine
-#define VKS_RING_SIDES 12    // vertices round each tube's ring
-#define VKS_RING_SPACING 0.5 // arc length between rings (m)
+#define VKS_TUBE_COUNT 3      // two rails and the spine
+#define VKS_RING_SIDES 12     // vertices round each tube's ring
+#define VKS_RING_SPACING 0.5  // arc length between rings (m)
 #define VKS_TIE_SPACING 1.2
 #define VKS_TIE_WIDTH 0.09   // along the track
 #define VKS_TIE_HEIGHT 0.07  // along N

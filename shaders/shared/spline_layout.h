@@ -227,17 +227,17 @@ struct SubdivideParams {
   uvec4 gather_offsets;     // gather rule: G row r = source[(stride*k + offsets[r]) mod n]
   uint gather_stride;
   uint source_count;
-  uint segment_count;       // S
-  uint final_vertex;        // 1: open curve, one more vertex (segment S-1, u = 1); 0: closed
-  uint mode;                // VKS_SUBDIVIDE_*
-  uint max_depth;           // Recursive: levels of splitting at most (<= 24: u is exact)
-  uint capacity;            // vertices the output holds (resident) or VKS_SCAN_SATURATED
-  uint rational;            // pieces: 1 when the weights differ (the flatness plan may split)
-  float line_length;        // Recursive, MaxLength: L (curve units)
-  float tolerance;          // Flatness: T (curve units); ScreenFlatness: T (pixels)
-  float fallback_tolerance; // ScreenFlatness: object-space T of segments not in front
-  float min_w;              // ScreenFlatness: in front means every control point's w > min_w
-  float half_width;         // ScreenFlatness: viewport width / 2 (pixels)
+  uint segment_count;        // S
+  uint final_vertex;         // 1: open curve, one more vertex (segment S-1, u = 1); 0: closed
+  uint mode;                 // VKS_SUBDIVIDE_*
+  uint max_depth;            // Recursive: levels of splitting at most (<= 24: u is exact)
+  uint capacity;             // vertices the output holds (resident) or VKS_SCAN_SATURATED
+  uint rational;             // pieces: 1 when the weights differ (the flatness plan may split)
+  float line_length;         // Recursive, MaxLength: L (curve units)
+  float tolerance;           // Flatness: T (curve units); ScreenFlatness: T (pixels)
+  float fallback_tolerance;  // ScreenFlatness: object-space T of segments not in front
+  float min_w;               // ScreenFlatness: in front means every control point's w > min_w
+  float half_width;          // ScreenFlatness: viewport width / 2 (pixels)
   float half_height;
   float pad1;
   float pad2;
@@ -246,14 +246,14 @@ struct SubdivideParams {
 // Written by the GPU; the first 16 bytes are a VkDrawIndirectCommand and the next 12 a
 // VkDispatchIndirectCommand (the emit pass over vertex_count), so the buffer serves both.
 struct SubdivideHeader {
-  uint vertex_count;    // min(total, capacity): what a draw of the output may read
-  uint instance_count;  // 1
-  uint first_vertex;    // 0
-  uint first_instance;  // 0
-  uint dispatch_x;      // ceil(vertex_count / (VKS_WORKGROUP_SIZE * items per invocation))
-  uint dispatch_y;      // 1
-  uint dispatch_z;      // 1
-  uint total;           // every vertex of the subdivision (VKS_SCAN_SATURATED: overflow)
+  uint vertex_count;             // min(total, capacity): what a draw of the output may read
+  uint instance_count;           // 1
+  uint first_vertex;             // 0
+  uint first_instance;           // 0
+  uint dispatch_x;               // ceil(vertex_count / (VKS_WORKGROUP_SIZE * items per invocation))
+  uint dispatch_y;               // 1
+  uint dispatch_z;               // 1
+  uint total;                    // every vertex of the subdivision (VKS_SCAN_SATURATED: overflow)
   uint segments_at_depth_limit;  // Recursive (atomic)
   uint segments_behind_camera;   // ScreenFlatness (atomic)
   uint pad0;
@@ -370,31 +370,31 @@ using mat4 = glm::mat4;
 
 // Everything the tessellation passes read besides the points (std430, 384 bytes).
 struct TessParams {
-  vec4 basis_rows[4];     // B row by row, as EvaluatePush::basis_rows
-  vec4 bezier_rows[4];    // Z = M_bezier^-1 B row by row: Bezier point j = sum_r Z[j][r] G_r
+  vec4 basis_rows[4];           // B row by row, as EvaluatePush::basis_rows
+  vec4 bezier_rows[4];          // Z = M_bezier^-1 B row by row: Bezier point j = sum_r Z[j][r] G_r
   mat4 screen_view_projection;  // ScreenFlatness: the camera whose pixels the tolerance is in
-  mat4 view_projection;   // rendering: clip = VP (x, 1)
-  uvec4 gather_offsets;   // gather rule, as EvaluatePush
-  vec4 up;                // tubes, VKS_TESS_FRAME_UP: the up vector (xyz)
-  vec4 color;             // rendering: RGBA
+  mat4 view_projection;         // rendering: clip = VP (x, 1)
+  uvec4 gather_offsets;         // gather rule, as EvaluatePush
+  vec4 up;                      // tubes, VKS_TESS_FRAME_UP: the up vector (xyz)
+  vec4 color;                   // rendering: RGBA
   uint gather_stride;
   uint source_count;
   uint segment_count;
-  uint closed;            // 1: segment S-1 ends where segment 0 starts
-  uint mode;              // VKS_TESS_MODE_*
-  float max_length;       // MaxLength: curve units
-  float tolerance;        // Flatness: curve units; ScreenFlatness: pixels
+  uint closed;               // 1: segment S-1 ends where segment 0 starts
+  uint mode;                 // VKS_TESS_MODE_*
+  float max_length;          // MaxLength: curve units
+  float tolerance;           // Flatness: curve units; ScreenFlatness: pixels
   float fallback_tolerance;  // ScreenFlatness, segments not in front: Flatness in curve units
   float screen_half_width;   // ScreenFlatness: half the viewport, pixels
   float screen_half_height;
-  float min_w;            // ScreenFlatness: in front means every control point's clip w > min_w
-  uint max_level;         // maxTessellationGenerationLevel
-  uint profile_count;     // tubes: R, the cross-section's vertices (3..max_level)
-  uint frame_mode;        // VKS_TESS_FRAME_*
+  float min_w;              // ScreenFlatness: in front means every control point's clip w > min_w
+  uint max_level;           // maxTessellationGenerationLevel
+  uint profile_count;       // tubes: R, the cross-section's vertices (3..max_level)
+  uint frame_mode;          // VKS_TESS_FRAME_*
   uint shared_end_tangent;  // 1: C1 basis; a tube's end ring uses the next segment's start tangent
-  uint tube;              // 1: quad domain, 0: isolines
-  uint piece_lines;       // curves: isolines per patch at most (<= max_level)
-  uint piece_steps;       // tubes: steps along the curve per patch at most (2..max_level)
+  uint tube;                // 1: quad domain, 0: isolines
+  uint piece_lines;         // curves: isolines per patch at most (<= max_level)
+  uint piece_steps;         // tubes: steps along the curve per patch at most (2..max_level)
   uint pad0;
   uint pad1;
 };
@@ -433,7 +433,7 @@ struct TessVertex {
 struct TubeVertex {
   uint segment;  // as TessVertex
   float u;
-  uint around;   // j = 0..R: cross-section vertex j mod R
+  uint around;  // j = 0..R: cross-section vertex j mod R
   float position[3];
   float normal[3];
 };

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "camera.hpp"
-#include "core/track.hpp"
 #include "coaster_layout.h"
+#include "core/track.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
@@ -348,7 +348,8 @@ TEST_F(CoasterTest, every_course_track_renders_with_three_bases) {
   }
 }
 
-TEST_F(CoasterTest, switching_basis_rebuilds_from_the_resident_points_and_bad_switches_change_nothing) {
+TEST_F(CoasterTest,
+       switching_basis_rebuilds_from_the_resident_points_and_bad_switches_change_nothing) {
   Rig rig(context(), showcase(), VkExtent2D{320, 180});
   const std::uint64_t points = rig.curve.uploaded_bytes();
   const std::uint64_t uploaded = context().bytes_uploaded();

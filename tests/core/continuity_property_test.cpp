@@ -53,8 +53,9 @@ struct Case {
 
 // The types with a promised smoothness; Catmull-Rom at several tensions.
 const Case kSmoothCases[] = {
-    {BasisType::CatmullRom, 0.5, 1}, {BasisType::CatmullRom, 0.2, 1}, {BasisType::CatmullRom, 1.5, 1},
-    {BasisType::Hermite, 0.5, 1},    {BasisType::Natural, 0.5, 2},    {BasisType::BSpline, 0.5, 2},
+    {BasisType::CatmullRom, 0.5, 1}, {BasisType::CatmullRom, 0.2, 1},
+    {BasisType::CatmullRom, 1.5, 1}, {BasisType::Hermite, 0.5, 1},
+    {BasisType::Natural, 0.5, 2},    {BasisType::BSpline, 0.5, 2},
 };
 
 // Measures each joint (interior, plus closing when closed) and checks the jumps of order
@@ -91,7 +92,8 @@ TEST(Continuity, c1_types_have_matching_first_derivatives_at_every_joint) {
     for (bool closed : {false, true}) {
       for (const Case& c : kSmoothCases) {
         const std::size_t n = valid_count(c.basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {c.basis, c.tension, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {c.basis, c.tension, closed});
         check_joints(tally, spline, 1, label(c.basis, closed, n, sc.scale, c.tension));
       }
     }
@@ -107,7 +109,8 @@ TEST(Continuity, natural_and_bspline_are_c2_at_every_joint) {
     for (bool closed : {false, true}) {
       for (BasisType basis : {BasisType::Natural, BasisType::BSpline}) {
         const std::size_t n = valid_count(basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {basis, 0.5, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {basis, 0.5, closed});
         check_joints(tally, spline, 2, label(basis, closed, n, sc.scale, 0.5));
       }
     }
@@ -119,15 +122,18 @@ TEST(Continuity, natural_and_bspline_are_c2_at_every_joint) {
 // C2 as well: the periodic system, not the open one, was solved.
 TEST(Continuity, closed_natural_spline_is_c2_at_the_closing_joint) {
   for (std::size_t n : {3u, 4u, 5u, 8u, 25u}) {
-    const auto pts = random_points(static_cast<std::uint32_t>(5000 + n), n, 3.0, Vec3(1.0, 2.0, 3.0));
+    const auto pts =
+        random_points(static_cast<std::uint32_t>(5000 + n), n, 3.0, Vec3(1.0, 2.0, 3.0));
     const vks::Spline spline(pts, {BasisType::Natural, 0.5, true});
     const vks::ReferenceEvaluator ref(spline);
     ASSERT_EQ(ref.segment_count(), n);
     const double mb = reference_magnitude(ref);
     const vks::CurvePoint a = ref.at(n - 1, 1.0), b = ref.at(0, 0.0);
     EXPECT_LE(max_abs(a.position - b.position), 128.0 * kEps * mb) << "n=" << n;
-    EXPECT_LE(max_abs(a.d1 - b.d1), 128.0 * kEps * mb) << "n=" << n << " d1 " << str(a.d1) << " vs " << str(b.d1);
-    EXPECT_LE(max_abs(a.d2 - b.d2), 256.0 * kEps * mb) << "n=" << n << " d2 " << str(a.d2) << " vs " << str(b.d2);
+    EXPECT_LE(max_abs(a.d1 - b.d1), 128.0 * kEps * mb)
+        << "n=" << n << " d1 " << str(a.d1) << " vs " << str(b.d1);
+    EXPECT_LE(max_abs(a.d2 - b.d2), 256.0 * kEps * mb)
+        << "n=" << n << " d2 " << str(a.d2) << " vs " << str(b.d2);
   }
 }
 
@@ -137,7 +143,8 @@ TEST(Continuity, open_natural_spline_has_zero_second_derivative_at_both_ends) {
   Tally tally;
   for (const Scenario& sc : scenarios()) {
     const std::size_t n = valid_count(BasisType::Natural, false, sc.want);
-    const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {BasisType::Natural, 0.5, false});
+    const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                             {BasisType::Natural, 0.5, false});
     const vks::ReferenceEvaluator ref(spline);
     // d2 = 6 (b0 - 2 b1 + b2): three Bezier points, each within a few eps Mb, plus the solve.
     const double tol = 256.0 * kEps * reference_magnitude(ref);
@@ -169,7 +176,8 @@ TEST(Continuity, analyze_continuity_reports_the_promised_order) {
     for (bool closed : {false, true}) {
       for (const Case& c : kSmoothCases) {
         const std::size_t n = valid_count(c.basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {c.basis, c.tension, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {c.basis, c.tension, closed});
         const vks::ContinuityReport report = vks::analyze_continuity(spline);
         const std::size_t segs = spline.segment_count();
         const std::string what = label(c.basis, closed, n, sc.scale, c.tension);
@@ -204,7 +212,8 @@ TEST(Continuity, analyze_continuity_tells_c1_from_g1_from_a_broken_bezier_joint)
     const std::size_t j = 2;
     auto g1_pts = pts;
     g1_pts[3 * j + 1] = g1_pts[3 * j] + 3.0 * (g1_pts[3 * j] - g1_pts[3 * j - 1]);
-    const vks::ContinuityReport g1 = vks::analyze_continuity(vks::Spline(g1_pts, {BasisType::Bezier, 0.5, closed}));
+    const vks::ContinuityReport g1 =
+        vks::analyze_continuity(vks::Spline(g1_pts, {BasisType::Bezier, 0.5, closed}));
     EXPECT_EQ(g1.parametric_order, 0) << g1.summary();
     EXPECT_TRUE(g1.g1) << g1.summary();
     // The jump is |3 (3h) - 3 h| = 6 |h| with h the incoming handle.
@@ -216,12 +225,14 @@ TEST(Continuity, analyze_continuity_tells_c1_from_g1_from_a_broken_bezier_joint)
     Vec3 axis = glm::cross(in, Vec3(0.0, 0.0, 1.0));
     if (glm::length(axis) < 1e-6 * glm::length(in)) axis = glm::cross(in, Vec3(1.0, 0.0, 0.0));
     axis = glm::normalize(axis);
-    const Vec3 w = glm::normalize(glm::cross(axis, in));  // in the turning plane, perpendicular to in
+    const Vec3 w =
+        glm::normalize(glm::cross(axis, in));  // in the turning plane, perpendicular to in
     const double theta = 30.0 * std::numbers::pi / 180.0;
     const Vec3 out = glm::length(in) * (std::cos(theta) * glm::normalize(in) + std::sin(theta) * w);
     auto kink_pts = pts;
     kink_pts[3 * j + 1] = kink_pts[3 * j] + out;
-    const vks::ContinuityReport kink = vks::analyze_continuity(vks::Spline(kink_pts, {BasisType::Bezier, 0.5, closed}));
+    const vks::ContinuityReport kink =
+        vks::analyze_continuity(vks::Spline(kink_pts, {BasisType::Bezier, 0.5, closed}));
     EXPECT_EQ(kink.parametric_order, 0) << kink.summary();
     EXPECT_FALSE(kink.g1) << kink.summary();
     EXPECT_NEAR(kink.joints[j - 1].g1_angle_deg, 30.0, 1e-9) << kink.summary();
@@ -243,8 +254,9 @@ TEST(Continuity, generic_bezier_is_reported_c0_and_not_g1) {
   for (bool closed : {false, true}) {
     for (std::size_t segs : {2u, 4u, 9u}) {
       const std::size_t n = closed ? 3 * segs : 3 * segs + 1;
-      const vks::Spline spline(random_points(static_cast<std::uint32_t>(7000 + n), n, 2.0, Vec3(0.0)),
-                               {BasisType::Bezier, 0.5, closed});
+      const vks::Spline spline(
+          random_points(static_cast<std::uint32_t>(7000 + n), n, 2.0, Vec3(0.0)),
+          {BasisType::Bezier, 0.5, closed});
       const vks::ContinuityReport report = vks::analyze_continuity(spline);
       ASSERT_EQ(report.joints.size(), closed ? segs : segs - 1);
       EXPECT_EQ(report.parametric_order, 0) << report.summary();
@@ -258,10 +270,12 @@ TEST(Continuity, generic_bezier_is_reported_c0_and_not_g1) {
 // tangent (a cusp): analyze_continuity reports a zero tangent there and so not G1, although
 // the parametric order is still 2.
 TEST(Continuity, bspline_with_triple_point_is_c2_but_not_g1) {
-  std::vector<Vec3> pts = {{0, 0, 0}, {1, 2, 0}, {2, 0, 1}, {2, 0, 1}, {2, 0, 1}, {4, 1, 0}, {5, 3, 2}};
+  std::vector<Vec3> pts = {{0, 0, 0}, {1, 2, 0}, {2, 0, 1}, {2, 0, 1},
+                           {2, 0, 1}, {4, 1, 0}, {5, 3, 2}};
   const vks::Spline spline(pts, {BasisType::BSpline, 0.5, false});
   const vks::ReferenceEvaluator ref(spline);
-  // Segment 1 uses p1, p2, p3, p4 = p1, q, q, q: its end is (q + 4q + q) / 6 = q, tangent (q - q)/2.
+  // Segment 1 uses p1, p2, p3, p4 = p1, q, q, q: its end is (q + 4q + q) / 6 = q, tangent (q -
+  // q)/2.
   EXPECT_LE(max_abs(ref.at(1, 1.0).position - Vec3(2, 0, 1)), 64.0 * kEps * 5.0);
   EXPECT_LE(max_abs(ref.at(1, 1.0).d1), 128.0 * kEps * 5.0);
   const vks::ContinuityReport report = vks::analyze_continuity(spline);
@@ -284,7 +298,8 @@ TEST(Continuity, analyze_continuity_order_is_invariant_under_translation) {
       const int expected = basis == BasisType::CatmullRom ? 1 : 2;
       EXPECT_EQ(report.parametric_order, expected)
           << vks::basis_name(basis) << " offset " << offset << ": " << report.summary();
-      EXPECT_TRUE(report.g1) << vks::basis_name(basis) << " offset " << offset << ": " << report.summary();
+      EXPECT_TRUE(report.g1) << vks::basis_name(basis) << " offset " << offset << ": "
+                             << report.summary();
     }
   }
 }
@@ -294,19 +309,23 @@ TEST(Continuity, analyze_continuity_order_is_invariant_under_translation) {
 // a kinked Bezier, and a single open segment has no joints.
 TEST(Continuity, summary_names_the_measured_continuity) {
   const auto pts = random_points(9001, 8, 1.0, Vec3(0.0));
-  const std::string natural = vks::analyze_continuity(vks::Spline(pts, {BasisType::Natural, 0.5, false})).summary();
+  const std::string natural =
+      vks::analyze_continuity(vks::Spline(pts, {BasisType::Natural, 0.5, false})).summary();
   EXPECT_EQ(natural, "C2, G1");
-  const std::string cr = vks::analyze_continuity(vks::Spline(pts, {BasisType::CatmullRom, 0.5, false})).summary();
+  const std::string cr =
+      vks::analyze_continuity(vks::Spline(pts, {BasisType::CatmullRom, 0.5, false})).summary();
   EXPECT_EQ(cr.rfind("C1 (not C2: worst second-derivative jump ", 0), 0u) << cr;
   EXPECT_NE(cr.find(", G1"), std::string::npos) << cr;
-  const std::vector<Vec3> corner = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {3, 2, 0}, {3, 3, 0}};
-  const vks::ContinuityReport kinked = vks::analyze_continuity(vks::Spline(corner, {BasisType::Bezier, 0.5, false}));
+  const std::vector<Vec3> corner = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0},
+                                    {3, 1, 0}, {3, 2, 0}, {3, 3, 0}};
+  const vks::ContinuityReport kinked =
+      vks::analyze_continuity(vks::Spline(corner, {BasisType::Bezier, 0.5, false}));
   EXPECT_NEAR(kinked.worst_g1_deg, 90.0, 1e-9);
   const std::string k = kinked.summary();
   EXPECT_EQ(k.rfind("C0 (not C1: worst first-derivative jump ", 0), 0u) << k;
   EXPECT_NE(k.find("not G1 (worst tangent angle 90 deg"), std::string::npos) << k;
-  const vks::ContinuityReport one =
-      vks::analyze_continuity(vks::Spline({{0, 0, 0}, {1, 1, 0}, {2, 1, 0}, {3, 0, 0}}, {BasisType::Bezier, 0.5, false}));
+  const vks::ContinuityReport one = vks::analyze_continuity(
+      vks::Spline({{0, 0, 0}, {1, 1, 0}, {2, 1, 0}, {3, 0, 0}}, {BasisType::Bezier, 0.5, false}));
   EXPECT_TRUE(one.joints.empty());
   EXPECT_EQ(one.summary().rfind("one segment", 0), 0u) << one.summary();
 }

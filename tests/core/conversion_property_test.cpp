@@ -73,13 +73,16 @@ double inf_norm(const glm::dmat4& m) {
   return out;
 }
 
-double condition(const glm::dmat4& m) { return inf_norm(m) * inf_norm(glm::inverse(m)); }
+double condition(const glm::dmat4& m) {
+  return inf_norm(m) * inf_norm(glm::inverse(m));
+}
 
 // The exact Bezier-point form of the basis matrix, from its definition (independent of
 // conversion.cpp): Mbez^-1 = [[0,0,0,1],[0,0,1/3,1],[0,1/3,2/3,1],[1,1,1,1]] (rows).
 glm::dmat4 bezier_inverse_rows() {
   glm::dmat4 m(0.0);
-  const double rows[4][4] = {{0, 0, 0, 1}, {0, 0, 1.0 / 3.0, 1}, {0, 1.0 / 3.0, 2.0 / 3.0, 1}, {1, 1, 1, 1}};
+  const double rows[4][4] = {
+      {0, 0, 0, 1}, {0, 0, 1.0 / 3.0, 1}, {0, 1.0 / 3.0, 2.0 / 3.0, 1}, {1, 1, 1, 1}};
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 4; ++j) m[j][i] = rows[i][j];
   }
@@ -130,7 +133,8 @@ void check_round_trips(Tally& tally, std::mt19937& rng, const Case& c, double ka
 TEST(Conversion, bezier_matrix_inverse_is_the_known_matrix) {
   const glm::dmat4 prod = vks::basis_matrix(BasisType::Bezier) * bezier_inverse_rows();
   for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) EXPECT_NEAR(prod[c][r], c == r ? 1.0 : 0.0, 16.0 * kEps) << r << "," << c;
+    for (int r = 0; r < 4; ++r)
+      EXPECT_NEAR(prod[c][r], c == r ? 1.0 : 0.0, 16.0 * kEps) << r << "," << c;
   }
 }
 
@@ -142,7 +146,8 @@ TEST(Conversion, to_bezier_then_from_bezier_round_trips) {
   for (const Case& c : kInvertibleCases) {
     const glm::dmat4 b = vks::basis_matrix(c.basis, c.tension);
     const glm::dmat4 p = bezier_inverse_rows() * b;  // G -> Z
-    tally.check(std::abs(glm::determinant(b)) > 0.0, [&] { return label(c) + " has a zero determinant"; });
+    tally.check(std::abs(glm::determinant(b)) > 0.0,
+                [&] { return label(c) + " has a zero determinant"; });
     check_round_trips(tally, rng, c, condition(p), "bezier",
                       [&](const Segment& g) { return vks::from_bezier(b, vks::to_bezier(b, g)); });
   }
@@ -179,7 +184,8 @@ TEST(Conversion, matrix_route_and_geometric_route_give_the_same_bezier_points) {
             const Segment g = spline.geometry(k);
             const Segment via_matrix = vks::to_bezier(b, g);
             const Segment via_geometry = spline.bezier(k);
-            const double tol = 64.0 * kEps * std::max(product_magnitude(p, g), max_abs_of(via_geometry));
+            const double tol =
+                64.0 * kEps * std::max(product_magnitude(p, g), max_abs_of(via_geometry));
             for (std::size_t r = 0; r < 4; ++r) {
               std::ostringstream what;
               what << label(c) << (closed ? " closed" : " open") << " n=" << n << " scale=" << scale
@@ -206,7 +212,8 @@ TEST(Conversion, evaluate_matrix_form_equals_de_casteljau_on_the_bezier_form) {
     for (bool closed : {false, true}) {
       for (double scale : {1e-3, 1.0, 1e4}) {
         const std::size_t n = valid_count(c.basis, closed, 10);
-        const vks::Spline spline(random_points(seed++, n, scale, Vec3(0.0)), {c.basis, c.tension, closed});
+        const vks::Spline spline(random_points(seed++, n, scale, Vec3(0.0)),
+                                 {c.basis, c.tension, closed});
         const glm::dmat4 b = vks::basis_matrix(c.basis, c.tension);
         for (std::size_t k = 0; k < spline.segment_count(); ++k) {
           const Segment g = spline.geometry(k);
@@ -218,7 +225,8 @@ TEST(Conversion, evaluate_matrix_form_equals_de_casteljau_on_the_bezier_form) {
             const vks::CurvePoint m = vks::evaluate_matrix_form(b, g, u);
             const vks::CurvePoint d = vks::de_casteljau(z, u);
             std::ostringstream what;
-            what << label(c) << (closed ? " closed" : " open") << " scale=" << scale << " seg " << k << " u=" << u;
+            what << label(c) << (closed ? " closed" : " open") << " scale=" << scale << " seg " << k
+                 << " u=" << u;
             check_near(tally, m.position, d.position, tol, what.str() + " position");
             check_near(tally, m.d1, d.d1, 3.0 * tol, what.str() + " d1");
             check_near(tally, m.d2, d.d2, 6.0 * tol, what.str() + " d2");
@@ -259,7 +267,8 @@ TEST(Conversion, catmull_rom_with_nonzero_tension_is_invertible_with_determinant
   for (double s : {1e-3, 0.1, 0.25, 0.5, 1.0, 2.0, -0.5}) {
     const glm::dmat4 b = vks::basis_matrix(BasisType::CatmullRom, s);
     // GLM's cofactor determinant: sums of products of entries of magnitude <= 3 max(1, |s|).
-    EXPECT_NEAR(glm::determinant(b), s * s, 64.0 * kEps * std::pow(3.0 * std::max(1.0, std::abs(s)), 4.0))
+    EXPECT_NEAR(glm::determinant(b), s * s,
+                64.0 * kEps * std::pow(3.0 * std::max(1.0, std::abs(s)), 4.0))
         << "tension " << s;
     EXPECT_TRUE(vks::from_bezier(b, z).has_value()) << "tension " << s;
     EXPECT_TRUE(vks::from_power(b, z).has_value()) << "tension " << s;
@@ -278,11 +287,12 @@ TEST(Conversion, from_bezier_answers_for_every_nonsingular_catmull_rom) {
     EXPECT_LT(condition(b), 100.0 / s) << "tension " << s;
     const Segment g = random_segment(rng, 1.0);
     const std::optional<Segment> back = vks::from_bezier(b, vks::to_bezier(b, g));
-    EXPECT_TRUE(back.has_value()) << "tension " << s << " (det " << glm::determinant(b) << ", kappa "
-                                  << condition(b) << ") was called singular";
+    EXPECT_TRUE(back.has_value()) << "tension " << s << " (det " << glm::determinant(b)
+                                  << ", kappa " << condition(b) << ") was called singular";
     if (!back) continue;
     for (std::size_t r = 0; r < 4; ++r) {
-      EXPECT_LE(max_abs((*back)[r] - g[r]), 64.0 * kEps * kappa * max_abs_of(g)) << "tension " << s << " row " << r;
+      EXPECT_LE(max_abs((*back)[r] - g[r]), 64.0 * kEps * kappa * max_abs_of(g))
+          << "tension " << s << " row " << r;
     }
     EXPECT_TRUE(vks::from_power(b, vks::to_power(b, g)).has_value()) << "tension " << s;
   }
@@ -342,8 +352,9 @@ TEST(Conversion, cyclic_tridiagonal_solver_satisfies_its_equations) {
           const double diag = std::abs(a[i]) + std::abs(c[i]) + margin(rng);
           b[i] = coin(rng) < 0.3 ? -diag : diag;
         }
-        const auto d = random_points(static_cast<std::uint32_t>(n * 13 + static_cast<std::size_t>(trial)), n, scale,
-                                     Vec3(0.0));
+        const auto d =
+            random_points(static_cast<std::uint32_t>(n * 13 + static_cast<std::size_t>(trial)), n,
+                          scale, Vec3(0.0));
         const auto x = vks::solve_cyclic_tridiagonal(a, b, c, d);
         ASSERT_EQ(x.size(), n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -370,7 +381,8 @@ TEST(Conversion, natural_tangents_satisfy_the_natural_spline_equations) {
     for (std::size_t n : {2u, 3u, 4u, 5u, 9u, 64u}) {
       if (closed && n < 3) continue;
       for (double scale : {1e-3, 1.0, 1e5}) {
-        const auto p = random_points(static_cast<std::uint32_t>(n * 31), n, scale, Vec3(0.5 * scale));
+        const auto p =
+            random_points(static_cast<std::uint32_t>(n * 31), n, scale, Vec3(0.5 * scale));
         const auto dd = vks::natural_tangents(p, closed);
         ASSERT_EQ(dd.size(), n);
         const double mag = 6.0 * max_abs_of(dd) + 6.0 * max_abs_of(p);
@@ -391,7 +403,8 @@ TEST(Conversion, natural_tangents_satisfy_the_natural_spline_equations) {
             rhs = 3.0 * (p[i + 1] - p[i - 1]);
           }
           check_near(tally, lhs, rhs, 32.0 * kEps * mag,
-                     std::string(closed ? "closed" : "open") + " n=" + std::to_string(n) + " row " + std::to_string(i));
+                     std::string(closed ? "closed" : "open") + " n=" + std::to_string(n) + " row " +
+                         std::to_string(i));
         }
       }
     }
@@ -429,8 +442,8 @@ TEST(Conversion, at_global_agrees_with_at_and_clamps) {
           const vks::CurvePoint g = ref.at_global(t);
           const vks::CurvePoint l = ref.at(k, u);
           tally.check(g.position == l.position && g.d1 == l.d1 && g.d2 == l.d2, [&] {
-            return what + " at_global(" + std::to_string(t) + ") differs from at(" + std::to_string(k) + ", " +
-                   std::to_string(u) + ")";
+            return what + " at_global(" + std::to_string(t) + ") differs from at(" +
+                   std::to_string(k) + ", " + std::to_string(u) + ")";
           });
         }
         for (int i = 0; i < 8; ++i) {
@@ -440,19 +453,27 @@ TEST(Conversion, at_global_agrees_with_at_and_clamps) {
           // t - k rounds by at most eps * (k + 1); the position moves by speed times that.
           const double tol = speed * kEps * (count + 1.0) + 32.0 * kEps * mag;
           const std::size_t kk = static_cast<std::size_t>(std::floor(t));
-          check_near(tally, ref.at_global(t).position, ref.at(kk, t - static_cast<double>(kk)).position, 32.0 * kEps * mag,
+          check_near(tally, ref.at_global(t).position,
+                     ref.at(kk, t - static_cast<double>(kk)).position, 32.0 * kEps * mag,
                      what + " at_global vs at(floor t, t - floor t)");
-          check_near(tally, ref.at_global(t).position, ref.at(k, u).position, tol, what + " at_global(k + u)");
+          check_near(tally, ref.at_global(t).position, ref.at(k, u).position, tol,
+                     what + " at_global(k + u)");
         }
       }
       const Vec3 end = ref.at(segs - 1, 1.0).position;
       const Vec3 start = ref.at(0, 0.0).position;
-      tally.check(ref.at_global(count).position == end, [&] { return what + " t = segments is not the last point"; });
-      tally.check(ref.at_global(count + 0.5).position == end, [&] { return what + " t > segments not clamped"; });
-      tally.check(ref.at_global(1e9).position == end, [&] { return what + " t = 1e9 not clamped"; });
-      tally.check(ref.at_global(-0.25).position == start, [&] { return what + " t < 0 not clamped"; });
-      tally.check(ref.at_global(-1e9).position == start, [&] { return what + " t = -1e9 not clamped"; });
-      tally.check(ref.at_global(0.0).position == start, [&] { return what + " t = 0 is not the first point"; });
+      tally.check(ref.at_global(count).position == end,
+                  [&] { return what + " t = segments is not the last point"; });
+      tally.check(ref.at_global(count + 0.5).position == end,
+                  [&] { return what + " t > segments not clamped"; });
+      tally.check(ref.at_global(1e9).position == end,
+                  [&] { return what + " t = 1e9 not clamped"; });
+      tally.check(ref.at_global(-0.25).position == start,
+                  [&] { return what + " t < 0 not clamped"; });
+      tally.check(ref.at_global(-1e9).position == start,
+                  [&] { return what + " t = -1e9 not clamped"; });
+      tally.check(ref.at_global(0.0).position == start,
+                  [&] { return what + " t = 0 is not the first point"; });
     }
   }
   tally.finish();

@@ -140,8 +140,10 @@ TEST(Interpolation, catmull_rom_tangent_is_tension_times_neighbour_chord) {
       const Vec3 t2 = s * (p3 - p1);
       // d1 = 3 (b1 - b0): cancellation of Bezier points of magnitude Mb.
       const double tol_ref = 64.0 * kEps * std::max(reference_magnitude(ref), max_abs(t1));
-      check_near(tally, ref.at(k, 0.0).d1, t1, tol_ref, what + " ref d1 u=0 seg " + std::to_string(k));
-      check_near(tally, ref.at(k, 1.0).d1, t2, tol_ref, what + " ref d1 u=1 seg " + std::to_string(k));
+      check_near(tally, ref.at(k, 0.0).d1, t1, tol_ref,
+                 what + " ref d1 u=0 seg " + std::to_string(k));
+      check_near(tally, ref.at(k, 1.0).d1, t2, tol_ref,
+                 what + " ref d1 u=1 seg " + std::to_string(k));
       const Segment g = spline.geometry(k);
       const double tol_mat = 64.0 * kEps * matrix_magnitude(b, g);
       check_near(tally, vks::evaluate_matrix_form(b, g, 0.0).d1, t1, tol_mat,

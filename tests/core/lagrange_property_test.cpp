@@ -131,8 +131,10 @@ TEST(Lagrange, lagrange_overshoots_runge_data_where_catmull_rom_and_natural_stay
       const double want_x = offset.x + scale * (-1.0 + 2.0 * t / 14.0);
       worst_x = std::max(worst_x, std::abs(p.x - want_x));
     }
-    EXPECT_GT(lag.hi, y_hi + 3.0 * height) << "scale " << scale << ": Lagrange max " << lag.hi << " at t=" << lag.t_hi;
-    EXPECT_LT(lag.lo, y_lo - 0.5 * height) << "scale " << scale << ": Lagrange min " << lag.lo << " at t=" << lag.t_lo;
+    EXPECT_GT(lag.hi, y_hi + 3.0 * height)
+        << "scale " << scale << ": Lagrange max " << lag.hi << " at t=" << lag.t_hi;
+    EXPECT_LT(lag.lo, y_lo - 0.5 * height)
+        << "scale " << scale << ": Lagrange min " << lag.lo << " at t=" << lag.t_lo;
     // The oscillation lives near the ends, in the first or last interval.
     EXPECT_TRUE(lag.t_hi < 1.0 || lag.t_hi > 13.0) << "max at t=" << lag.t_hi;
     EXPECT_TRUE(lag.t_lo < 2.0 || lag.t_lo > 12.0) << "min at t=" << lag.t_lo;
@@ -150,10 +152,10 @@ TEST(Lagrange, lagrange_overshoots_runge_data_where_catmull_rom_and_natural_stay
           cubic.add(ref.at(k, u).position.y, static_cast<double>(k) + u);
         }
       }
-      EXPECT_LE(cubic.hi, y_hi + 0.02 * height)
-          << vks::basis_name(basis) << " scale " << scale << ": max " << cubic.hi << " at t=" << cubic.t_hi;
-      EXPECT_GE(cubic.lo, y_lo - 0.02 * height)
-          << vks::basis_name(basis) << " scale " << scale << ": min " << cubic.lo << " at t=" << cubic.t_lo;
+      EXPECT_LE(cubic.hi, y_hi + 0.02 * height) << vks::basis_name(basis) << " scale " << scale
+                                                << ": max " << cubic.hi << " at t=" << cubic.t_hi;
+      EXPECT_GE(cubic.lo, y_lo - 0.02 * height) << vks::basis_name(basis) << " scale " << scale
+                                                << ": min " << cubic.lo << " at t=" << cubic.t_lo;
     }
   }
 }
@@ -171,7 +173,8 @@ TEST(Lagrange, lagrange_is_global_where_catmull_rom_bspline_and_bezier_are_local
   // Lagrange: away from the nodes every interval moves.
   for (std::size_t j = 0; j + 1 < n; ++j) {
     const double t = static_cast<double>(j) + 0.5;
-    const double d = max_abs(vks::lagrange_interpolate(bumped, t) - vks::lagrange_interpolate(pts, t));
+    const double d =
+        max_abs(vks::lagrange_interpolate(bumped, t) - vks::lagrange_interpolate(pts, t));
     EXPECT_GT(d, 1e-6) << "Lagrange interval " << j << " did not move";
   }
 
@@ -184,11 +187,14 @@ TEST(Lagrange, lagrange_is_global_where_catmull_rom_bspline_and_bezier_are_local
       const bool uses = basis == BasisType::Bezier ? (3 * k <= moved && moved <= 3 * k + 3)
                                                    : (k <= moved && moved <= k + 3);
       double d = 0.0;
-      for (double u : {0.1, 0.5, 0.9}) d = std::max(d, max_abs(a.at(k, u).position - b.at(k, u).position));
+      for (double u : {0.1, 0.5, 0.9})
+        d = std::max(d, max_abs(a.at(k, u).position - b.at(k, u).position));
       if (uses) {
-        EXPECT_GT(d, 1e-6) << vks::basis_name(basis) << " segment " << k << " uses the point but did not move";
+        EXPECT_GT(d, 1e-6) << vks::basis_name(basis) << " segment " << k
+                           << " uses the point but did not move";
       } else {
-        EXPECT_EQ(d, 0.0) << vks::basis_name(basis) << " segment " << k << " does not use the point but moved";
+        EXPECT_EQ(d, 0.0) << vks::basis_name(basis) << " segment " << k
+                          << " does not use the point but moved";
       }
     }
   }

@@ -14,13 +14,12 @@
 // magnitude <= ~3 with data of magnitude M: each is within ~10 eps M' of the exact cubic,
 // where M' sums |weight| |data|; comparisons allow 64 eps times the larger such magnitude.
 #define GLM_ENABLE_EXPERIMENTAL
-#include <glm/gtx/spline.hpp>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <glm/gtx/spline.hpp>
 #include <glm/vec4.hpp>
 #include <string>
 #include <vector>
@@ -53,7 +52,8 @@ Vec3 oracle_position(const vks::Spline& spline, std::size_t k, double u) {
   const double v = 1.0 - u;
   switch (spline.spec().basis) {
     case BasisType::CatmullRom:
-      return glm::hermite(at(k + 1), s * (at(k + 2) - at(k)), at(k + 2), s * (at(k + 3) - at(k + 1)), u);
+      return glm::hermite(at(k + 1), s * (at(k + 2) - at(k)), at(k + 2),
+                          s * (at(k + 3) - at(k + 1)), u);
     case BasisType::Hermite:
       return glm::hermite(at(2 * k), at(2 * k + 1), at(2 * k + 2), at(2 * k + 3), u);
     case BasisType::Natural: {
@@ -61,11 +61,12 @@ Vec3 oracle_position(const vks::Spline& spline, std::size_t k, double u) {
       return glm::hermite(pts[k], d[k], pts[(k + 1) % n], d[(k + 1) % n], u);
     }
     case BasisType::Bezier:
-      return v * v * v * at(3 * k) + 3.0 * u * v * v * at(3 * k + 1) + 3.0 * u * u * v * at(3 * k + 2) +
-             u * u * u * at(3 * k + 3);
+      return v * v * v * at(3 * k) + 3.0 * u * v * v * at(3 * k + 1) +
+             3.0 * u * u * v * at(3 * k + 2) + u * u * u * at(3 * k + 3);
     case BasisType::BSpline:
       return (v * v * v * at(k) + (3.0 * u * u * u - 6.0 * u * u + 4.0) * at(k + 1) +
-              (-3.0 * u * u * u + 3.0 * u * u + 3.0 * u + 1.0) * at(k + 2) + u * u * u * at(k + 3)) /
+              (-3.0 * u * u * u + 3.0 * u * u + 3.0 * u + 1.0) * at(k + 2) +
+              u * u * u * at(k + 3)) /
              6.0;
   }
   return Vec3(0.0);
@@ -74,7 +75,8 @@ Vec3 oracle_position(const vks::Spline& spline, std::size_t k, double u) {
 // The largest data magnitude the oracle reads for segment k (points, and tangents scaled).
 double oracle_magnitude(const vks::Spline& spline) {
   double m = max_abs_of(spline.points()) * std::max(1.0, 3.0 * std::abs(spline.spec().tension));
-  if (spline.spec().basis == BasisType::Natural) m = std::max(m, max_abs_of(spline.natural_tangents()));
+  if (spline.spec().basis == BasisType::Natural)
+    m = std::max(m, max_abs_of(spline.natural_tangents()));
   return m;
 }
 
@@ -85,9 +87,9 @@ void check_against_oracle(Tally& tally, const vks::Spline& spline, const glm::dm
   const vks::ReferenceEvaluator ref(spline);
   for (std::size_t k = 0; k < ref.segment_count(); ++k) {
     const Segment g = spline.geometry(k);
-    const double tol = 64.0 * kEps *
-                       std::max({reference_magnitude(ref), matrix_magnitude(b, g),
-                                 oracle_magnitude(spline)});
+    const double tol =
+        64.0 * kEps *
+        std::max({reference_magnitude(ref), matrix_magnitude(b, g), oracle_magnitude(spline)});
     const std::string seg = what + " seg " + std::to_string(k);
     for (double u : u_samples(u_seed)) {
       const Vec3 want = oracle_position(spline, k, u);
@@ -115,10 +117,11 @@ TEST(Oracle, reference_catmull_rom_matches_glm_catmull_rom) {
       const double tol = 64.0 * kEps * std::max(reference_magnitude(ref), 2.0 * max_abs_of(pts));
       for (std::size_t k = 0; k < ref.segment_count(); ++k) {
         for (double u : u_samples(sc.seed + static_cast<std::uint32_t>(k))) {
-          const Vec3 want = glm::catmullRom(pts[k % n], pts[(k + 1) % n], pts[(k + 2) % n], pts[(k + 3) % n], u);
+          const Vec3 want =
+              glm::catmullRom(pts[k % n], pts[(k + 1) % n], pts[(k + 2) % n], pts[(k + 3) % n], u);
           check_near(tally, ref.at(k, u).position, want, tol,
-                     label(BasisType::CatmullRom, closed, n, sc.scale, 0.5) + " seg " + std::to_string(k) +
-                         " u=" + std::to_string(u));
+                     label(BasisType::CatmullRom, closed, n, sc.scale, 0.5) + " seg " +
+                         std::to_string(k) + " u=" + std::to_string(u));
         }
       }
     }
@@ -142,8 +145,8 @@ TEST(Oracle, matrix_form_catmull_rom_matches_glm_catmull_rom) {
         for (double u : u_samples(sc.seed + static_cast<std::uint32_t>(k))) {
           const Vec3 want = glm::catmullRom(g[0], g[1], g[2], g[3], u);
           check_near(tally, vks::evaluate_matrix_form(b, g, u).position, want, tol,
-                     label(BasisType::CatmullRom, closed, n, sc.scale, 0.5) + " seg " + std::to_string(k) +
-                         " u=" + std::to_string(u));
+                     label(BasisType::CatmullRom, closed, n, sc.scale, 0.5) + " seg " +
+                         std::to_string(k) + " u=" + std::to_string(u));
         }
       }
     }
@@ -168,9 +171,11 @@ TEST(Oracle, catmull_rom_weights_match_glm_weights) {
   }
   // The matrix itself: column j holds the power coefficients (u^3, u^2, u, 1) of GLM's
   // weight f_j+1 / 2: (-1, 2, -1, 0), (3, -5, 0, 2), (-3, 4, 1, 0), (1, -1, 0, 0), halved.
-  const double rows[4][4] = {{-0.5, 1.5, -1.5, 0.5}, {1.0, -2.5, 2.0, -0.5}, {-0.5, 0.0, 0.5, 0.0}, {0.0, 1.0, 0.0, 0.0}};
+  const double rows[4][4] = {
+      {-0.5, 1.5, -1.5, 0.5}, {1.0, -2.5, 2.0, -0.5}, {-0.5, 0.0, 0.5, 0.0}, {0.0, 1.0, 0.0, 0.0}};
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) EXPECT_NEAR(b[j][i], rows[i][j], 4.0 * kEps) << "B(0.5) row " << i << " column " << j;
+    for (int j = 0; j < 4; ++j)
+      EXPECT_NEAR(b[j][i], rows[i][j], 4.0 * kEps) << "B(0.5) row " << i << " column " << j;
   }
 }
 
@@ -179,11 +184,11 @@ TEST(Oracle, catmull_rom_weights_match_glm_weights) {
 TEST(Oracle, catmull_rom_matrix_is_hermite_matrix_times_tangent_map) {
   const glm::dmat4 h = vks::basis_matrix(BasisType::Hermite);
   for (double s : {0.0, 0.25, 0.5, 1.0, 2.0, -0.5}) {
-    glm::dmat4 t(0.0);  // t[col][row]
-    t[1][0] = 1.0;                 // row 0: p1
-    t[2][1] = 1.0;                 // row 1: p2
-    t[0][2] = -s, t[2][2] = s;     // row 2: s (p2 - p0)
-    t[1][3] = -s, t[3][3] = s;     // row 3: s (p3 - p1)
+    glm::dmat4 t(0.0);          // t[col][row]
+    t[1][0] = 1.0;              // row 0: p1
+    t[2][1] = 1.0;              // row 1: p2
+    t[0][2] = -s, t[2][2] = s;  // row 2: s (p2 - p0)
+    t[1][3] = -s, t[3][3] = s;  // row 3: s (p3 - p1)
     const glm::dmat4 want = h * t;
     const glm::dmat4 got = vks::basis_matrix(BasisType::CatmullRom, s);
     for (int i = 0; i < 4; ++i) {
@@ -203,7 +208,8 @@ TEST(Oracle, catmull_rom_of_any_tension_matches_glm_hermite) {
     for (bool closed : {false, true}) {
       for (double s : kTensions) {
         const std::size_t n = valid_count(BasisType::CatmullRom, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {BasisType::CatmullRom, s, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {BasisType::CatmullRom, s, closed});
         check_against_oracle(tally, spline, vks::basis_matrix(BasisType::CatmullRom, s),
                              label(BasisType::CatmullRom, closed, n, sc.scale, s), sc.seed + 3);
       }
@@ -217,11 +223,13 @@ TEST(Oracle, catmull_rom_of_any_tension_matches_glm_hermite) {
 // solved tangents; Bezier equals the Bernstein form; B-spline the B-spline basis functions.
 TEST(Oracle, every_basis_matches_its_independent_oracle) {
   Tally tally;
-  for (BasisType basis : {BasisType::Hermite, BasisType::Natural, BasisType::Bezier, BasisType::BSpline}) {
+  for (BasisType basis :
+       {BasisType::Hermite, BasisType::Natural, BasisType::Bezier, BasisType::BSpline}) {
     for (const Scenario& sc : scenarios()) {
       for (bool closed : {false, true}) {
         const std::size_t n = valid_count(basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {basis, 0.5, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {basis, 0.5, closed});
         check_against_oracle(tally, spline, vks::basis_matrix(basis),
                              label(basis, closed, n, sc.scale, 0.0), sc.seed + 5);
       }
@@ -238,27 +246,30 @@ TEST(Oracle, to_power_coefficients_evaluate_to_the_reference_via_glm_cubic) {
     BasisType basis;
     double tension;
   };
-  const Case cases[] = {{BasisType::Hermite, 0.5},    {BasisType::Natural, 0.5},    {BasisType::Bezier, 0.5},
-                        {BasisType::BSpline, 0.5},    {BasisType::CatmullRom, 0.5}, {BasisType::CatmullRom, 1.0},
+  const Case cases[] = {{BasisType::Hermite, 0.5},    {BasisType::Natural, 0.5},
+                        {BasisType::Bezier, 0.5},     {BasisType::BSpline, 0.5},
+                        {BasisType::CatmullRom, 0.5}, {BasisType::CatmullRom, 1.0},
                         {BasisType::CatmullRom, 0.0}};
   for (const Case& c : cases) {
     for (const Scenario& sc : scenarios()) {
       for (bool closed : {false, true}) {
         const std::size_t n = valid_count(c.basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {c.basis, c.tension, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {c.basis, c.tension, closed});
         const vks::ReferenceEvaluator ref(spline);
         const glm::dmat4 b = vks::basis_matrix(c.basis, c.tension);
         for (std::size_t k = 0; k < ref.segment_count(); ++k) {
           const Segment g = spline.geometry(k);
           const Segment pw = vks::to_power(b, g);
           const double mag = std::max(matrix_magnitude(b, g), reference_magnitude(ref));
-          const std::string what = label(c.basis, closed, n, sc.scale, c.tension) + " seg " + std::to_string(k);
+          const std::string what =
+              label(c.basis, closed, n, sc.scale, c.tension) + " seg " + std::to_string(k);
           for (double u : u_samples(sc.seed + 9)) {
             const vks::CurvePoint r = ref.at(k, u);
-            check_near(tally, glm::cubic(pw[0], pw[1], pw[2], pw[3], u), r.position, 64.0 * kEps * mag,
-                       what + " position u=" + std::to_string(u));
-            check_near(tally, glm::cubic(Vec3(0.0), 3.0 * pw[0], 2.0 * pw[1], pw[2], u), r.d1, 192.0 * kEps * mag,
-                       what + " d1 u=" + std::to_string(u));
+            check_near(tally, glm::cubic(pw[0], pw[1], pw[2], pw[3], u), r.position,
+                       64.0 * kEps * mag, what + " position u=" + std::to_string(u));
+            check_near(tally, glm::cubic(Vec3(0.0), 3.0 * pw[0], 2.0 * pw[1], pw[2], u), r.d1,
+                       192.0 * kEps * mag, what + " d1 u=" + std::to_string(u));
           }
         }
       }
@@ -284,7 +295,8 @@ TEST(Oracle, reference_derivatives_match_central_finite_differences) {
     for (const Scenario& sc : scenarios()) {
       for (bool closed : {false, true}) {
         const std::size_t n = valid_count(basis, closed, sc.want);
-        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset), {basis, 0.5, closed});
+        const vks::Spline spline(random_points(sc.seed, n, sc.scale, sc.offset),
+                                 {basis, 0.5, closed});
         const vks::ReferenceEvaluator ref(spline);
         for (std::size_t k = 0; k < ref.segment_count(); ++k) {
           const Segment& z = ref.bezier(k);
@@ -292,12 +304,14 @@ TEST(Oracle, reference_derivatives_match_central_finite_differences) {
           const double third = max_abs(6.0 * (z[3] - 3.0 * z[2] + 3.0 * z[1] - z[0]));
           const double tol1 = h1 * h1 / 6.0 * third * (1.0 + 1e-6) + e / h1;
           const double tol2 = 4.0 * e / (h2 * h2);
-          const std::string what = label(basis, closed, n, sc.scale, 0.5) + " seg " + std::to_string(k);
+          const std::string what =
+              label(basis, closed, n, sc.scale, 0.5) + " seg " + std::to_string(k);
           for (double u : {0.02, 0.1, 0.25, 0.5, 0.6, 0.9, 0.98}) {
             const vks::CurvePoint c = ref.at(k, u);
             const Vec3 fd1 = (ref.at(k, u + h1).position - ref.at(k, u - h1).position) / (2.0 * h1);
             const Vec3 fd2 =
-                (ref.at(k, u + h2).position - 2.0 * c.position + ref.at(k, u - h2).position) / (h2 * h2);
+                (ref.at(k, u + h2).position - 2.0 * c.position + ref.at(k, u - h2).position) /
+                (h2 * h2);
             check_near(tally, c.d1, fd1, tol1, what + " d1 u=" + std::to_string(u));
             check_near(tally, c.d2, fd2, tol2, what + " d2 u=" + std::to_string(u));
           }
@@ -327,13 +341,14 @@ TEST(Oracle, matrix_form_derivatives_match_central_finite_differences) {
         const double tol2 = 4.0 * e / (h2 * h2);
         for (double u : {0.02, 0.3, 0.5, 0.97}) {
           const vks::CurvePoint c = vks::evaluate_matrix_form(b, g, u);
-          const Vec3 fd1 =
-              (vks::evaluate_matrix_form(b, g, u + h1).position - vks::evaluate_matrix_form(b, g, u - h1).position) /
-              (2.0 * h1);
+          const Vec3 fd1 = (vks::evaluate_matrix_form(b, g, u + h1).position -
+                            vks::evaluate_matrix_form(b, g, u - h1).position) /
+                           (2.0 * h1);
           const Vec3 fd2 = (vks::evaluate_matrix_form(b, g, u + h2).position - 2.0 * c.position +
                             vks::evaluate_matrix_form(b, g, u - h2).position) /
                            (h2 * h2);
-          const std::string what = label(basis, false, n, sc.scale, 0.5) + " seg " + std::to_string(k);
+          const std::string what =
+              label(basis, false, n, sc.scale, 0.5) + " seg " + std::to_string(k);
           check_near(tally, c.d1, fd1, tol1, what + " d1 u=" + std::to_string(u));
           check_near(tally, c.d2, fd2, tol2, what + " d2 u=" + std::to_string(u));
         }
@@ -355,7 +370,8 @@ TEST(Oracle, de_casteljau_derivatives_and_curvature_match_their_formulas) {
     const double e = 64.0 * kEps * max_abs_of(seg);
     for (double u : u_samples(static_cast<std::uint32_t>(trial))) {
       const double v = 1.0 - u;
-      const Vec3 d1 = 3.0 * (v * v * (z[1] - z[0]) + 2.0 * u * v * (z[2] - z[1]) + u * u * (z[3] - z[2]));
+      const Vec3 d1 =
+          3.0 * (v * v * (z[1] - z[0]) + 2.0 * u * v * (z[2] - z[1]) + u * u * (z[3] - z[2]));
       const Vec3 d2 = 6.0 * (v * (z[2] - 2.0 * z[1] + z[0]) + u * (z[3] - 2.0 * z[2] + z[1]));
       const vks::CurvePoint c = vks::de_casteljau(seg, u);
       check_near(tally, c.d1, d1, 4.0 * e, "d1 trial " + std::to_string(trial));
@@ -363,7 +379,8 @@ TEST(Oracle, de_casteljau_derivatives_and_curvature_match_their_formulas) {
       const double speed = glm::length(c.d1);
       if (speed > 1e-3) {
         const double want = glm::length(glm::cross(c.d1, c.d2)) / (speed * speed * speed);
-        tally.check(std::abs(vks::curvature(c) - want) <= 16.0 * kEps * want, [&] { return "curvature"; });
+        tally.check(std::abs(vks::curvature(c) - want) <= 16.0 * kEps * want,
+                    [&] { return "curvature"; });
       }
     }
   }
@@ -373,7 +390,8 @@ TEST(Oracle, de_casteljau_derivatives_and_curvature_match_their_formulas) {
   // 16 k / (3 sqrt 2 (2-k)^2) / r (= 0.99375 / r: the arc is not quite a circle).
   const double r = 7.0, kappa = 4.0 / 3.0 * (std::sqrt(2.0) - 1.0);
   const Segment arc = {Vec3(r, 0, 0), Vec3(r, kappa * r, 0), Vec3(kappa * r, r, 0), Vec3(0, r, 0)};
-  const double want_curvature = 16.0 * kappa / (3.0 * std::sqrt(2.0) * (2.0 - kappa) * (2.0 - kappa)) / r;
+  const double want_curvature =
+      16.0 * kappa / (3.0 * std::sqrt(2.0) * (2.0 - kappa) * (2.0 - kappa)) / r;
   EXPECT_NEAR(vks::curvature(vks::de_casteljau(arc, 0.5)), want_curvature, 64.0 * kEps / r);
   // And it is within 1% of the circle's 1/r.
   EXPECT_NEAR(vks::curvature(vks::de_casteljau(arc, 0.5)), 1.0 / r, 0.01 / r);

@@ -106,8 +106,8 @@ TEST(Partition, bezier_and_bspline_weights_are_nonnegative_and_sum_to_one) {
       const auto w = weights(b, u);
       for (std::size_t j = 0; j < 4; ++j) {
         tally.check(w[j] >= -tol, [&] {
-          return std::string(vks::basis_name(basis)) + " weight " + std::to_string(j) + " at u=" +
-                 std::to_string(u) + " is " + std::to_string(w[j]);
+          return std::string(vks::basis_name(basis)) + " weight " + std::to_string(j) +
+                 " at u=" + std::to_string(u) + " is " + std::to_string(w[j]);
         });
       }
       const double sum = w[0] + w[1] + w[2] + w[3];
@@ -131,10 +131,9 @@ TEST(Partition, bezier_and_bspline_weights_are_the_bernstein_and_bspline_functio
   for (double u : u_samples(8, 200, 200)) {
     const double v = 1.0 - u;
     const std::array<double, 4> bern = {v * v * v, 3.0 * u * v * v, 3.0 * u * u * v, u * u * u};
-    const std::array<double, 4> bspl = {v * v * v / 6.0,
-                                        (3.0 * u * u * u - 6.0 * u * u + 4.0) / 6.0,
-                                        (-3.0 * u * u * u + 3.0 * u * u + 3.0 * u + 1.0) / 6.0,
-                                        u * u * u / 6.0};
+    const std::array<double, 4> bspl = {
+        v * v * v / 6.0, (3.0 * u * u * u - 6.0 * u * u + 4.0) / 6.0,
+        (-3.0 * u * u * u + 3.0 * u * u + 3.0 * u + 1.0) / 6.0, u * u * u / 6.0};
     const auto wz = weights(bez, u);
     const auto ws = weights(bsp, u);
     for (std::size_t j = 0; j < 4; ++j) {
@@ -167,7 +166,8 @@ TEST(Partition, bezier_and_bspline_segments_stay_in_their_control_hull) {
           const glm::dmat4 b = vks::basis_matrix(basis);
           for (std::size_t k = 0; k < spline.segment_count(); ++k) {
             const Segment ctrl = spline.geometry(k);  // the segment's 4 control points
-            const double tol_ref = 32.0 * kEps * std::max(max_abs_of(ref.bezier(k)), max_abs_of(ctrl));
+            const double tol_ref =
+                32.0 * kEps * std::max(max_abs_of(ref.bezier(k)), max_abs_of(ctrl));
             const double tol_mat = 32.0 * kEps * matrix_magnitude(b, ctrl);
             std::ostringstream what;
             what << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n
@@ -175,8 +175,8 @@ TEST(Partition, bezier_and_bspline_segments_stay_in_their_control_hull) {
             for (double u : u_samples(seed + 17, 64, 64)) {
               check_in_hull(tally, ref.at(k, u).position, ctrl, dirs, tol_ref,
                             what.str() + " ref u=" + std::to_string(u));
-              check_in_hull(tally, vks::evaluate_matrix_form(b, ctrl, u).position, ctrl, dirs, tol_mat,
-                            what.str() + " matrix u=" + std::to_string(u));
+              check_in_hull(tally, vks::evaluate_matrix_form(b, ctrl, u).position, ctrl, dirs,
+                            tol_mat, what.str() + " matrix u=" + std::to_string(u));
             }
           }
         }
@@ -228,9 +228,11 @@ TEST(Partition, catmull_rom_weights_go_negative_so_the_curve_can_leave_the_hull)
   }
   // And a concrete curve that leaves its hull: points on a zig-zag, the curve between p1 and
   // p2 bulges beyond the hull of p0..p3 along the zig-zag's axis.
-  const vks::Spline zig({{0, 1, 0}, {1, 0, 0}, {2, 0, 0}, {3, 1, 0}}, {BasisType::CatmullRom, 0.5, false});
+  const vks::Spline zig({{0, 1, 0}, {1, 0, 0}, {2, 0, 0}, {3, 1, 0}},
+                        {BasisType::CatmullRom, 0.5, false});
   const vks::ReferenceEvaluator ref(zig);
-  EXPECT_LT(ref.at(0, 0.5).position.y, 0.0) << "expected the midpoint below y = 0, the hull's floor";
+  EXPECT_LT(ref.at(0, 0.5).position.y, 0.0)
+      << "expected the midpoint below y = 0, the hull's floor";
 }
 
 // GIVEN random points and a random affine map A x + v, WHEN a position-only basis (Bezier,

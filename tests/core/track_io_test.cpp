@@ -961,9 +961,9 @@ TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
       }
     }
   }
-  for (const char* name : {"showcase.json", "bezier_s.json", "hermite_wave.json",
-                           "natural_closed.json", "nurbs_circle.json", "nurbs_circle_7.json",
-                           "centripetal_zigzag.json"}) {
+  for (const char* name :
+       {"showcase.json", "bezier_s.json", "hermite_wave.json", "natural_closed.json",
+        "nurbs_circle.json", "nurbs_circle_7.json", "centripetal_zigzag.json"}) {
     EXPECT_TRUE(found.count(name)) << name;
   }
 }
@@ -971,9 +971,9 @@ TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
 TEST(TrackIo, bundled_tracks_are_in_the_form_to_json_writes) {
   // tracks/generate.py writes the writer's layout, so regenerating a track with the engine
   // (load, to_json) changes nothing.
-  for (const char* name : {"showcase.json", "bezier_s.json", "hermite_wave.json",
-                           "natural_closed.json", "nurbs_circle.json", "nurbs_circle_7.json",
-                           "centripetal_zigzag.json"}) {
+  for (const char* name :
+       {"showcase.json", "bezier_s.json", "hermite_wave.json", "natural_closed.json",
+        "nurbs_circle.json", "nurbs_circle_7.json", "centripetal_zigzag.json"}) {
     SCOPED_TRACE(name);
     std::ifstream in(kBundled / name, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

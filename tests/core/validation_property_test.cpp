@@ -79,12 +79,14 @@ TEST(Validation, too_few_points_throw_spline_error_naming_the_minimum) {
   for (BasisType basis : vks::kAllBases) {
     for (bool closed : {false, true}) {
       const std::size_t min = expected_min(basis, closed);
-      EXPECT_EQ(vks::min_points(basis, closed), min) << vks::basis_name(basis) << (closed ? " closed" : " open");
+      EXPECT_EQ(vks::min_points(basis, closed), min)
+          << vks::basis_name(basis) << (closed ? " closed" : " open");
       for (std::size_t n = 0; n < min; ++n) {
         const auto err = build_error(random_points(1, n), {basis, 0.5, closed});
         ASSERT_TRUE(err.has_value()) << vks::basis_name(basis) << " n=" << n << " built";
         EXPECT_NE(err->find(std::to_string(min)), std::string::npos)
-            << vks::basis_name(basis) << " n=" << n << ": \"" << *err << "\" does not name the minimum " << min;
+            << vks::basis_name(basis) << " n=" << n << ": \"" << *err
+            << "\" does not name the minimum " << min;
       }
       // The smallest valid count at or above min builds.
       std::size_t n = min;
@@ -103,10 +105,13 @@ TEST(Validation, spline_accepts_exactly_the_contract_counts_with_the_contract_se
     for (bool closed : {false, true}) {
       for (std::size_t n = 0; n <= 40; ++n) {
         const bool valid = expected_valid(basis, n, closed);
-        const auto err = build_error(random_points(static_cast<std::uint32_t>(n + 7), n), {basis, 0.5, closed});
-        EXPECT_EQ(!err.has_value(), valid) << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n
-                                           << (err ? ": " + *err : std::string(" built"));
-        EXPECT_EQ(!vks::point_count_error(basis, n, closed).has_value(), valid) << vks::basis_name(basis) << " n=" << n;
+        const auto err =
+            build_error(random_points(static_cast<std::uint32_t>(n + 7), n), {basis, 0.5, closed});
+        EXPECT_EQ(!err.has_value(), valid)
+            << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n
+            << (err ? ": " + *err : std::string(" built"));
+        EXPECT_EQ(!vks::point_count_error(basis, n, closed).has_value(), valid)
+            << vks::basis_name(basis) << " n=" << n;
         if (valid && !err) {
           const vks::Spline spline(random_points(3, n), {basis, 0.5, closed});
           EXPECT_EQ(spline.segment_count(), expected_segments(basis, n, closed))
@@ -143,7 +148,8 @@ TEST(Validation, bezier_and_hermite_bad_counts_say_the_required_form) {
 // GIVEN a valid point set with one coordinate replaced by NaN, +inf or -inf (first, middle or
 // last point; x, y or z), THEN every basis throws SplineError naming the point.
 TEST(Validation, non_finite_coordinates_throw_spline_error) {
-  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
                         -std::numeric_limits<double>::infinity()};
   for (BasisType basis : vks::kAllBases) {
     for (bool closed : {false, true}) {
@@ -155,8 +161,8 @@ TEST(Validation, non_finite_coordinates_throw_spline_error) {
             auto pts = random_points(8, n);
             pts[where][axis] = value;
             const auto err = build_error(pts, {basis, 0.5, closed});
-            ASSERT_TRUE(err.has_value()) << vks::basis_name(basis) << " point " << where << " axis " << axis
-                                         << " value " << value << " built";
+            ASSERT_TRUE(err.has_value()) << vks::basis_name(basis) << " point " << where << " axis "
+                                         << axis << " value " << value << " built";
             EXPECT_NE(err->find(std::to_string(where)), std::string::npos) << *err;
           }
         }
@@ -169,12 +175,15 @@ TEST(Validation, non_finite_coordinates_throw_spline_error) {
 // any finite tension (0 and negative included) builds.
 TEST(Validation, non_finite_tension_throws_spline_error) {
   for (bool closed : {false, true}) {
-    for (double s : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
-      EXPECT_TRUE(build_error(random_points(9, 6), {BasisType::CatmullRom, s, closed}).has_value()) << s;
+    for (double s :
+         {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+          -std::numeric_limits<double>::infinity()}) {
+      EXPECT_TRUE(build_error(random_points(9, 6), {BasisType::CatmullRom, s, closed}).has_value())
+          << s;
     }
     for (double s : {0.0, -1.0, 0.5, 1e3}) {
-      EXPECT_FALSE(build_error(random_points(9, 6), {BasisType::CatmullRom, s, closed}).has_value()) << s;
+      EXPECT_FALSE(build_error(random_points(9, 6), {BasisType::CatmullRom, s, closed}).has_value())
+          << s;
     }
   }
 }
@@ -202,8 +211,9 @@ TEST(Validation, parse_basis_accepts_the_five_names_and_rejects_others) {
     EXPECT_EQ(vks::parse_basis(mixed), entry.basis) << mixed;
     EXPECT_NE(list.find(entry.name), std::string::npos) << list;
   }
-  for (const char* bad : {"", " ", "catmull", "catmullrom", "catmull_rom", "b-spline", "b_spline", "bezier ",
-                          " hermite", "linear", "naturals", "natura", "cubic", "lagrange", "hermite,bezier"}) {
+  for (const char* bad :
+       {"", " ", "catmull", "catmullrom", "catmull_rom", "b-spline", "b_spline", "bezier ",
+        " hermite", "linear", "naturals", "natura", "cubic", "lagrange", "hermite,bezier"}) {
     EXPECT_FALSE(vks::parse_basis(bad).has_value()) << "\"" << bad << "\"";
   }
   EXPECT_FALSE(vks::parse_basis(std::string_view("hermite\0", 8)).has_value()) << "embedded NUL";
@@ -227,7 +237,8 @@ TEST(Validation, gather_rule_reproduces_geometry_from_the_gather_source) {
       for (std::size_t want : {4u, 9u, 16u}) {
         std::size_t n = want;
         while (!expected_valid(basis, n, closed)) ++n;
-        const vks::Spline spline(random_points(static_cast<std::uint32_t>(100 + n), n), {basis, 0.5, closed});
+        const vks::Spline spline(random_points(static_cast<std::uint32_t>(100 + n), n),
+                                 {basis, 0.5, closed});
         const vks::GatherRule rule = vks::gather_rule(basis);
         const auto source = spline.gather_source();
         ASSERT_EQ(source.size(), basis == BasisType::Natural ? 2 * n : n);
@@ -235,8 +246,9 @@ TEST(Validation, gather_rule_reproduces_geometry_from_the_gather_source) {
           const Segment g = spline.geometry(k);
           for (std::size_t r = 0; r < 4; ++r) {
             const std::size_t index = (rule.stride * k + rule.offsets[r]) % source.size();
-            EXPECT_EQ(g[r], source[index]) << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n
-                                           << " seg " << k << " row " << r;
+            EXPECT_EQ(g[r], source[index])
+                << vks::basis_name(basis) << (closed ? " closed" : " open") << " n=" << n << " seg "
+                << k << " row " << r;
           }
           const auto pts = spline.points();
           if (basis == BasisType::Hermite) {

@@ -92,7 +92,8 @@ PiecesBound PiecesBound::nurbs(const NurbsCurve& curve) {
     if (!(t[k] < t[k + 1])) continue;
     double delta = 0.0;
     for (std::size_t a = k + 1 - p; a <= k + p; ++a) {
-      for (std::size_t b = k + 1 - p; b < a; ++b) delta = std::max(delta, knot_difference_error(t[a], t[b]));
+      for (std::size_t b = k + 1 - p; b < a; ++b)
+        delta = std::max(delta, knot_difference_error(t[a], t[b]));
     }
     const double eta = 2.0 * delta + 7.0 * kU;
     Vec4 m(0.0);
@@ -114,13 +115,14 @@ PiecesBound PiecesBound::catmull_rom(std::span<const Vec3> points, double alpha,
     const std::array<double, 3> d = catmull_rom_intervals(p[0], p[1], p[2], p[3], alpha);
     const CrPiece exact = cr_piece(p, d);
     std::vector<Vec4> q(4);
-    for (int j = 0; j < 4; ++j) q[static_cast<std::size_t>(j)] = Vec4(exact.b[static_cast<std::size_t>(j)], 1.0);
+    for (int j = 0; j < 4; ++j)
+      q[static_cast<std::size_t>(j)] = Vec4(exact.b[static_cast<std::size_t>(j)], 1.0);
     out.pieces_.push_back(q);
 
     std::array<double, 3> delta{};
     for (int i = 0; i < 3; ++i) {
-      delta[static_cast<std::size_t>(i)] =
-          interval_error(glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]), alpha);
+      delta[static_cast<std::size_t>(i)] = interval_error(
+          glm::length(p[static_cast<std::size_t>(i + 1)] - p[static_cast<std::size_t>(i)]), alpha);
     }
     Vec3 moved(0.0);
     for (int corner = 0; corner < 8; ++corner) {
@@ -131,12 +133,12 @@ PiecesBound PiecesBound::catmull_rom(std::span<const Vec3> points, double alpha,
       }
       const CrPiece perturbed = cr_piece(p, dd);
       for (int j = 1; j < 3; ++j) {
-        moved = glm::max(moved, abs3(perturbed.b[static_cast<std::size_t>(j)] - exact.b[static_cast<std::size_t>(j)]));
+        moved = glm::max(moved, abs3(perturbed.b[static_cast<std::size_t>(j)] -
+                                     exact.b[static_cast<std::size_t>(j)]));
       }
     }
-    const Vec3 arithmetic =
-        glm::max(24.0 * kU * exact.out_terms / 3.0 + kU * abs3(exact.b[1]),
-                 24.0 * kU * exact.in_terms / 3.0 + kU * abs3(exact.b[2]));
+    const Vec3 arithmetic = glm::max(24.0 * kU * exact.out_terms / 3.0 + kU * abs3(exact.b[1]),
+                                     24.0 * kU * exact.in_terms / 3.0 + kU * abs3(exact.b[2]));
     // Twice the first-order perturbation covers its second-order remainder.
     const Vec3 e = 2.0 * moved + arithmetic * (1.0 + 1e-6) +
                    kRef * glm::max(abs3(exact.b[1]), abs3(exact.b[2]));

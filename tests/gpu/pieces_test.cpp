@@ -6,11 +6,10 @@
 // rule; the NURBS circle; the subdivision modes against vks::subdivide_pieces.
 #include <gtest/gtest.h>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <random>
 #include <sstream>
@@ -86,8 +85,8 @@ Case make_case(int degree, Knots kind, Weights weights, std::size_t n, std::uint
     for (double& x : w) x = std::pow(10.0, random_float(rng, -3.0, 3.0));
   }
   std::ostringstream label;
-  label << "degree " << degree << ", " << knots_name(kind) << " knots, weights " << weights_name(weights)
-        << ", seed " << seed;
+  label << "degree " << degree << ", " << knots_name(kind) << " knots, weights "
+        << weights_name(weights) << ", seed " << seed;
   switch (kind) {
     case Knots::Clamped:
       return {NurbsCurve(degree, points, w, clamped_knots(degree, n)), false, label.str()};
@@ -113,9 +112,9 @@ Case make_case(int degree, Knots kind, Weights weights, std::size_t n, std::uint
 }
 
 struct Worst {
-  double piece_units = 0.0;       // |Q^ - Q| / E
-  double position_units = 0.0;    // |C^ - C| / bound
-  double derivative_units = 0.0;  // |C'^ - C'| / bound
+  double piece_units = 0.0;        // |Q^ - Q| / E
+  double position_units = 0.0;     // |C^ - C| / bound
+  double derivative_units = 0.0;   // |C'^ - C'| / bound
   double position_relative = 0.0;  // |C^ - C| / max |C|
   std::uint64_t samples = 0;
   std::uint64_t violations = 0;
@@ -146,8 +145,8 @@ void note(Worst& worst, double error, double bound, double& slot, const std::str
 }
 
 // The GPU pieces and the samples of `resident` against `bound`.
-Worst check(gpu::Evaluator& evaluator, const gpu::ResidentPieces& resident, const PiecesBound& bound,
-            std::uint32_t n, const std::string& label) {
+Worst check(gpu::Evaluator& evaluator, const gpu::ResidentPieces& resident,
+            const PiecesBound& bound, std::uint32_t n, const std::string& label) {
   Worst worst;
   const std::vector<glm::vec4> pieces = resident.read_pieces();
   EXPECT_EQ(resident.piece_count(), bound.piece_count()) << label;
@@ -170,11 +169,13 @@ Worst check(gpu::Evaluator& evaluator, const gpu::ResidentPieces& resident, cons
     const std::size_t k = std::min<std::size_t>(row / n, bound.piece_count() - 1);
     const auto j = static_cast<std::uint32_t>(row - k * n);
     const PiecesBound::Sample s = bound.at(k, j, n);
-    const double scale = std::max({std::abs(s.position.x), std::abs(s.position.y), std::abs(s.position.z)});
+    const double scale =
+        std::max({std::abs(s.position.x), std::abs(s.position.y), std::abs(s.position.z)});
     for (int c = 0; c < 3; ++c) {
       const double ep = std::abs(rows[row].position[c] - s.position[c]);
       const double ed = std::abs(rows[row].derivative[c] - s.derivative[c]);
-      const std::string where = label + ", piece " + std::to_string(k) + " sample " + std::to_string(j);
+      const std::string where =
+          label + ", piece " + std::to_string(k) + " sample " + std::to_string(j);
       note(worst, ep, s.position_bound[c], worst.position_units, where + " position");
       note(worst, ed, s.derivative_bound[c], worst.derivative_units, where + " derivative");
       if (scale > 0.0) worst.position_relative = std::max(worst.position_relative, ep / scale);
@@ -194,8 +195,10 @@ TEST_F(PiecesTest, nurbs_pieces_and_samples_within_the_derived_bound) {
     for (Knots kind : {Knots::Clamped, Knots::Unclamped, Knots::NonUniform, Knots::Periodic}) {
       for (Weights weights : {Weights::One, Weights::Mild, Weights::Extreme}) {
         for (int repeat = 0; repeat < 2; ++repeat) {
-          const Case c = make_case(degree, kind, weights, 12 + static_cast<std::size_t>(degree), seed++);
-          const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+          const Case c =
+              make_case(degree, kind, weights, 12 + static_cast<std::size_t>(degree), seed++);
+          const gpu::ResidentPieces resident =
+              gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
           const PiecesBound bound = PiecesBound::nurbs(c.curve);
           const Worst w = check(evaluator(), resident, bound, 33, c.label);
           by_degree[degree].merge(w);
@@ -204,7 +207,8 @@ TEST_F(PiecesTest, nurbs_pieces_and_samples_within_the_derived_bound) {
       }
     }
   }
-  std::printf("NURBS on the GPU, worst error in units of its derived bound (and relative to |C|):\n");
+  std::printf(
+      "NURBS on the GPU, worst error in units of its derived bound (and relative to |C|):\n");
   for (const auto& [degree, w] : by_degree) {
     std::printf("  degree %d: pieces %.3f, positions %.3f (%.2e), derivatives %.3f, %llu samples\n",
                 degree, w.piece_units, w.position_units, w.position_relative, w.derivative_units,
@@ -248,7 +252,8 @@ TEST_F(PiecesTest, nurbs_circle_samples_lie_on_the_circle) {
     const Curve& curve = track.curves[0];
     ASSERT_TRUE(curve.nurbs.has_value()) << name;
     const NurbsCurve nurbs = make_nurbs(curve);
-    const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), nurbs, curve.spec.closed);
+    const gpu::ResidentPieces resident =
+        gpu::ResidentPieces::nurbs(context(), nurbs, curve.spec.closed);
     const PiecesBound bound = PiecesBound::nurbs(nurbs);
     const Worst w = check(evaluator(), resident, bound, 1000, name);
     EXPECT_EQ(w.violations, 0u) << w.first_violation;
@@ -264,12 +269,14 @@ TEST_F(PiecesTest, nurbs_circle_samples_lie_on_the_circle) {
       const auto j = static_cast<std::uint32_t>(row - k * 1000);
       const Vec3 p(rows[row].position[0], rows[row].position[1], rows[row].position[2]);
       const PiecesBound::Sample s = bound.at(k, j, 1000);
-      const double radius_error = std::abs(glm::length(p - center) - glm::length(s.position - center));
+      const double radius_error =
+          std::abs(glm::length(p - center) - glm::length(s.position - center));
       worst_radius = std::max(worst_radius, radius_error);
       worst_bound_units = std::max(worst_bound_units, radius_error / glm::length(s.position_bound));
     }
-    std::printf("%s on the GPU: worst | |C| - 1 | = %.3g (%.2f float ulps of 1; %.3f of the bound)\n",
-                name, worst_radius, worst_radius / 0x1p-23, worst_bound_units);
+    std::printf(
+        "%s on the GPU: worst | |C| - 1 | = %.3g (%.2f float ulps of 1; %.3f of the bound)\n", name,
+        worst_radius, worst_radius / 0x1p-23, worst_bound_units);
     EXPECT_LE(worst_bound_units, 1.0);
     EXPECT_LT(worst_radius, 8 * 0x1p-23) << "float32 accuracy on the unit circle";
   }
@@ -286,9 +293,11 @@ TEST_F(PiecesTest, catmull_rom_alpha_within_the_derived_bound) {
         std::vector<Vec3> points;
         // 0: random, 1: very uneven spacing (clusters and long jumps), 2: repeated points
         for (int i = 0; i < 24; ++i) {
-          Vec3 p(random_float(rng, -10, 10), random_float(rng, -10, 10), random_float(rng, -10, 10));
+          Vec3 p(random_float(rng, -10, 10), random_float(rng, -10, 10),
+                 random_float(rng, -10, 10));
           if (shape % 3 == 1 && i % 3 != 0 && !points.empty()) {
-            p = points.back() + Vec3(random_float(rng, -1e-3, 1e-3), random_float(rng, -1e-3, 1e-3), 0.0);
+            p = points.back() +
+                Vec3(random_float(rng, -1e-3, 1e-3), random_float(rng, -1e-3, 1e-3), 0.0);
             p = Vec3(glm::vec3(p));
           }
           if (shape % 3 == 2 && i % 4 == 1 && !points.empty()) p = points.back();
@@ -300,7 +309,8 @@ TEST_F(PiecesTest, catmull_rom_alpha_within_the_derived_bound) {
         EXPECT_EQ(context().bytes_uploaded(), before) << "the points are resident";
         const PiecesBound bound = PiecesBound::catmull_rom(points, alpha, closed);
         std::ostringstream label;
-        label << "catmull-rom alpha " << alpha << (closed ? ", closed" : ", open") << ", shape " << shape;
+        label << "catmull-rom alpha " << alpha << (closed ? ", closed" : ", open") << ", shape "
+              << shape;
         const Worst w = check(evaluator(), resident, bound, 29, label.str());
         by_alpha[alpha].merge(w);
         all.merge(w);
@@ -308,8 +318,10 @@ TEST_F(PiecesTest, catmull_rom_alpha_within_the_derived_bound) {
     }
   }
   for (const auto& [alpha, w] : by_alpha) {
-    std::printf("catmull-rom alpha %.2f on the GPU: pieces %.3f, positions %.3f (%.2e), derivatives %.3f of the bound\n",
-                alpha, w.piece_units, w.position_units, w.position_relative, w.derivative_units);
+    std::printf(
+        "catmull-rom alpha %.2f on the GPU: pieces %.3f, positions %.3f (%.2e), derivatives %.3f "
+        "of the bound\n",
+        alpha, w.piece_units, w.position_units, w.position_relative, w.derivative_units);
   }
   EXPECT_EQ(all.violations, 0u) << all.first_violation;
   EXPECT_GT(all.samples, 0u);
@@ -344,8 +356,9 @@ bool ambiguous_count(std::span<const Vec4> q, const SubdivisionOptions& options,
       const ScreenBound b = rational_screen_bound(points, options.screen, rational);
       if (b.in_front) return std::sqrt(b.second_derivative / (8.0 * options.tolerance));
     }
-    const double t = options.mode == SubdivisionMode::ScreenFlatness ? options.screen.fallback_tolerance
-                                                                      : options.tolerance;
+    const double t = options.mode == SubdivisionMode::ScreenFlatness
+                         ? options.screen.fallback_tolerance
+                         : options.tolerance;
     return std::sqrt(rational_bound(points).r2 / (8.0 * t));
   };
   if (near_integer(measure(q))) return true;
@@ -369,8 +382,10 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
   for (int degree : {2, 3, 5}) {
     for (Knots kind : {Knots::Clamped, Knots::NonUniform, Knots::Periodic}) {
       for (Weights weights : {Weights::One, Weights::Mild, Weights::Extreme}) {
-        const Case c = make_case(degree, kind, weights, 10 + static_cast<std::size_t>(degree), seed++);
-        const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+        const Case c =
+            make_case(degree, kind, weights, 10 + static_cast<std::size_t>(degree), seed++);
+        const gpu::ResidentPieces resident =
+            gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
         const std::vector<BezierPiece> exact = bezier_pieces(c.curve);
         const std::vector<glm::vec4> gpu_points = resident.read_pieces();
         const PiecesBound bound = PiecesBound::nurbs(c.curve);
@@ -391,8 +406,9 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
           options.screen.view_projection =
               glm::perspective(glm::radians(60.0), 1280.0 / 720.0, 0.1, 1000.0) *
               glm::lookAt(center + Vec3(0.0, -40.0, 15.0), center, Vec3(0.0, 0.0, 1.0));
-          const char* mode_name = mode == SubdivisionMode::MaxLength ? "max-length"
-                                  : mode == SubdivisionMode::Flatness ? "flatness" : "screen";
+          const char* mode_name = mode == SubdivisionMode::MaxLength  ? "max-length"
+                                  : mode == SubdivisionMode::Flatness ? "flatness"
+                                                                      : "screen";
           const std::string label = c.label + ", " + mode_name;
           Stats& st = stats[std::string(mode_name) + ", weights " + weights_name(weights)];
 
@@ -408,11 +424,13 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             continue;
           }
           gpu::GpuSubdivisionSummary summary;
-          const std::vector<gpu::GpuVertex> vertices = subdivider.subdivide_all(resident, options, &summary);
+          const std::vector<gpu::GpuVertex> vertices =
+              subdivider.subdivide_all(resident, options, &summary);
           ASSERT_EQ(vertices.size(), summary.vertex_count) << label;
           // Per-piece counts of the GPU output.
           std::vector<std::uint32_t> counts(exact.size(), 0);
-          for (std::size_t v = 0; v + (c.closed ? 0 : 1) < vertices.size(); ++v) ++counts.at(vertices[v].segment);
+          for (std::size_t v = 0; v + (c.closed ? 0 : 1) < vertices.size(); ++v)
+            ++counts.at(vertices[v].segment);
           if (!c.closed) {
             EXPECT_EQ(vertices.back().segment, exact.size() - 1) << label;
             EXPECT_EQ(vertices.back().u, 1.0f) << label;
@@ -429,7 +447,8 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             if (weights == Weights::Extreme) continue;
             if (ambiguous) {
               ++st.ambiguous;
-              EXPECT_LE(std::max(counts[k], cpu.counts[k]) - std::min(counts[k], cpu.counts[k]), 1u) << label;
+              EXPECT_LE(std::max(counts[k], cpu.counts[k]) - std::min(counts[k], cpu.counts[k]), 1u)
+                  << label;
             } else {
               EXPECT_EQ(counts[k], cpu.counts[k]) << label << ", piece " << k;
             }
@@ -461,18 +480,22 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             if (mode == SubdivisionMode::MaxLength) {
               ratio = glm::length(pb - pa) / options.length;
             } else {
-              bool in_front = mode == SubdivisionMode::ScreenFlatness &&
-                              rational_screen_bound(gpu_piece(gpu_points, c.curve.degree(), a.segment),
-                                                    options.screen, c.curve.rational()).in_front;
+              bool in_front =
+                  mode == SubdivisionMode::ScreenFlatness &&
+                  rational_screen_bound(gpu_piece(gpu_points, c.curve.degree(), a.segment),
+                                        options.screen, c.curve.rational())
+                      .in_front;
               for (int i = 1; i < 16; ++i) {
                 const double u = a.u + (ub - a.u) * i / 16.0;
                 const Vec3 x = rational_de_casteljau(piece, u).position;
-                const double d = in_front ? distance_to_segment(pixels(options.screen, x), pixels(options.screen, pa),
+                const double d = in_front ? distance_to_segment(pixels(options.screen, x),
+                                                                pixels(options.screen, pa),
                                                                 pixels(options.screen, pb))
                                           : distance_to_segment(x, pa, pb);
                 const double t = in_front ? options.tolerance
-                                 : mode == SubdivisionMode::ScreenFlatness ? options.screen.fallback_tolerance
-                                                                           : options.tolerance;
+                                 : mode == SubdivisionMode::ScreenFlatness
+                                     ? options.screen.fallback_tolerance
+                                     : options.tolerance;
                 ratio = std::max(ratio, d / t);
               }
             }
@@ -483,12 +506,14 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
       }
     }
   }
-  std::printf("GPU subdivision of NURBS pieces (worst chord / L or deviation / T on the exact curve):\n");
+  std::printf(
+      "GPU subdivision of NURBS pieces (worst chord / L or deviation / T on the exact curve):\n");
   for (const auto& [name, st] : stats) {
-    std::printf("  %-30s worst %.4f, positions %.3f of the bound, %zu vertices (CPU %zu), %zu pieces: "
-                "%zu ambiguous, %zu differ from the CPU's count, %zu cases over the budget\n",
-                name.c_str(), st.worst_ratio, st.worst_position_units, st.vertices, st.cpu_vertices,
-                st.pieces, st.ambiguous, st.differ_from_exact, st.over_budget);
+    std::printf(
+        "  %-30s worst %.4f, positions %.3f of the bound, %zu vertices (CPU %zu), %zu pieces: "
+        "%zu ambiguous, %zu differ from the CPU's count, %zu cases over the budget\n",
+        name.c_str(), st.worst_ratio, st.worst_position_units, st.vertices, st.cpu_vertices,
+        st.pieces, st.ambiguous, st.differ_from_exact, st.over_budget);
     EXPECT_GT(st.vertices, 0u) << name << ": no case ran";
     EXPECT_LE(st.ambiguous * 20, st.pieces) << name << ": more than 5% of the counts ambiguous";
   }

@@ -812,8 +812,7 @@ TEST_F(TessellatorTest, tessellation_uploads_no_control_points) {
   const std::uint64_t before = context().bytes_uploaded();
   for (BasisType basis : {BasisType::CatmullRom, BasisType::Natural}) {
     (void)path.capture_curve(curve, CurveSpec{basis, 0.5, false}, max_length(0.2));
-    (void)path.capture_tube(curve, CurveSpec{basis, 0.5, true}, flatness(0.01),
-                            gpu::TubeOptions{});
+    (void)path.capture_tube(curve, CurveSpec{basis, 0.5, true}, flatness(0.01), gpu::TubeOptions{});
   }
   EXPECT_EQ(context().bytes_uploaded(), before);
 }
