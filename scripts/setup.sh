@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(
   # build
   cmake ninja-build g++ pkg-config git
+  # the formatting check (scripts/check_format.sh)
+  clang-format
   # engine_core and the CLI
   libglm-dev nlohmann-json3-dev libcli11-dev
   # tests and benchmarks

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every test: the release build (core, CLI, GPU on lavapipe with the
+# Sets up, builds and runs every test: the formatting check, the release build (core, CLI, GPU on lavapipe with the
 # validation layer), then the core and CLI tests again under ASan + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh release
+# Every C++ file as .clang-format has it (setup.sh, run by build.sh, installs clang-format).
+bash scripts/check_format.sh
 ctest --preset release -j2
 
 if [[ "${VKSPLINE_SKIP_SANITIZERS:-0}" != 1 ]]; then
