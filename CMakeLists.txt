@@ -15,6 +15,9 @@ option(VKSPLINE_WERROR "Treat warnings in our own code as errors" ON)
 add_library(vkspline_warnings INTERFACE)
 target_compile_options(vkspline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+                       # Aggregates are built with designated initializers; the members left
+                       # out take their default member initializers, by design.
+                       -Wno-missing-field-initializers
                        $<$<BOOL:${VKSPLINE_WERROR}>:-Werror>
                        # GCC 12 at -O3 reports std::string concatenation as overlapping
                        # memcpy (GCC bug 105329), a false positive.

@@ -1,8 +1,8 @@
 // The GPU adaptive paths on the long track (long_track.hpp): gpu::Subdivider in each mode and
 // gpu::Tessellator, every figure in a back-to-back pair with its comparison, so that the
 // ratios come from one moment of a shared machine:
-//   gpu_adaptive_<mode>/catmull-rom/SxN/good_ride   Subdivider::time_dispatch (count, scan,
-//       emit; for Recursive every level), then Evaluator::time_dispatch of the same curve at
+//   gpu_adaptive_<mode>/catmull-rom/SxN/good_ride   detail::time_subdivision (count, scan,
+//       emit; for Recursive every level), then detail::time_sampling of the same curve at
 //       the uniform N that gives as many points (Kernel::Evaluate); ratio = the adaptive
 //       vertex rate / the uniform point rate, median of the pairs (issue 8's target: 0.60).
 //   gpu_tessellation/catmull-rom/SxN/good_ride/<mode>   Tessellator::render (the count pass
@@ -77,7 +77,7 @@ const gpu::ResidentCurve& resident_track(const LongTrack& track) {
   return *g_adaptive.curve;
 }
 
-constexpr int kRepetitions = 2;  // time_dispatch's best of two: the first pays page faults
+constexpr int kRepetitions = 2;  // the timing hooks' best of two: the first pays page faults
 
 // The uniform N whose S N + 1 points come nearest `vertices`.
 std::uint32_t uniform_samples_for(std::uint64_t vertices, std::uint64_t segments) {
@@ -110,13 +110,14 @@ void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::
     gpu::Subdivider& sub = subdivider(items);
     for (auto _ : state) {
       const DeviceMemoryWindow adaptive_window;
-      const gpu::SubdivisionTiming a =
-          sub.time_dispatch(curve, track.spec, calibrated.options, kRepetitions);
+      const gpu::detail::SubdivisionTiming a =
+          gpu::detail::time_subdivision(sub, {curve, track.spec}, calibrated.options, kRepetitions);
       adaptive_device = std::max(adaptive_device, adaptive_window.peak_above_start());
       if (uniform_n == 0) uniform_n = uniform_samples_for(a.vertices, track.segments);
       const DeviceMemoryWindow uniform_window;
-      const gpu::DispatchTiming e = gpu_evaluator().time_dispatch(
-          curve, track.spec, uniform_n, gpu::Kernel::Evaluate, kRepetitions);
+      const gpu::detail::DispatchTiming e =
+          gpu::detail::time_sampling(gpu_evaluator(), {curve, track.spec}, uniform_n,
+                                     gpu::detail::Kernel::Evaluate, kRepetitions);
       uniform_device = std::max(uniform_device, uniform_window.peak_above_start());
       state.SetIterationTime(ns_of(a) * 1e-9);
       vertices = a.vertices;
@@ -179,12 +180,12 @@ void bm_tessellation(benchmark::State& state, SubdivisionMode mode, Size size) {
     view.read_pixels = false;
     for (auto _ : state) {
       const DeviceMemoryWindow window;
-      const gpu::RenderedFrame frame = tess->render(curve, track.spec, calibrated.options, view);
+      const gpu::RenderedFrame frame = tess->render({curve, track.spec}, calibrated.options, view);
       tess_device = std::max(tess_device, window.peak_above_start());
       // The compute subdivider with the same options: its count is the tessellator's polyline
       // (the tests check them vertex for vertex).
-      const gpu::SubdivisionTiming a =
-          subdivider().time_dispatch(curve, track.spec, calibrated.options, kRepetitions);
+      const gpu::detail::SubdivisionTiming a = gpu::detail::time_subdivision(
+          subdivider(), {curve, track.spec}, calibrated.options, kRepetitions);
       vertices = a.vertices;
       draws = frame.draws;
       state.SetIterationTime(frame.timing.frame_ns() * 1e-9);

@@ -1,5 +1,5 @@
 // The GPU paths: uniform evaluation (evaluate.comp) and its ceiling (write_only.comp), both
-// timed by Evaluator::time_dispatch's timestamps; upload once against upload every frame;
+// timed by detail::time_sampling's timestamps; upload once against upload every frame;
 // the run-length sweep of samples per invocation.
 #include <algorithm>
 #include <chrono>
@@ -57,7 +57,7 @@ CurveSpec spec_of(BasisType basis) {
 }
 
 // Device memory the timed dispatch holds: the points (vec4), Natural's tangent source (2n
-// vec4), and time_dispatch's one output buffer (at most one chunk of rows). From the buffer
+// vec4), and time_sampling's one output buffer (at most one chunk of rows). From the buffer
 // sizes the engine creates (it keeps no allocation counter).
 double device_bytes(const gpu::Evaluator& evaluator, BasisType basis, std::uint64_t points,
                     std::uint64_t rows) {
@@ -68,10 +68,10 @@ double device_bytes(const gpu::Evaluator& evaluator, BasisType basis, std::uint6
   return static_cast<double>(points * 16 + source + output_rows * kBytesPerRow);
 }
 
-// One kernel's dispatches; each iteration is time_dispatch with two repetitions, and its
+// One kernel's dispatches; each iteration is time_sampling with two repetitions, and its
 // best (in practice the second: the first also pays the page faults of a fresh output
 // buffer) is the iteration's manual time.
-void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::Kernel kernel,
+void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::detail::Kernel kernel,
                  BasisType basis, Size size) {
   begin_memory_window();
   std::string error;
@@ -84,10 +84,10 @@ void bm_dispatch(benchmark::State& state, gpu::Evaluator* evaluator, gpu::Kernel
   std::uint32_t dispatches = 0;
   const DeviceMemoryWindow device;
   for (auto _ : state) {
-    const gpu::DispatchTiming t =
-        evaluator->time_dispatch(*curve, spec_of(basis), size.samples, kernel, 2);
+    const gpu::detail::DispatchTiming t =
+        gpu::detail::time_sampling(*evaluator, {*curve, spec_of(basis)}, size.samples, kernel, 2);
     if (t.samples != size.rows()) {
-      state.SkipWithError("time_dispatch produced another row count than the plan");
+      state.SkipWithError("time_sampling produced another row count than the plan");
       break;
     }
     state.SetIterationTime(ns_of(t) * 1e-9);
@@ -113,7 +113,7 @@ double elapsed_ns(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
 }
 
-// A frame as the host sees it: [upload the points,] then one evaluation (time_dispatch with
+// A frame as the host sees it: [upload the points,] then one evaluation (time_sampling with
 // one repetition, its output buffer allocated fresh). Manual time: the host wall time of
 // the whole frame.
 void bm_frame(benchmark::State& state, BasisType basis, Size size, bool upload_every_frame) {
@@ -136,8 +136,9 @@ void bm_frame(benchmark::State& state, BasisType basis, Size size, bool upload_e
       uploaded += fresh->uploaded_bytes();
     }
     const double upload_ns = elapsed_ns(start);
-    const gpu::DispatchTiming t = g_gpu.evaluator->time_dispatch(
-        fresh ? *fresh : *resident_curve, spec_of(basis), size.samples, gpu::Kernel::Evaluate, 1);
+    const gpu::detail::DispatchTiming t = gpu::detail::time_sampling(
+        *g_gpu.evaluator, {fresh ? *fresh : *resident_curve, spec_of(basis)}, size.samples,
+        gpu::detail::Kernel::Evaluate, 1);
     state.SetIterationTime(elapsed_ns(start) * 1e-9);
     upload += upload_ns;
     gpu += t.gpu_ns;
@@ -164,10 +165,11 @@ void bm_ratio_gpu(benchmark::State& state, BasisType basis, Size size) {
   }
   std::vector<double> evaluate_ns, write_ns, evaluate_wall, write_wall, pair_ratio;
   for (auto _ : state) {
-    const auto e = g_gpu.evaluator->time_dispatch(*curve, spec_of(basis), size.samples,
-                                                  gpu::Kernel::Evaluate, 2);
-    const auto w = g_gpu.evaluator->time_dispatch(*curve, spec_of(basis), size.samples,
-                                                  gpu::Kernel::WriteOnly, 2);
+    const gpu::CurveSource source(*curve, spec_of(basis));
+    const auto e = gpu::detail::time_sampling(*g_gpu.evaluator, source, size.samples,
+                                              gpu::detail::Kernel::Evaluate, 2);
+    const auto w = gpu::detail::time_sampling(*g_gpu.evaluator, source, size.samples,
+                                              gpu::detail::Kernel::WriteOnly, 2);
     state.SetIterationTime((ns_of(e) + ns_of(w)) * 1e-9);
     evaluate_ns.push_back(ns_of(e));
     write_ns.push_back(ns_of(w));
@@ -269,13 +271,13 @@ void register_gpu_paths(const Plan& plan, BasisType basis, const Size& size) {
   gpu::Evaluator* evaluator = g_gpu.evaluator.get();
   gpu_timing(
       benchmark::RegisterBenchmark(run_name("gpu_evaluate", basis, size).c_str(), bm_dispatch,
-                                   evaluator, gpu::Kernel::Evaluate, basis, size),
+                                   evaluator, gpu::detail::Kernel::Evaluate, basis, size),
       plan, size);
   if (!catmull_rom) return;
   // write_only.comp reads no control point: its dispatch depends on the size alone.
   gpu_timing(
       benchmark::RegisterBenchmark(run_name("gpu_write_only", kAnyBasis, size).c_str(), bm_dispatch,
-                                   evaluator, gpu::Kernel::WriteOnly, basis, size),
+                                   evaluator, gpu::detail::Kernel::WriteOnly, basis, size),
       plan, size);
   // Frames at the segment sweep (and, in full mode, the anchor): a frame's cold output
   // buffer costs page faults, so these are the slowest runs per point.
@@ -309,11 +311,11 @@ void register_gpu_paths(const Plan& plan, BasisType basis, const Size& size) {
       const std::string suffix = "run:" + std::to_string(run);
       gpu_timing(benchmark::RegisterBenchmark(
                      run_name("gpu_evaluate_run", basis, size, suffix).c_str(), bm_dispatch,
-                     owned.get(), gpu::Kernel::Evaluate, basis, size),
+                     owned.get(), gpu::detail::Kernel::Evaluate, basis, size),
                  plan, size);
       gpu_timing(benchmark::RegisterBenchmark(
                      run_name("gpu_write_only_run", kAnyBasis, size, suffix).c_str(), bm_dispatch,
-                     owned.get(), gpu::Kernel::WriteOnly, basis, size),
+                     owned.get(), gpu::detail::Kernel::WriteOnly, basis, size),
                  plan, size);
     }
   }

@@ -70,8 +70,10 @@ void bm_pieces(benchmark::State& state, Kind kind, Size size) {
   const CurveSpec spec{uniform_basis, kDefaultTension, false};
   std::vector<double> pieces_ns, uniform_ns, ratio;
   for (auto _ : state) {
-    const auto p = evaluator.time_dispatch(*pieces, size.samples, gpu::Kernel::Evaluate, 2);
-    const auto u = evaluator.time_dispatch(uniform, spec, size.samples, gpu::Kernel::Evaluate, 2);
+    const auto p = gpu::detail::time_sampling(evaluator, *pieces, size.samples,
+                                              gpu::detail::Kernel::Evaluate, 2);
+    const auto u = gpu::detail::time_sampling(evaluator, {uniform, spec}, size.samples,
+                                              gpu::detail::Kernel::Evaluate, 2);
     state.SetIterationTime((ns_of(p) + ns_of(u)) * 1e-9);
     pieces_ns.push_back(ns_of(p));
     uniform_ns.push_back(ns_of(u));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gpu/context.hpp"
+#include "gpu/detail/timing.hpp"
 #include "gpu/evaluator.hpp"
 #include "gpu/subdivider.hpp"
 
@@ -19,10 +20,10 @@ gpu::Evaluator& gpu_evaluator();
 // True after a successful start_gpu().
 bool gpu_started();
 
-inline double ns_of(const gpu::DispatchTiming& t) {
+inline double ns_of(const gpu::detail::DispatchTiming& t) {
   return t.has_timestamps ? t.gpu_ns : t.wall_ns;
 }
-inline double ns_of(const gpu::SubdivisionTiming& t) {
+inline double ns_of(const gpu::detail::SubdivisionTiming& t) {
   return t.has_timestamps ? t.gpu_ns : t.wall_ns;
 }
 

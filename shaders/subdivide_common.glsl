@@ -23,8 +23,11 @@ layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_
 // lavapipe executes both sides of a branch inside a loop under the lane mask, so with the
 // mode read at run time every item paid every mode's arithmetic. The passes that take no
 // mode (Recursive's) leave it at its default. Constant id 2, after VKS_SPEC_DEGREE (1):
-// engine/gpu/subdivider.cpp passes {items, degree, mode}.
+// engine/gpu/subdivision/pipelines.cpp passes {items, degree, mode, stored tables}.
 layout(constant_id = VKS_SPEC_SUBDIVIDE_MODE) const uint kMode = VKS_SUBDIVIDE_RECURSIVE;
+// The u an emit pass writes in a mode it does not know (the count pass flagged it): NaN, never
+// a plausible u such as i / n.
+float unknown_mode_u() { return uintBitsToFloat(0x7FC00000u); }
 
 layout(std430, set = 0, binding = VKS_SUBDIVIDE_BINDING_PARAMS) restrict readonly buffer Params {
   SubdivideParams params;

@@ -59,7 +59,8 @@ uint segment_count_of(uint k, Geometry g) {
       return count_of(flatness_measure(b, params.fallback_tolerance));
     }
   }
-  return VKS_SCAN_SATURATED;  // an unknown mode reaches the host as an overflow
+  atomicOr(header.errors, VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE);  // the host throws on it
+  return 0u;
 }
 
 void main() {

@@ -98,9 +98,11 @@ GpuVertex vertex_of(uint v, uint entry, uint first, Entry a) {
   float u;
   if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
     u = table_break(a.table, n, i);
-  } else {
+  } else if (kMode == VKS_SUBDIVIDE_FLATNESS || kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     precise float uniform_u = float(i) / float(n);
     u = uniform_u;
+  } else {
+    u = unknown_mode_u();
   }
   u = entry == segments ? 1.0 : u;
   const vec3 p = evaluate_position(a.g, u);

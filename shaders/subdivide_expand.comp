@@ -13,9 +13,15 @@
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
 layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
 
-layout(std430, set = 0, binding = 0) restrict readonly buffer Parents { uvec2 parents[]; };
-layout(std430, set = 0, binding = 1) restrict readonly buffer Scan { uint scan[]; };
-layout(std430, set = 0, binding = 2) restrict writeonly buffer Children { uvec2 children[]; };
+layout(std430, set = 0, binding = VKS_EXPAND_BINDING_PARENTS) restrict readonly buffer Parents {
+  uvec2 parents[];
+};
+layout(std430, set = 0, binding = VKS_EXPAND_BINDING_SCAN) restrict readonly buffer Scan {
+  uint scan[];
+};
+layout(std430, set = 0, binding = VKS_EXPAND_BINDING_CHILDREN) restrict writeonly buffer Children {
+  uvec2 children[];
+};
 layout(push_constant) uniform Push { SubdividePush pc; };
 
 void main() {

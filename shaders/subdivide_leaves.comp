@@ -11,9 +11,15 @@
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
 layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
 
-layout(std430, set = 0, binding = 0) restrict readonly buffer Scan { uint scan[]; };
-layout(std430, set = 0, binding = 1) restrict writeonly buffer Leaves { uint leaves[]; };
-layout(std430, set = 0, binding = 2) restrict readonly buffer Below { uint below[]; };
+layout(std430, set = 0, binding = VKS_TREE_BINDING_SCAN) restrict readonly buffer Scan {
+  uint scan[];
+};
+layout(std430, set = 0, binding = VKS_TREE_BINDING_LEVEL) restrict writeonly buffer Leaves {
+  uint leaves[];
+};
+layout(std430, set = 0, binding = VKS_TREE_BINDING_BELOW) restrict readonly buffer Below {
+  uint below[];
+};
 layout(push_constant) uniform Push { SubdividePush pc; };
 
 void main() {

@@ -50,7 +50,8 @@ uint piece_count_of(uint k) {
     if (!plan.in_front) atomicAdd(header.segments_behind_camera, 1u);
     return plan.total;
   }
-  return VKS_SCAN_SATURATED;  // Recursive and unknown modes reach the host as an overflow
+  atomicOr(header.errors, VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE);  // the host throws on it
+  return 0u;
 }
 
 void main() {

@@ -79,8 +79,10 @@ GpuVertex vertex_of(uint v, uint entry, uint first, Entry a) {
   float u;
   if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
     u = table_break(a.table, a.next - first, i);
-  } else {
+  } else if (kMode == VKS_SUBDIVIDE_FLATNESS || kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     u = plan_break(a.plan, i);
+  } else {
+    u = unknown_mode_u();
   }
   u = entry == segments ? 1.0 : u;
   const vec3 p = piece_position(a.piece, u);

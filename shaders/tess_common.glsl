@@ -55,11 +55,11 @@ uint count_from(float x) {
 uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
   const Bezier b = bezier_form(g);
   for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) speed[m] = 0.0;
-  if (params.mode == VKS_TESS_MODE_MAX_LENGTH) {
+  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
     speed_bounds(b, speed);
     return count_from(max_length_measure(speed, params.max_length));
   }
-  if (params.mode == VKS_TESS_MODE_SCREEN_FLATNESS) {
+  if (params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     float x;
     if (screen_measure(b, params.screen_view_projection,
                        vec2(params.screen_half_width, params.screen_half_height), params.min_w,
@@ -68,7 +68,13 @@ uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
     }
     return count_from(flatness_measure(b, params.fallback_tolerance));
   }
-  return count_from(flatness_measure(b, params.tolerance));
+  if (params.mode == VKS_SUBDIVIDE_FLATNESS) return count_from(flatness_measure(b, params.tolerance));
+  return 0u;  // an unknown mode draws nothing; tess_count.comp flags it for the host
+}
+
+bool known_mode(uint mode) {
+  return mode == VKS_SUBDIVIDE_MAX_LENGTH || mode == VKS_SUBDIVIDE_FLATNESS ||
+         mode == VKS_SUBDIVIDE_SCREEN_FLATNESS;
 }
 
 uint ceil_div(uint a, uint b) { return (a + b - 1u) / b; }
@@ -121,10 +127,11 @@ void evaluate(vec3 g[4], float u, out vec3 p, out vec3 d, out vec3 dd) {
 float vertex_u(uint i, uint n, float speed[VKS_SPEED_BOUND_PIECES]) {
   if (i == 0u) return 0.0;
   if (i >= n) return 1.0;
-  if (params.mode == VKS_TESS_MODE_MAX_LENGTH) {
+  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
     return max_length_break(speed, speed_bound_total(speed), n, i);
   }
-  return float(i) / float(n);
+  if (known_mode(params.mode)) return float(i) / float(n);
+  return uintBitsToFloat(0x7FC00000u);  // an unknown mode: NaN, never a plausible u
 }
 
 #endif

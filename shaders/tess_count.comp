@@ -63,7 +63,7 @@ void main() {
     batch.first_instance = 0u;
     batch.slot_count = offset;
     batch.max_count = most_lines;
-    batch.pad0 = 0u;
+    batch.errors = known_mode(params.mode) ? 0u : VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE;
     batch.pad1 = 0u;
     batches[gl_WorkGroupID.x] = batch;
   }

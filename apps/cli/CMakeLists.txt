@@ -12,6 +12,7 @@ add_executable(vkspline
 )
 target_link_libraries(vkspline PRIVATE engine_core CLI11::CLI11 vkspline_warnings)
 if(TARGET engine_gpu)
+  target_sources(vkspline PRIVATE gpu_session.cpp)
   target_link_libraries(vkspline PRIVATE engine_gpu)
   target_compile_definitions(vkspline PRIVATE VKSPLINE_HAVE_GPU=1)
 endif()

@@ -1,5 +1,6 @@
 // The vkspline subcommands. Each returns the process exit code; errors reach the caller as
-// exceptions (TrackError, std::invalid_argument, std::runtime_error) that main() prints.
+// exceptions (vks::Error with its code, TrackError, std::runtime_error for an output file)
+// that main() prints and maps to the exit status.
 #pragma once
 
 #include <cstddef>

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "core/error.hpp"
 #ifdef VKSPLINE_HAVE_GPU
 #include "gpu/context.hpp"
 #endif
@@ -23,7 +24,7 @@ int run_info(const InfoOptions& options) {
   return 0;
 #else
   (void)options;
-  throw std::invalid_argument("this vkspline was built without the GPU backend");
+  throw_bad_input("this vkspline was built without the GPU backend");
 #endif
 }
 

@@ -29,6 +29,93 @@ void add_curve_options(CLI::App& command, vks::cli::CurveOptions& options) {
                    "Classic files are y-up (the 2023 course starter); default z-up");
 }
 
+CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
+  CLI::App* command = app.add_subcommand(
+      "sample",
+      "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
+      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)");
+  add_curve_options(*command, sample.curve);
+  command
+      ->add_option("--per-segment,-n", sample.per_segment,
+                   "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
+                   "end of an open curve")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--backend", sample.backend,
+                   "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
+      ->capture_default_str();
+  command->add_option("--device", sample.device,
+                      "GPU backend: the Vulkan device index from 'vkspline info' (default: "
+                      "$VKSPLINE_DEVICE, else the first GPU)");
+  command->add_flag("--validation", sample.validation,
+                    "GPU backend: enable the Khronos validation layer; any message fails");
+  command->add_option("--out,-o", sample.out, "Output file (default: standard output)");
+  command
+      ->add_option("--format", sample.format,
+                   "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
+                   "CSV's row order (see README)")
+      ->capture_default_str();
+  command->add_option("--svg", sample.svg,
+                      "Also write a picture of the curves and their control points (SVG)");
+  return command;
+}
+
+CLI::App* add_check(CLI::App& app, vks::cli::CheckOptions& check) {
+  CLI::App* command = app.add_subcommand(
+      "check",
+      "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
+      "joint, and a summary");
+  add_curve_options(*command, check.curve);
+  command->add_flag("--joints", check.joints, "List every joint, not only notable ones");
+  return command;
+}
+
+CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate) {
+  CLI::App* command =
+      app.add_subcommand("tessellate",
+                         "Subdivide every curve adaptively into a polyline and write CSV rows "
+                         "curve,segment,u,x,y,z of its vertices in order");
+  add_curve_options(*command, tessellate.curve);
+  auto* max_length = command->add_option(
+      "--max-length", tessellate.max_length,
+      "Guaranteed: every line at most L long (curve units), about arc length / L lines");
+  auto* tolerance = command->add_option(
+      "--tolerance", tessellate.tolerance,
+      "Guaranteed: the curve within T of every line (Wang's bound); flat parts get few lines");
+  auto* recursive = command->add_option(
+      "--recursive", tessellate.recursive,
+      "The classic recursion: split at the midpoint of u while the ends are more than L apart");
+  max_length->excludes(tolerance)->excludes(recursive);
+  tolerance->excludes(recursive);
+  command->add_option("--max-depth", tessellate.max_depth, "Recursion depth limit (--recursive)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 40));
+  command
+      ->add_option("--backend", tessellate.backend,
+                   "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
+                   "tess (the hardware tessellator, captured)")
+      ->capture_default_str();
+  command->add_option("--device", tessellate.device,
+                      "GPU backend: the Vulkan device index from 'vkspline info'");
+  command->add_flag("--validation", tessellate.validation,
+                    "GPU backend: enable the Khronos validation layer; any message fails");
+  command->add_option("--out,-o", tessellate.out, "Output file (default: standard output)");
+  return command;
+}
+
+// The documented exit statuses: 2 for what the user can fix in the input (a bad track file
+// or option, a result past a limit), 1 for the device and anything unexpected.
+int exit_status(vks::ErrorCode code) {
+  switch (code) {
+    case vks::ErrorCode::BadInput:
+    case vks::ErrorCode::LimitExceeded:
+      return 2;
+    default:
+      return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -36,82 +123,16 @@ int main(int argc, char** argv) {
       "vkspline: a Vulkan GPU spline engine. Evaluates Hermite, Bezier, Catmull-Rom, uniform "
       "B-spline and natural cubic curves from track files."};
   app.require_subcommand(1);
-
   vks::cli::SampleOptions sample;
-  CLI::App* sample_cmd = app.add_subcommand(
-      "sample",
-      "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
-      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)");
-  add_curve_options(*sample_cmd, sample.curve);
-  sample_cmd
-      ->add_option("--per-segment,-n", sample.per_segment,
-                   "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
-                   "end of an open curve")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  sample_cmd
-      ->add_option("--backend", sample.backend,
-                   "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
-      ->capture_default_str();
-  sample_cmd->add_option("--device", sample.device,
-                         "GPU backend: the Vulkan device index from 'vkspline info' (default: "
-                         "$VKSPLINE_DEVICE, else the first GPU)");
-  sample_cmd->add_flag("--validation", sample.validation,
-                       "GPU backend: enable the Khronos validation layer; any message fails");
-  sample_cmd->add_option("--out,-o", sample.out, "Output file (default: standard output)");
-  sample_cmd
-      ->add_option("--format", sample.format,
-                   "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
-                   "CSV's row order (see README)")
-      ->capture_default_str();
-  sample_cmd->add_option("--svg", sample.svg,
-                         "Also write a picture of the curves and their control points (SVG)");
-
   vks::cli::CheckOptions check;
-  CLI::App* check_cmd = app.add_subcommand(
-      "check",
-      "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
-      "joint, and a summary");
-  add_curve_options(*check_cmd, check.curve);
-  check_cmd->add_flag("--joints", check.joints, "List every joint, not only notable ones");
-
   vks::cli::TessellateOptions tessellate;
-  CLI::App* tessellate_cmd =
-      app.add_subcommand("tessellate",
-                         "Subdivide every curve adaptively into a polyline and write CSV rows "
-                         "curve,segment,u,x,y,z of its vertices in order");
-  add_curve_options(*tessellate_cmd, tessellate.curve);
-  auto* max_length = tessellate_cmd->add_option(
-      "--max-length", tessellate.max_length,
-      "Guaranteed: every line at most L long (curve units), about arc length / L lines");
-  auto* tolerance = tessellate_cmd->add_option(
-      "--tolerance", tessellate.tolerance,
-      "Guaranteed: the curve within T of every line (Wang's bound); flat parts get few lines");
-  auto* recursive = tessellate_cmd->add_option(
-      "--recursive", tessellate.recursive,
-      "The classic recursion: split at the midpoint of u while the ends are more than L apart");
-  max_length->excludes(tolerance)->excludes(recursive);
-  tolerance->excludes(recursive);
-  tessellate_cmd
-      ->add_option("--max-depth", tessellate.max_depth, "Recursion depth limit (--recursive)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 40));
-  tessellate_cmd
-      ->add_option("--backend", tessellate.backend,
-                   "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
-                   "tess (the hardware tessellator, captured)")
-      ->capture_default_str();
-  tessellate_cmd->add_option("--device", tessellate.device,
-                             "GPU backend: the Vulkan device index from 'vkspline info'");
-  tessellate_cmd->add_flag("--validation", tessellate.validation,
-                           "GPU backend: enable the Khronos validation layer; any message fails");
-  tessellate_cmd->add_option("--out,-o", tessellate.out, "Output file (default: standard output)");
-
   vks::cli::InfoOptions info;
+  const CLI::App* sample_cmd = add_sample(app, sample);
+  const CLI::App* check_cmd = add_check(app, check);
+  const CLI::App* tessellate_cmd = add_tessellate(app, tessellate);
   CLI::App* info_cmd = app.add_subcommand(
       "info", "List the Vulkan devices, their limits that matter here, and the one chosen");
   info_cmd->add_option("--device", info.device, "The device index to choose");
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,12 +147,9 @@ int main(int argc, char** argv) {
   } catch (const vks::TrackError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
-  } catch (const std::invalid_argument& e) {
+  } catch (const vks::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
-  } catch (const std::length_error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return exit_status(e.code());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -6,11 +6,10 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "core/error.hpp"
 #ifdef VKSPLINE_HAVE_GPU
-#include "gpu/context.hpp"
 #include "gpu/evaluator.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
+#include "gpu_session.hpp"
 #endif
 #include "core/reference.hpp"
 #include "sample_writer.hpp"
@@ -50,7 +49,7 @@ class Progress {
 SampleFormat parse_format(const std::string& name) {
   if (name == "csv") return SampleFormat::Csv;
   if (name == "bin") return SampleFormat::Bin;
-  throw std::invalid_argument("unknown format '" + name + "'; expected csv or bin");
+  throw_bad_input("unknown format '" + name + "'; expected csv or bin");
 }
 
 void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segment,
@@ -80,48 +79,24 @@ void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segme
 // Catmull-Rom curves are evaluated as pieces (gpu::ResidentPieces), derived on the GPU.
 void sample_gpu(const std::vector<ReferenceCurve>& curves, const SampleOptions& options,
                 SampleWriter& writer, Progress& progress) {
-  gpu::ContextOptions context_options;
-  if (options.device >= 0)
-    context_options.device_index = static_cast<std::uint32_t>(options.device);
-  context_options.validation = options.validation;
-  gpu::Context context(context_options);
-  std::fprintf(stderr, "gpu: %s\n", context.selection().c_str());
-  gpu::Evaluator evaluator(context);
+  const auto context = open_context(options.device, options.validation);
+  gpu::Evaluator evaluator(*context);
   const auto per_segment = static_cast<std::uint32_t>(options.per_segment);
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ReferenceCurve& curve = curves[c];
     const gpu::SampleGrid grid{curve.segment_count(), per_segment, curve.closed};
-    const gpu::SampleCallback consume = [&](std::span<const gpu::GpuSample> rows,
-                                            std::uint64_t first) {
-      for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::uint64_t row = first + i;
-        writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position, rows[i].derivative);
-      }
-      progress.update(writer.rows());
-    };
-    switch (curve.kind) {
-      case ReferenceCurve::Kind::Uniform: {
-        const gpu::ResidentCurve resident(context, curve.spline->points());
-        evaluator.sample(resident, curve.spline->spec(), per_segment, consume);
-        break;
-      }
-      case ReferenceCurve::Kind::Nurbs: {
-        const auto pieces = gpu::ResidentPieces::nurbs(context, *curve.nurbs, curve.closed);
-        evaluator.sample(pieces, per_segment, consume);
-        break;
-      }
-      case ReferenceCurve::Kind::CatmullRomAlpha: {
-        const gpu::ResidentCurve resident(context, curve.control_points);
-        const auto pieces = gpu::ResidentPieces::catmull_rom(resident, curve.alpha, curve.closed);
-        evaluator.sample(pieces, per_segment, consume);
-        break;
-      }
-    }
+    const ResidentTrackCurve resident(*context, curve);
+    evaluator.sample(resident.source(), per_segment,
+                     [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
+                       for (std::size_t i = 0; i < rows.size(); ++i) {
+                         const std::uint64_t row = first + i;
+                         writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position,
+                                    rows[i].derivative);
+                       }
+                       progress.update(writer.rows());
+                     });
   }
-  if (context.validation_message_count() > 0) {
-    throw std::runtime_error(std::to_string(context.validation_message_count()) +
-                             " Vulkan validation message(s); see above");
-  }
+  check_validation(*context);
 }
 #endif
 
@@ -151,21 +126,21 @@ void write_picture(const std::vector<ReferenceCurve>& curves, const std::string&
 }  // namespace
 
 int run_sample(const SampleOptions& options) {
-  if (options.per_segment == 0) throw std::invalid_argument("--per-segment must be at least 1");
+  if (options.per_segment == 0) throw_bad_input("--per-segment must be at least 1");
   if (options.per_segment > (std::size_t{1} << 24)) {
-    throw std::invalid_argument("--per-segment must be at most 16777216 (2^24)");
+    throw_bad_input("--per-segment must be at most 16777216 (2^24)");
   }
   const SampleFormat format = parse_format(options.format);
   const bool gpu = options.backend == "gpu";
   if (!gpu && options.backend != "cpu") {
-    throw std::invalid_argument("unknown backend '" + options.backend + "'; expected cpu or gpu");
+    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
   }
 #ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw std::invalid_argument("this vkspline was built without the GPU backend");
+  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
 #endif
   if (format == SampleFormat::Bin && (options.out.empty() || options.out == "-") &&
       isatty(STDOUT_FILENO)) {
-    throw std::invalid_argument("--format bin writes binary: give --out FILE");
+    throw_bad_input("--format bin writes binary: give --out FILE");
   }
   // Everything is loaded and checked before the output file is created, so a bad track
   // leaves no half-written file behind.

@@ -8,17 +8,16 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "core/error.hpp"
 #include "core/rational_subdivision.hpp"
 #include "core/reference.hpp"
 #include "core/subdivision.hpp"
 #include "sample_writer.hpp"
 
 #ifdef VKSPLINE_HAVE_GPU
-#include "gpu/context.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "gpu/subdivider.hpp"
 #include "gpu/tessellator.hpp"
+#include "gpu_session.hpp"
 #endif
 
 namespace vks::cli {
@@ -28,7 +27,7 @@ SubdivisionOptions subdivision_options(const TessellateOptions& options) {
   const int modes =
       (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) + (options.recursive ? 1 : 0);
   if (modes != 1) {
-    throw std::invalid_argument("give exactly one of --max-length L, --tolerance T, --recursive L");
+    throw_bad_input("give exactly one of --max-length L, --tolerance T, --recursive L");
   }
   SubdivisionOptions out;
   if (options.max_length) {
@@ -104,57 +103,23 @@ double shortest(float value) {
   return out;
 }
 
-std::unique_ptr<gpu::Context> open_context(const TessellateOptions& options) {
-  gpu::ContextOptions context_options;
-  if (options.device >= 0) {
-    context_options.device_index = static_cast<std::uint32_t>(options.device);
-  }
-  context_options.validation = options.validation;
-  auto context = std::make_unique<gpu::Context>(context_options);
-  std::fprintf(stderr, "gpu: %s\n", context->selection().c_str());
-  return context;
-}
-
-void check_validation(const gpu::Context& context) {
-  if (context.validation_message_count() > 0) {
-    throw std::runtime_error(std::to_string(context.validation_message_count()) +
-                             " Vulkan validation message(s); see above");
-  }
-}
-
 // The same vertices from the GPU subdivider: each curve's points go to the device once, the
 // vertices stream back in the CPU's order as float32 (u included).
 Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
                       const SubdivisionOptions& subdivision, LazyOutput& out) {
-  const auto context = open_context(options);
+  const auto context = open_context(options.device, options.validation);
   gpu::Subdivider subdivider(*context);
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    const ReferenceCurve& curve = curves[c];
-    const gpu::VertexCallback consume = [&](std::span<const gpu::GpuVertex> vertices,
-                                            std::uint64_t) {
-      VertexWriter& writer = out.get();
-      for (const gpu::GpuVertex& v : vertices) writer.row(c, v.segment, shortest(v.u), v.position);
-    };
-    gpu::GpuSubdivisionSummary summary;
-    switch (curve.kind) {
-      case ReferenceCurve::Kind::Uniform: {
-        const gpu::ResidentCurve resident(*context, curve.spline->points());
-        summary = subdivider.subdivide(resident, curve.spline->spec(), subdivision, consume);
-        break;
-      }
-      case ReferenceCurve::Kind::Nurbs: {
-        const auto pieces = gpu::ResidentPieces::nurbs(*context, *curve.nurbs, curve.closed);
-        summary = subdivider.subdivide(pieces, subdivision, consume);
-        break;
-      }
-      case ReferenceCurve::Kind::CatmullRomAlpha: {
-        const gpu::ResidentCurve resident(*context, curve.control_points);
-        const auto pieces = gpu::ResidentPieces::catmull_rom(resident, curve.alpha, curve.closed);
-        summary = subdivider.subdivide(pieces, subdivision, consume);
-        break;
-      }
-    }
+    const ResidentTrackCurve resident(*context, curves[c]);
+    const gpu::GpuSubdivisionSummary summary =
+        subdivider.subdivide(resident.source(), subdivision,
+                             [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
+                               VertexWriter& writer = out.get();
+                               for (const gpu::GpuVertex& v : vertices) {
+                                 writer.row(c, v.segment, shortest(v.u), v.position);
+                               }
+                             });
     totals.at_depth_limit += summary.segments_at_depth_limit;
   }
   check_validation(*context);
@@ -167,19 +132,17 @@ Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const Tessella
                        const SubdivisionOptions& subdivision, LazyOutput& out) {
   for (const ReferenceCurve& curve : curves) {
     if (curve.kind != ReferenceCurve::Kind::Uniform) {
-      throw std::invalid_argument("curve '" + curve.name + "' is a " + curve.description +
-                                  ": the tessellation-shader path draws uniform cubics; use "
-                                  "--backend gpu (or cpu) for NURBS and parameterized Catmull-Rom");
+      throw_bad_input("curve '" + curve.name + "' is a " + curve.description +
+                      ": the tessellation-shader path draws uniform cubics; use "
+                      "--backend gpu (or cpu) for NURBS and parameterized Catmull-Rom");
     }
   }
-  const auto context = open_context(options);
+  const auto context = open_context(options.device, options.validation);
   gpu::Tessellator tessellator(*context);
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    const Spline& spline = *curves[c].spline;
-    const gpu::ResidentCurve resident(*context, spline.points());
-    const gpu::CurveCapture capture =
-        tessellator.capture_curve(resident, spline.spec(), subdivision);
+    const ResidentTrackCurve resident(*context, curves[c]);
+    const gpu::CurveCapture capture = tessellator.capture_curve(resident.source(), subdivision);
     VertexWriter& writer = out.get();
     for (const gpu::TessVertex& v : capture.polyline()) {
       writer.row(c, v.segment, shortest(v.u), v.position);
@@ -198,11 +161,10 @@ int run_tessellate(const TessellateOptions& options) {
   const bool gpu = options.backend == "gpu";
   const bool tess = options.backend == "tess";
   if (!gpu && !tess && options.backend != "cpu") {
-    throw std::invalid_argument("unknown backend '" + options.backend +
-                                "'; expected cpu, gpu or tess");
+    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu, gpu or tess");
   }
 #ifndef VKSPLINE_HAVE_GPU
-  if (gpu || tess) throw std::invalid_argument("this vkspline was built without the GPU backend");
+  if (gpu || tess) throw_bad_input("this vkspline was built without the GPU backend");
 #endif
   const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
   LazyOutput out(options.out);

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/error.hpp"
+
 namespace vks::cli {
 
 CurveSpec resolve_spec(const Curve& curve, const CurveOptions& options) {
@@ -10,8 +12,8 @@ CurveSpec resolve_spec(const Curve& curve, const CurveOptions& options) {
   if (!options.basis.empty()) {
     const auto basis = parse_basis(options.basis);
     if (!basis) {
-      throw std::invalid_argument("unknown basis '" + options.basis + "'; expected one of " +
-                                  basis_name_list());
+      throw_bad_input("unknown basis '" + options.basis + "'; expected one of " +
+                      basis_name_list());
     }
     spec.basis = *basis;
   }

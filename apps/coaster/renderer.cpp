@@ -74,36 +74,15 @@ Renderer::Renderer(gpu::Context& context, VkRenderPass render_pass, std::uint32_
   sky.depth_write = false;
   sky_ = gpu::make_graphics_pipeline(device_, pipeline_layout, render_pass, sky);
 
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slots};
-  VkDescriptorPoolCreateInfo pool_create{};
-  pool_create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-  pool_create.maxSets = slots;
-  pool_create.poolSizeCount = 1;
-  pool_create.pPoolSizes = &size;
-  VkDescriptorPool pool = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorPool(device_, &pool_create, nullptr, &pool));
-  pool_ = gpu::UniqueDescriptorPool(device_, pool);
-
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slots};
+  pool_ = std::make_unique<gpu::DescriptorPool>(context, slots, std::span(&size, 1));
   for (std::uint32_t i = 0; i < slots; ++i) {
     uniforms_.emplace_back(context, sizeof(layout::FrameUniforms),
                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, gpu::MemoryUse::Upload);
-    VkDescriptorSetAllocateInfo allocate{};
-    allocate.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-    allocate.descriptorPool = pool;
-    allocate.descriptorSetCount = 1;
-    allocate.pSetLayouts = &set_layout;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    VKS_CHECK(vkAllocateDescriptorSets(device_, &allocate, &set));
-    const VkDescriptorBufferInfo info{uniforms_.back().get(), 0, sizeof(layout::FrameUniforms)};
-    VkWriteDescriptorSet write{};
-    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    write.dstSet = set;
-    write.dstBinding = VKS_FRAME_BINDING_UNIFORMS;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    write.pBufferInfo = &info;
-    vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
-    sets_.push_back(set);
+    const gpu::BufferBinding uniforms{VKS_FRAME_BINDING_UNIFORMS, uniforms_.back().get(), 0,
+                                      sizeof(layout::FrameUniforms)};
+    sets_.push_back(
+        pool_->allocate(set_layout, 1, std::span(&uniforms, 1), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER));
   }
 }
 

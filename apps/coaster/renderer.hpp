@@ -6,10 +6,12 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "coaster_layout.h"
 #include "gpu/buffer.hpp"
+#include "gpu/pipeline.hpp"
 #include "gpu/unique.hpp"
 
 namespace vks::gpu {
@@ -76,7 +78,7 @@ class Renderer {
   gpu::UniquePipeline track_;
   gpu::UniquePipeline ground_;
   gpu::UniquePipeline sky_;
-  gpu::UniqueDescriptorPool pool_;
+  std::unique_ptr<gpu::DescriptorPool> pool_;
   std::vector<gpu::Buffer> uniforms_;
   std::vector<VkDescriptorSet> sets_;
   std::uint64_t uniform_bytes_ = 0;

@@ -78,7 +78,10 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
     const VkBuffer source = natural ? natural_.prepare(commands, curve, spec.closed, descriptors)
                                     : curve.points_buffer();
     const VkDescriptorSet set =
-        descriptors.allocate(pipeline_, {source, samples_.get(), vertices_.get(), indices_.get()});
+        descriptors.allocate(pipeline_, {{VKS_TRACK_BINDING_SOURCE, source},
+                                         {VKS_TRACK_BINDING_SAMPLES, samples_.get()},
+                                         {VKS_TRACK_BINDING_VERTICES, vertices_.get()},
+                                         {VKS_TRACK_BINDING_INDICES, indices_.get()}});
     struct Pass {
       std::uint32_t pass, first_sample, count, first_vertex, first_index;
     };

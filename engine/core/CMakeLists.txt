@@ -5,6 +5,7 @@ add_library(engine_core STATIC
   catmull_rom_param.cpp
   continuity.cpp
   conversion.cpp
+  error.cpp
   fast_eval.cpp
   lagrange.cpp
   nurbs.cpp

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/conversion.hpp"
+#include "core/error.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -200,11 +201,10 @@ void FastEvaluator::sample_range(std::uint32_t n, std::uint64_t first_row,
 
 void FastEvaluator::sample_rows(std::uint32_t n, std::uint64_t first_row,
                                 std::span<FastSample> out) const {
-  if (n == 0) throw std::invalid_argument("samples per segment must be at least 1");
+  if (n == 0) throw_bad_input("samples per segment must be at least 1");
   if (first_row > row_count(n) || out.size() > row_count(n) - first_row) {
-    throw std::invalid_argument("rows " + std::to_string(first_row) + " + " +
-                                std::to_string(out.size()) + " exceed the sampling's " +
-                                std::to_string(row_count(n)) + " rows");
+    throw_bad_input("rows " + std::to_string(first_row) + " + " + std::to_string(out.size()) +
+                    " exceed the sampling's " + std::to_string(row_count(n)) + " rows");
   }
   if (out.empty()) return;
   // Streaming needs 8-byte aligned rows (any allocation gives them) to reach 16 bytes.

@@ -294,7 +294,7 @@ std::size_t NurbsCurve::span_count() const {
 }
 
 Vec3 NurbsCurve::position(double t) const {
-  if (std::isnan(t)) throw std::domain_error("the NURBS parameter is NaN");
+  if (std::isnan(t)) throw_bad_input("the NURBS parameter is NaN");
   t = std::clamp(t, t_min(), t_max());
   const std::size_t k = find_span(degree_, knots_, t);
   Local d = local_points(homogeneous_, degree_, k);
@@ -302,8 +302,8 @@ Vec3 NurbsCurve::position(double t) const {
 }
 
 std::vector<Vec3> NurbsCurve::derivatives(double t, int order) const {
-  if (std::isnan(t)) throw std::domain_error("the NURBS parameter is NaN");
-  if (order < 0) throw std::invalid_argument("the derivative order must not be negative");
+  if (std::isnan(t)) throw_bad_input("the NURBS parameter is NaN");
+  if (order < 0) throw_bad_input("the derivative order must not be negative");
   t = std::clamp(t, t_min(), t_max());
   const std::size_t k = find_span(degree_, knots_, t);
   const std::size_t p = as_size(degree_);
@@ -500,8 +500,8 @@ Segment cubic_segment(const BezierPiece& piece) {
 }
 
 std::vector<Vec3> rational_bezier_derivatives(std::span<const Vec4> points, double u, int order) {
-  if (points.empty()) throw std::invalid_argument("a Bezier curve needs at least one point");
-  if (order < 0) throw std::invalid_argument("the derivative order must not be negative");
+  if (points.empty()) throw_bad_input("a Bezier curve needs at least one point");
+  if (order < 0) throw_bad_input("the derivative order must not be negative");
   const int degree = static_cast<int>(points.size()) - 1;
   const int highest = std::min(order, degree);
   // The r-th derivative of a degree-q Bezier curve is q!/(q-r)! times the degree-(q-r) Bezier

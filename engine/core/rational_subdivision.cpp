@@ -21,7 +21,7 @@ using Points = std::array<T, kMaxPoints>;
 
 // ceil(x) as a count of at least 1, refusing values no count can hold (as subdivision.cpp).
 std::uint32_t count_from(double x) {
-  if (!(x < 4.0e9)) throw std::length_error("a segment needs more than 4e9 lines");
+  if (!(x < 4.0e9)) throw_limit("a segment needs more than 4e9 lines");
   return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
 }
 
@@ -190,7 +190,7 @@ FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOp
                                     bool rational) {
   if (options.mode != SubdivisionMode::Flatness &&
       options.mode != SubdivisionMode::ScreenFlatness) {
-    throw std::invalid_argument("rational_flatness_plan is for Flatness and ScreenFlatness");
+    throw_bad_input("rational_flatness_plan is for Flatness and ScreenFlatness");
   }
   checked_bound(q);
   FlatnessPlan plan;

@@ -5,6 +5,8 @@
 #include <glm/geometric.hpp>
 #include <stdexcept>
 
+#include "core/error.hpp"
+
 namespace vks {
 
 CurvePoint de_casteljau(const Segment& b, double u) {
@@ -44,7 +46,7 @@ double ReferenceEvaluator::curvature(std::size_t segment, double u) const {
 }
 
 CurvePoint ReferenceEvaluator::at_global(double t) const {
-  if (std::isnan(t)) throw std::domain_error("the global curve parameter is NaN");
+  if (std::isnan(t)) throw_bad_input("the global curve parameter is NaN");
   const double count = static_cast<double>(bezier_.size());
   t = std::clamp(t, 0.0, count);
   const double k = std::min(std::floor(t), count - 1.0);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.hpp"
+
 namespace vks {
 namespace {
 
@@ -89,12 +91,12 @@ double signed_angle(const Vec3& a, const Vec3& b, const Vec3& axis) {
 
 ArcLengthTable::ArcLengthTable(std::vector<Segment> bezier, double tolerance)
     : bezier_(std::move(bezier)) {
-  if (bezier_.empty()) throw std::invalid_argument("ArcLengthTable: the curve has no segments");
+  if (bezier_.empty()) throw_bad_input("ArcLengthTable: the curve has no segments");
   for (std::size_t k = 0; k < bezier_.size(); ++k) {
     for (const Vec3& q : bezier_[k]) {
       if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
-        throw std::invalid_argument("ArcLengthTable: segment " + std::to_string(k) +
-                                    " has a non-finite control point");
+        throw_bad_input("ArcLengthTable: segment " + std::to_string(k) +
+                        " has a non-finite control point");
       }
     }
   }
@@ -160,14 +162,14 @@ double ArcLengthTable::panel_integral(double a, double b) const {
 
 CurvePoint ArcLengthTable::at(double t) const {
   const double count = static_cast<double>(bezier_.size());
-  if (std::isnan(t)) throw std::domain_error("ArcLengthTable::at: the parameter is NaN");
+  if (std::isnan(t)) throw_bad_input("ArcLengthTable::at: the parameter is NaN");
   double u = 0.0;
   const std::size_t k = segment_of(std::clamp(t, 0.0, count), bezier_.size(), &u);
   return de_casteljau(bezier_[k], u);
 }
 
 double ArcLengthTable::arc_length(double t) const {
-  if (std::isnan(t)) throw std::domain_error("ArcLengthTable::arc_length: the parameter is NaN");
+  if (std::isnan(t)) throw_bad_input("ArcLengthTable::arc_length: the parameter is NaN");
   t = std::clamp(t, 0.0, static_cast<double>(bezier_.size()));
   // The panel [breaks_[i], breaks_[i+1]) holding t.
   const auto it = std::upper_bound(breaks_.begin(), breaks_.end(), t);
@@ -177,7 +179,7 @@ double ArcLengthTable::arc_length(double t) const {
 }
 
 double ArcLengthTable::parameter(double s) const {
-  if (std::isnan(s)) throw std::domain_error("ArcLengthTable::parameter: the arc length is NaN");
+  if (std::isnan(s)) throw_bad_input("ArcLengthTable::parameter: the arc length is NaN");
   const double total = length();
   s = std::clamp(s, 0.0, total);
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
@@ -246,15 +248,128 @@ HeightRange height_range(std::span<const Segment> bezier) {
 // ---------------------------------------------------------------------------------------------
 // Frames
 
+namespace {
+
+// Samples i = 0..n, s = i * spacing (the last exactly at the length): position, parameter and
+// unit tangent, which keeps the previous one where p' vanishes.
+std::vector<Frame> sample_path(const ArcLengthTable& path, std::size_t n, double spacing) {
+  const double length = path.length();
+  // The size of p' on this curve, for the tests that decide when p' vanishes.
+  const double scale = length / static_cast<double>(path.segment_count());
+  std::vector<Frame> samples(n + 1);
+  Vec3 previous_tangent{1.0, 0.0, 0.0};
+  for (std::size_t i = 0; i <= n; ++i) {
+    Frame& f = samples[i];
+    f.s = i == n ? length : static_cast<double>(i) * spacing;
+    f.t = path.parameter(f.s);
+    const CurvePoint point = path.at(f.t);
+    f.position = point.position;
+    if (i == 0) {
+      // A start at a cusp has no previous tangent: look a little ahead.
+      const CurvePoint ahead = path.at(path.parameter(std::min(length, 1e-6 * length)));
+      previous_tangent = unit_tangent(ahead, Vec3(1.0, 0.0, 0.0), scale);
+    }
+    f.tangent = unit_tangent(point, previous_tangent, scale);
+    previous_tangent = f.tangent;
+  }
+  return samples;
+}
+
+// The rotation-minimizing frame by double reflection (Wang et al. 2008) from the first normal.
+void double_reflection(std::vector<Frame>& samples, Vec3 r) {
+  samples[0].normal = r;
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    const Frame& a = samples[i];
+    const Frame& b = samples[i + 1];
+    // Reflection 1 in the plane bisecting x_i x_i+1: carries r_i and t_i to x_i+1.
+    const Vec3 v1 = b.position - a.position;
+    const double c1 = glm::dot(v1, v1);
+    Vec3 r_l = r;
+    Vec3 t_l = a.tangent;
+    if (c1 > 0.0) {
+      r_l = r - (2.0 / c1) * glm::dot(v1, r) * v1;
+      t_l = a.tangent - (2.0 / c1) * glm::dot(v1, a.tangent) * v1;
+    }
+    // Reflection 2 in the plane that maps the reflected tangent onto t_i+1.
+    const Vec3 v2 = b.tangent - t_l;
+    const double c2 = glm::dot(v2, v2);
+    Vec3 next = c2 > 0.0 ? r_l - (2.0 / c2) * glm::dot(v2, r_l) * v2 : r_l;
+    // Reflections preserve lengths and angles exactly in real arithmetic; one Gram-Schmidt
+    // step removes the rounding so orthonormality holds to 1e-15 over thousands of steps.
+    double length = 0.0;
+    next = perpendicular_unit(next, b.tangent, &length);
+    if (length < 1e-12) next = perpendicular_unit(r, b.tangent);  // a cusp reversal
+    r = next;
+    samples[i + 1].normal = r;
+  }
+}
+
+// Sloan: N = unit(T x V) is the side vector and B = unit(T x N) points down where the track
+// is level (B0 = -V projected); the rider's up is -B.
+void sloan_frames(std::vector<Frame>& samples, const Vec3& v) {
+  const Vec3 t0 = samples[0].tangent;
+  Vec3 side = glm::normalize(glm::cross(t0, v));
+  Vec3 below = glm::normalize(glm::cross(t0, side));
+  samples[0].normal = -below;
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    const Vec3& t1 = samples[i + 1].tangent;
+    const Vec3 cross = glm::cross(below, t1);
+    const double length = glm::length(cross);
+    // B_i x T_i+1 vanishes only if the tangent turned by 90 degrees within one sample (a
+    // cusp): keep the side vector, made perpendicular to the new tangent.
+    side = length > 1e-12 ? cross / length : perpendicular_unit(side, t1);
+    below = glm::normalize(glm::cross(t1, side));
+    samples[i + 1].normal = -below;
+  }
+}
+
+// Rolls the frames back towards level over about `level_length` wherever the track is
+// upright, carrying each roll to the samples after it.
+void level_out(std::vector<Frame>& samples, const Vec3& up, double spacing, double level_length) {
+  const double rate = 1.0 - std::exp(-spacing / level_length);
+  double correction = 0.0;  // the roll added so far, carried to the next sample
+  for (Frame& f : samples) {
+    f.normal = rotated_about(f.normal, f.tangent, correction);
+    double perpendicular_up = 0.0;
+    const Vec3 level = perpendicular_unit(up, f.tangent, &perpendicular_up);
+    if (perpendicular_up < 1e-3) continue;  // vertical: no level to seek
+    const double roll = signed_angle(level, f.normal, f.tangent);
+    const double steep = smoothstep(0.97, 0.85, std::abs(glm::dot(f.tangent, up)));
+    const double upright = smoothstep(0.0, 0.5, std::cos(roll));
+    const double delta = -roll * rate * steep * upright;
+    f.normal = rotated_about(f.normal, f.tangent, delta);
+    correction += delta;
+  }
+}
+
+// The loop brings T back to T0 but the normal back rotated by some angle about it: the
+// holonomy of the curve. Undoes it gradually, a rotation about each sample's own tangent
+// growing linearly with s, so that the last frame meets the first. The rotation keeps each
+// frame orthonormal and adds only holonomy / n of twist per sample. Returns the holonomy.
+double distribute_holonomy(std::vector<Frame>& samples, double length) {
+  const Vec3 t0 = samples[0].tangent;
+  const Vec3 end = perpendicular_unit(samples.back().normal, t0);
+  const double holonomy = signed_angle(samples[0].normal, end, t0);
+  for (Frame& f : samples) {
+    f.normal = rotated_about(f.normal, f.tangent, -holonomy * (f.s / length));
+  }
+  return holonomy;
+}
+
+}  // namespace
+
 FrameTable::FrameTable(const ArcLengthTable& path, bool closed, const FrameOptions& options)
     : length_(path.length()), closed_(closed) {
   if (!(options.spacing > 0.0) || !std::isfinite(options.spacing)) {
-    throw std::invalid_argument("FrameTable: the spacing must be a positive number");
+    throw_bad_input("FrameTable: the spacing must be a positive number");
   }
-  if (!(length_ > 0.0)) throw std::invalid_argument("FrameTable: the curve has zero length");
+  if (!(length_ > 0.0)) throw_bad_input("FrameTable: the curve has zero length");
   const double up_length = glm::length(options.up);
   if (!(up_length > 0.0) || !std::isfinite(up_length)) {
-    throw std::invalid_argument("FrameTable: the up vector must be finite and non-zero");
+    throw_bad_input("FrameTable: the up vector must be finite and non-zero");
+  }
+  if (options.level_length > 0.0 && !std::isfinite(options.level_length)) {
+    throw_bad_input("FrameTable: the level length must be finite");
   }
   const Vec3 up = options.up / up_length;
   // Whole intervals, none longer than the spacing asked for; the small slack keeps an exact
@@ -262,25 +377,7 @@ FrameTable::FrameTable(const ArcLengthTable& path, bool closed, const FrameOptio
   const auto n =
       static_cast<std::size_t>(std::max(1.0, std::ceil(length_ / options.spacing - 1e-9)));
   spacing_ = length_ / static_cast<double>(n);
-  // The size of p' on this curve, for the tests that decide when p' vanishes.
-  const double scale = length_ / static_cast<double>(path.segment_count());
-
-  samples_.resize(n + 1);
-  Vec3 previous_tangent{1.0, 0.0, 0.0};
-  for (std::size_t i = 0; i <= n; ++i) {
-    Frame& f = samples_[i];
-    f.s = i == n ? length_ : static_cast<double>(i) * spacing_;
-    f.t = path.parameter(f.s);
-    const CurvePoint point = path.at(f.t);
-    f.position = point.position;
-    if (i == 0) {
-      // A start at a cusp has no previous tangent: look a little ahead.
-      const CurvePoint ahead = path.at(path.parameter(std::min(length_, 1e-6 * length_)));
-      previous_tangent = unit_tangent(ahead, Vec3(1.0, 0.0, 0.0), scale);
-    }
-    f.tangent = unit_tangent(point, previous_tangent, scale);
-    previous_tangent = f.tangent;
-  }
+  samples_ = sample_path(path, n, spacing_);
 
   // The first frame: `up` made perpendicular to T0, or for Sloan T0 x V. Either falls back to
   // the world axis least parallel to T0 when the cross product vanishes (a vertical start).
@@ -293,88 +390,18 @@ FrameTable::FrameTable(const ArcLengthTable& path, bool closed, const FrameOptio
     v = least_parallel_axis(t0);
     n0 = perpendicular_unit(v, t0);
   }
-
   if (options.method == FrameMethod::DoubleReflection) {
-    Vec3 r = n0;
-    samples_[0].normal = r;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Frame& a = samples_[i];
-      const Frame& b = samples_[i + 1];
-      // Reflection 1 in the plane bisecting x_i x_i+1: carries r_i and t_i to x_i+1.
-      const Vec3 v1 = b.position - a.position;
-      const double c1 = glm::dot(v1, v1);
-      Vec3 r_l = r;
-      Vec3 t_l = a.tangent;
-      if (c1 > 0.0) {
-        r_l = r - (2.0 / c1) * glm::dot(v1, r) * v1;
-        t_l = a.tangent - (2.0 / c1) * glm::dot(v1, a.tangent) * v1;
-      }
-      // Reflection 2 in the plane that maps the reflected tangent onto t_i+1.
-      const Vec3 v2 = b.tangent - t_l;
-      const double c2 = glm::dot(v2, v2);
-      Vec3 next = c2 > 0.0 ? r_l - (2.0 / c2) * glm::dot(v2, r_l) * v2 : r_l;
-      // Reflections preserve lengths and angles exactly in real arithmetic; one Gram-Schmidt
-      // step removes the rounding so orthonormality holds to 1e-15 over thousands of steps.
-      double length = 0.0;
-      next = perpendicular_unit(next, b.tangent, &length);
-      if (length < 1e-12) next = perpendicular_unit(r, b.tangent);  // a cusp reversal
-      r = next;
-      samples_[i + 1].normal = r;
-    }
+    double_reflection(samples_, n0);
   } else {
-    // Sloan: N = unit(T x V) is the side vector and B = unit(T x N) points down where the
-    // track is level (B0 = -V projected); the rider's up is -B.
-    Vec3 side = glm::normalize(glm::cross(t0, v));
-    Vec3 below = glm::normalize(glm::cross(t0, side));
-    samples_[0].normal = -below;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& t1 = samples_[i + 1].tangent;
-      const Vec3 cross = glm::cross(below, t1);
-      const double length = glm::length(cross);
-      // B_i x T_i+1 vanishes only if the tangent turned by 90 degrees within one sample (a
-      // cusp): keep the side vector, made perpendicular to the new tangent.
-      side = length > 1e-12 ? cross / length : perpendicular_unit(side, t1);
-      below = glm::normalize(glm::cross(t1, side));
-      samples_[i + 1].normal = -below;
-    }
+    sloan_frames(samples_, v);
   }
-
-  if (options.level_length > 0.0) {
-    if (!std::isfinite(options.level_length)) {
-      throw std::invalid_argument("FrameTable: the level length must be finite");
-    }
-    const double rate = 1.0 - std::exp(-spacing_ / options.level_length);
-    double correction = 0.0;  // the roll added so far, carried to the next sample
-    for (Frame& f : samples_) {
-      f.normal = rotated_about(f.normal, f.tangent, correction);
-      double perpendicular_up = 0.0;
-      const Vec3 level = perpendicular_unit(up, f.tangent, &perpendicular_up);
-      if (perpendicular_up < 1e-3) continue;  // vertical: no level to seek
-      const double roll = signed_angle(level, f.normal, f.tangent);
-      const double steep = smoothstep(0.97, 0.85, std::abs(glm::dot(f.tangent, up)));
-      const double upright = smoothstep(0.0, 0.5, std::cos(roll));
-      const double delta = -roll * rate * steep * upright;
-      f.normal = rotated_about(f.normal, f.tangent, delta);
-      correction += delta;
-    }
-  }
-
-  if (closed_ && options.distribute_holonomy) {
-    // The loop brings T back to T0 but the normal back rotated by some angle about it: the
-    // holonomy of the curve. Undo it gradually, a rotation about each sample's own tangent
-    // growing linearly with s, so that the last frame meets the first. The rotation keeps
-    // each frame orthonormal and adds only holonomy / n of twist per sample.
-    const Vec3 end = perpendicular_unit(samples_[n].normal, t0);
-    holonomy_ = signed_angle(samples_[0].normal, end, t0);
-    for (Frame& f : samples_) {
-      f.normal = rotated_about(f.normal, f.tangent, -holonomy_ * (f.s / length_));
-    }
-  }
+  if (options.level_length > 0.0) level_out(samples_, up, spacing_, options.level_length);
+  if (closed_ && options.distribute_holonomy) holonomy_ = distribute_holonomy(samples_, length_);
   for (Frame& f : samples_) f.binormal = glm::cross(f.tangent, f.normal);
 }
 
 Frame FrameTable::at(const ArcLengthTable& path, double s) const {
-  if (std::isnan(s)) throw std::domain_error("FrameTable::at: the arc length is NaN");
+  if (std::isnan(s)) throw_bad_input("FrameTable::at: the arc length is NaN");
   if (closed_) {
     s -= length_ * std::floor(s / length_);
   }
@@ -404,21 +431,20 @@ Frame FrameTable::at(const ArcLengthTable& path, double s) const {
 Ride::Ride(const ArcLengthTable& path, bool closed, const RideOptions& options)
     : path_(&path), closed_(closed), options_(options) {
   if (!(options.gravity > 0.0) || !std::isfinite(options.gravity)) {
-    throw std::invalid_argument("Ride: gravity must be a positive number");
+    throw_bad_input("Ride: gravity must be a positive number");
   }
   if (!(options.min_speed >= 0.0) || !std::isfinite(options.min_speed)) {
-    throw std::invalid_argument("Ride: the minimum speed must be a number >= 0");
+    throw_bad_input("Ride: the minimum speed must be a number >= 0");
   }
   if (options.model == SpeedModel::Constant &&
       (!(options.constant_speed > 0.0) || !std::isfinite(options.constant_speed))) {
-    throw std::invalid_argument("Ride: the constant speed must be a positive number");
+    throw_bad_input("Ride: the constant speed must be a positive number");
   }
   if (options.model == SpeedModel::Physics && options.min_speed == 0.0) {
     // Starting at rest on the highest point would never move.
     const HeightRange range = height_range(path.bezier());
     if (path.at(0.0).position.z >= range.max) {
-      throw std::invalid_argument(
-          "Ride: a minimum speed of 0 with the start at the highest point never moves");
+      throw_bad_input("Ride: a minimum speed of 0 with the start at the highest point never moves");
     }
   }
   const HeightRange range = height_range(path.bezier());
@@ -444,7 +470,7 @@ double Ride::height() const {
 }
 
 void Ride::advance(double dt) {
-  if (!(dt >= 0.0) || !std::isfinite(dt)) throw std::invalid_argument("Ride::advance: bad dt");
+  if (!(dt >= 0.0) || !std::isfinite(dt)) throw_bad_input("Ride::advance: bad dt");
   constexpr double kMaxStep = 1.0 / 120.0;
   const auto steps = static_cast<int>(std::ceil(dt / kMaxStep));
   const double h = steps > 0 ? dt / steps : 0.0;
@@ -470,7 +496,7 @@ void Ride::restart() {
 }
 
 void Ride::set_position(double s) {
-  if (std::isnan(s)) throw std::domain_error("Ride::set_position: NaN");
+  if (std::isnan(s)) throw_bad_input("Ride::set_position: NaN");
   s_ = wrap(s);
 }
 

@@ -9,19 +9,25 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
+
 namespace vks {
 namespace {
 
+// Thrown by recurse() when a segment's breaks reach the caller's budget; caught by the driver,
+// which reports the limit like the bounded modes.
+struct BudgetExhausted {};
+
 // ceil(x) as a count of at least 1, refusing values no count can hold.
 std::uint32_t count_from(double x) {
-  if (!(x < 4.0e9)) throw std::length_error("a segment needs more than 4e9 lines");
+  if (!(x < 4.0e9)) throw_limit("a segment needs more than 4e9 lines");
   return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
 }
 
 void check_positive(double value, const char* what) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string(what) + " must be a positive finite number, got " +
-                                std::to_string(value));
+    throw_bad_input(std::string(what) + " must be a positive finite number, got " +
+                    std::to_string(value));
   }
 }
 
@@ -40,7 +46,7 @@ void recurse(const std::function<Vec3(double)>& at, double u0, const Vec3& p0, d
     hit_limit = true;
   }
   // The depth limit bounds one segment, not a whole curve: stop at the caller's budget.
-  if (out.size() >= budget) throw std::length_error("budget");
+  if (out.size() >= budget) throw BudgetExhausted{};
   out.push_back(u0);
 }
 
@@ -156,11 +162,11 @@ void validate(const SubdivisionOptions& options) {
       check_positive(s.viewport_width, "the viewport width");
       check_positive(s.viewport_height, "the viewport height");
       check_positive(s.fallback_tolerance, "the fallback tolerance");
-      if (!std::isfinite(s.min_w)) throw std::invalid_argument("min_w must be finite");
+      if (!std::isfinite(s.min_w)) throw_bad_input("min_w must be finite");
       for (int c = 0; c < 4; ++c) {
         for (int r = 0; r < 4; ++r) {
           if (!std::isfinite(s.view_projection[c][r])) {
-            throw std::invalid_argument("the view-projection matrix must be finite");
+            throw_bad_input("the view-projection matrix must be finite");
           }
         }
       }
@@ -170,9 +176,11 @@ void validate(const SubdivisionOptions& options) {
     case SubdivisionMode::MaxLength:
       check_positive(options.length, "the maximum line length");
       break;
+    default:
+      throw_bad_input("unknown subdivision mode " + std::to_string(static_cast<int>(options.mode)));
   }
   if (options.mode == SubdivisionMode::Recursive && options.max_depth > 40) {
-    throw std::invalid_argument("the recursion depth limit must be at most 40");
+    throw_bad_input("the recursion depth limit must be at most 40");
   }
 }
 
@@ -196,7 +204,7 @@ Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
       try {
         recurse(at, 0.0, at(0.0), 1.0, at(1.0), 0, options, breaks, hit,
                 options.max_vertices - total);
-      } catch (const std::length_error&) {
+      } catch (const BudgetExhausted&) {
         total = options.max_vertices + 1;  // reported below, like the bounded modes
       }
       result.segments_at_depth_limit += hit ? 1 : 0;
@@ -210,9 +218,8 @@ Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
     result.counts[k] = n;
     total += n;
     if (total > options.max_vertices) {
-      throw std::length_error("the subdivision would emit more than " +
-                              std::to_string(options.max_vertices) +
-                              " vertices; use a larger length or tolerance");
+      throw_limit("the subdivision would emit more than " + std::to_string(options.max_vertices) +
+                  " vertices; use a larger length or tolerance");
     }
   }
 

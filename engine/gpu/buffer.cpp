@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 
@@ -78,6 +79,22 @@ Buffer upload_device_local(Context& context, std::span<const std::byte> bytes,
     context.count_upload(piece);
   }
   return device;
+}
+
+void read_device_buffer(Context& context, VkBuffer buffer, void* out, VkDeviceSize bytes,
+                        VkPipelineStageFlags src_stage, VkAccessFlags src_access) {
+  if (bytes == 0) return;
+  const Buffer readback(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+  context.submit_and_wait([&](VkCommandBuffer cb) {
+    memory_barrier(cb, src_stage, src_access, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   VK_ACCESS_TRANSFER_READ_BIT);
+    const VkBufferCopy copy{0, 0, bytes};
+    vkCmdCopyBuffer(cb, buffer, readback.get(), 1, &copy);
+    memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  });
+  readback.invalidate_for_host_reads();
+  std::memcpy(out, readback.mapped(), bytes);
 }
 
 }  // namespace vks::gpu

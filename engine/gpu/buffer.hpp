@@ -42,4 +42,11 @@ class Buffer {
 Buffer upload_device_local(Context& context, std::span<const std::byte> bytes,
                            VkBufferUsageFlags usage);
 
+// Copies the first `bytes` of the device buffer `buffer` into `out` through a readback buffer
+// (a transfer and a wait), after the earlier `src_access` writes of `src_stage` on the queue:
+// for tests and tools.
+void read_device_buffer(Context& context, VkBuffer buffer, void* out, VkDeviceSize bytes,
+                        VkPipelineStageFlags src_stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                        VkAccessFlags src_access = VK_ACCESS_SHADER_WRITE_BIT);
+
 }  // namespace vks::gpu

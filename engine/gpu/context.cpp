@@ -6,7 +6,9 @@
 #include <cstring>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "gpu/commands.hpp"
 #include "gpu/error.hpp"
@@ -235,7 +237,7 @@ struct Context::ValidationLog {
                                                  const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                  void* user) {
     // The loader reports its own layer handling through the same messenger; those are not
-    // validation findings (LAVAPIPE.md).
+    // validation findings.
     if (data->pMessageIdName != nullptr &&
         std::strcmp(data->pMessageIdName, "Loader Message") == 0) {
       return VK_FALSE;
@@ -253,174 +255,191 @@ struct Context::ValidationLog {
   }
 };
 
+namespace {
+
+// The device `requested` names (ContextOptions::device_index, else VKSPLINE_DEVICE), or the
+// first usable discrete GPU, integrated GPU, or any device, and why it was chosen. Throws
+// NoDeviceError when the requested one does not exist or cannot run the engine, or none can.
+std::pair<std::uint32_t, std::string> pick_device(const std::vector<DeviceInfo>& infos,
+                                                  std::optional<std::uint32_t> requested) {
+  std::optional<std::uint32_t> index = requested;
+  std::string why;
+  if (index) {
+    why = "requested by ContextOptions::device_index";
+  } else if ((index = device_from_environment())) {
+    why = "requested by VKSPLINE_DEVICE";
+  }
+  if (index) {
+    if (*index >= infos.size()) {
+      throw NoDeviceError(
+          VK_ERROR_INITIALIZATION_FAILED,
+          "Vulkan device " + std::to_string(*index) + " was " + why + ", but there " +
+              (infos.size() == 1 ? "is 1 device"
+                                 : "are " + std::to_string(infos.size()) + " devices") +
+              ":" + device_list(infos));
+    }
+    if (!infos[*index].usable()) {
+      throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
+                          "Vulkan device " + std::to_string(*index) + " (" + infos[*index].name +
+                              ") lacks Vulkan 1.2 or a compute queue");
+    }
+    return {*index, why};
+  }
+  for (VkPhysicalDeviceType wanted :
+       {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU}) {
+    for (const DeviceInfo& info : infos) {
+      if (info.type == wanted && info.usable())
+        return {info.index, "the first " + device_type_name(wanted)};
+    }
+  }
+  for (const DeviceInfo& info : infos) {
+    if (info.usable())
+      return {info.index, "the first usable device (no discrete or integrated GPU)"};
+  }
+  throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
+                      "no Vulkan device offers Vulkan 1.2 and a compute queue:" +
+                          device_list(infos) + "\n" + kInstallDriver);
+}
+
+}  // namespace
+
 Context::Context(const ContextOptions& options)
     : log_(std::make_unique<ValidationLog>()), validation_(options.validation) {
   log_->print = options.print_validation_messages;
   log_->hook = options.on_validation_message;
   try {
-    std::vector<const char*> layers;
-    std::vector<const char*> extensions;
-    VkDebugUtilsMessengerCreateInfoEXT messenger{};
-    messenger.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
-    messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
-                                VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
-                            VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                            VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-    messenger.pfnUserCallback = &ValidationLog::callback;
-    messenger.pUserData = log_.get();
-    // Validation layer 1.3.239 predates VK_EXT_layer_settings: synchronization validation is
-    // switched on through VK_EXT_validation_features (which the layer itself provides).
-    const VkValidationFeatureEnableEXT enables[] = {
-        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
-    VkValidationFeaturesEXT features{};
-    features.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT;
-    features.enabledValidationFeatureCount = 1;
-    features.pEnabledValidationFeatures = enables;
-    const void* next = nullptr;
-    if (validation_) {
-      if (!has_layer(kValidationLayer)) {
-        throw VulkanError(VK_ERROR_LAYER_NOT_PRESENT,
-                          std::string(kValidationLayer) +
-                              " was requested but is not installed (Debian: apt-get install "
-                              "vulkan-validationlayers)");
-      }
-      layers.push_back(kValidationLayer);
-      extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-      extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
-      // The messenger in pNext also catches messages of vkCreateInstance/vkDestroyInstance.
-      features.pNext = &messenger;
-      next = &features;
-    }
-    extensions.insert(extensions.end(), options.instance_extensions.begin(),
-                      options.instance_extensions.end());
-    instance_ = create_instance(layers, extensions, next);
-
-    if (validation_) {
-      auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-          vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-      if (create_messenger == nullptr) {
-        throw VulkanError(VK_ERROR_EXTENSION_NOT_PRESENT, "vkCreateDebugUtilsMessengerEXT missing");
-      }
-      VKS_CHECK(create_messenger(instance_, &messenger, nullptr, &messenger_));
-    }
-
-    const auto devices = enumerate_devices(instance_);
-    if (devices.empty()) {
-      throw NoDeviceError(
-          VK_ERROR_INITIALIZATION_FAILED,
-          "the Vulkan loader found no physical device: " + std::string(kInstallDriver));
-    }
-    std::vector<DeviceInfo> infos;
-    for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(query_device(devices[i], i));
-
-    std::optional<std::uint32_t> index = options.device_index;
-    std::string why;
-    if (index) {
-      why = "requested by ContextOptions::device_index";
-    } else if ((index = device_from_environment())) {
-      why = "requested by VKSPLINE_DEVICE";
-    }
-    if (index) {
-      if (*index >= infos.size()) {
-        throw NoDeviceError(
-            VK_ERROR_INITIALIZATION_FAILED,
-            "Vulkan device " + std::to_string(*index) + " was " + why + ", but there " +
-                (infos.size() == 1 ? "is 1 device"
-                                   : "are " + std::to_string(infos.size()) + " devices") +
-                ":" + device_list(infos));
-      }
-      if (!infos[*index].usable()) {
-        throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
-                            "Vulkan device " + std::to_string(*index) + " (" + infos[*index].name +
-                                ") lacks Vulkan 1.2 or a compute queue");
-      }
-    } else {
-      for (VkPhysicalDeviceType wanted :
-           {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU}) {
-        for (const DeviceInfo& info : infos) {
-          if (!index && info.type == wanted && info.usable()) {
-            index = info.index;
-            why = "the first " + device_type_name(wanted);
-          }
-        }
-      }
-      for (const DeviceInfo& info : infos) {
-        if (!index && info.usable()) {
-          index = info.index;
-          why = "the first usable device (no discrete or integrated GPU)";
-        }
-      }
-      if (!index) {
-        throw NoDeviceError(VK_ERROR_INITIALIZATION_FAILED,
-                            "no Vulkan device offers Vulkan 1.2 and a compute queue:" +
-                                device_list(infos) + "\n" + kInstallDriver);
-      }
-    }
-    info_ = infos[*index];
-    physical_device_ = devices[*index];
-    selection_ = "device " + std::to_string(*index) + " (" + info_.name + ", " +
-                 device_type_name(info_.type) + "), " + why;
-    VkPhysicalDeviceProperties properties{};
-    vkGetPhysicalDeviceProperties(physical_device_, &properties);
-    limits_ = properties.limits;
-    vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
-
-    queue_family_ = *compute_family(physical_device_, nullptr);
-    if (options.can_present) {
-      // A window needs one queue that computes, draws and presents.
-      std::uint32_t count = 0;
-      vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, nullptr);
-      std::vector<VkQueueFamilyProperties> families(count);
-      vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, families.data());
-      constexpr VkQueueFlags kNeeded = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
-      std::optional<std::uint32_t> family;
-      for (std::uint32_t i = 0; i < count && !family; ++i) {
-        if ((families[i].queueFlags & kNeeded) == kNeeded &&
-            options.can_present(instance_, physical_device_, i)) {
-          family = i;
-        }
-      }
-      if (!family) {
-        throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
-                            "Vulkan device " + std::to_string(*index) + " (" + info_.name +
-                                ") has no queue family that computes, draws and presents to "
-                                "this window (pick another with --device)");
-      }
-      queue_family_ = *family;
-    }
-    const float priority = 1.0f;
-    VkDeviceQueueCreateInfo queue{};
-    queue.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
-    queue.queueFamilyIndex = queue_family_;
-    queue.queueCount = 1;
-    queue.pQueuePriorities = &priority;
-    // Optional features, enabled where the device has them: tessellation shaders and stores
-    // from the vertex-pipeline stages (gpu::Tessellator and its capture mode).
-    VkPhysicalDeviceFeatures supported{};
-    vkGetPhysicalDeviceFeatures(physical_device_, &supported);
-    VkPhysicalDeviceFeatures enabled{};
-    enabled.tessellationShader = supported.tessellationShader;
-    enabled.vertexPipelineStoresAndAtomics = supported.vertexPipelineStoresAndAtomics;
-    VkDeviceCreateInfo device{};
-    device.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
-    device.queueCreateInfoCount = 1;
-    device.pQueueCreateInfos = &queue;
-    device.pEnabledFeatures = &enabled;
-    device.enabledExtensionCount = static_cast<std::uint32_t>(options.device_extensions.size());
-    device.ppEnabledExtensionNames = options.device_extensions.data();
-    VKS_CHECK(vkCreateDevice(physical_device_, &device, nullptr, &device_));
-    vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
-
-    VkCommandPoolCreateInfo pool{};
-    pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool.queueFamilyIndex = queue_family_;
-    VKS_CHECK(vkCreateCommandPool(device_, &pool, nullptr, &command_pool_));
+    open_instance(options);
+    choose_physical_device(options);
+    choose_queue_family(options);
+    open_device(options);
   } catch (...) {
     destroy();
     throw;
   }
+}
+
+// The instance, with the validation layer (synchronization validation on) and the messenger
+// that records its messages when asked.
+void Context::open_instance(const ContextOptions& options) {
+  std::vector<const char*> layers;
+  std::vector<const char*> extensions;
+  VkDebugUtilsMessengerCreateInfoEXT messenger{};
+  messenger.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+  messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                              VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                          VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                          VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+  messenger.pfnUserCallback = &ValidationLog::callback;
+  messenger.pUserData = log_.get();
+  // Validation layer 1.3.239 predates VK_EXT_layer_settings: synchronization validation is
+  // switched on through VK_EXT_validation_features (which the layer itself provides).
+  const VkValidationFeatureEnableEXT enables[] = {
+      VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+  VkValidationFeaturesEXT features{};
+  features.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT;
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = enables;
+  const void* next = nullptr;
+  if (validation_) {
+    if (!has_layer(kValidationLayer)) {
+      throw VulkanError(VK_ERROR_LAYER_NOT_PRESENT,
+                        std::string(kValidationLayer) +
+                            " was requested but is not installed (Debian: apt-get install "
+                            "vulkan-validationlayers)");
+    }
+    layers.push_back(kValidationLayer);
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    // The messenger in pNext also catches messages of vkCreateInstance/vkDestroyInstance.
+    features.pNext = &messenger;
+    next = &features;
+  }
+  extensions.insert(extensions.end(), options.instance_extensions.begin(),
+                    options.instance_extensions.end());
+  instance_ = create_instance(layers, extensions, next);
+
+  if (validation_) {
+    auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+    if (create_messenger == nullptr) {
+      throw VulkanError(VK_ERROR_EXTENSION_NOT_PRESENT, "vkCreateDebugUtilsMessengerEXT missing");
+    }
+    VKS_CHECK(create_messenger(instance_, &messenger, nullptr, &messenger_));
+  }
+}
+
+void Context::choose_physical_device(const ContextOptions& options) {
+  const auto devices = enumerate_devices(instance_);
+  if (devices.empty()) {
+    throw NoDeviceError(
+        VK_ERROR_INITIALIZATION_FAILED,
+        "the Vulkan loader found no physical device: " + std::string(kInstallDriver));
+  }
+  std::vector<DeviceInfo> infos;
+  for (std::uint32_t i = 0; i < devices.size(); ++i) infos.push_back(query_device(devices[i], i));
+  const auto [index, why] = pick_device(infos, options.device_index);
+  info_ = infos[index];
+  physical_device_ = devices[index];
+  selection_ = "device " + std::to_string(index) + " (" + info_.name + ", " +
+               device_type_name(info_.type) + "), " + why;
+  VkPhysicalDeviceProperties properties{};
+  vkGetPhysicalDeviceProperties(physical_device_, &properties);
+  limits_ = properties.limits;
+  vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+}
+
+// The first family that computes; for a window, the first that computes, draws and presents.
+void Context::choose_queue_family(const ContextOptions& options) {
+  queue_family_ = *compute_family(physical_device_, nullptr);
+  if (!options.can_present) return;
+  std::uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, families.data());
+  constexpr VkQueueFlags kNeeded = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    if ((families[i].queueFlags & kNeeded) == kNeeded &&
+        options.can_present(instance_, physical_device_, i)) {
+      queue_family_ = i;
+      return;
+    }
+  }
+  throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
+                      "Vulkan device " + std::to_string(info_.index) + " (" + info_.name +
+                          ") has no queue family that computes, draws and presents to "
+                          "this window (pick another with --device)");
+}
+
+void Context::open_device(const ContextOptions& options) {
+  const float priority = 1.0f;
+  VkDeviceQueueCreateInfo queue{};
+  queue.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
+  queue.queueFamilyIndex = queue_family_;
+  queue.queueCount = 1;
+  queue.pQueuePriorities = &priority;
+  // Optional features, enabled where the device has them: tessellation shaders and stores
+  // from the vertex-pipeline stages (gpu::Tessellator and its capture mode).
+  VkPhysicalDeviceFeatures supported{};
+  vkGetPhysicalDeviceFeatures(physical_device_, &supported);
+  VkPhysicalDeviceFeatures enabled{};
+  enabled.tessellationShader = supported.tessellationShader;
+  enabled.vertexPipelineStoresAndAtomics = supported.vertexPipelineStoresAndAtomics;
+  VkDeviceCreateInfo device{};
+  device.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+  device.queueCreateInfoCount = 1;
+  device.pQueueCreateInfos = &queue;
+  device.pEnabledFeatures = &enabled;
+  device.enabledExtensionCount = static_cast<std::uint32_t>(options.device_extensions.size());
+  device.ppEnabledExtensionNames = options.device_extensions.data();
+  VKS_CHECK(vkCreateDevice(physical_device_, &device, nullptr, &device_));
+  vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+
+  VkCommandPoolCreateInfo pool{};
+  pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+  pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pool.queueFamilyIndex = queue_family_;
+  VKS_CHECK(vkCreateCommandPool(device_, &pool, nullptr, &command_pool_));
 }
 
 Context::~Context() {

@@ -132,6 +132,11 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<std::uint64_t> bytes_uploaded_{0};
 
+  // The constructor's steps, in order; each leaves what it made for destroy().
+  void open_instance(const ContextOptions& options);
+  void choose_physical_device(const ContextOptions& options);
+  void choose_queue_family(const ContextOptions& options);
+  void open_device(const ContextOptions& options);
   void destroy() noexcept;
 };
 

@@ -1,4 +1,4 @@
-// How every GPU pass describes a uniform cubic to its shader: B and C = Mbez^-1 B row by row
+// How every GPU pass describes a curve to its shader: B and C = Mbez^-1 B row by row
 // in float (rounded once from the double matrices engine/core defines), the gather rule, and
 // the length of the gather source. One definition, so the evaluator, the subdivider, the
 // tessellator and the coaster's mesh pass see bit-identical constants.
@@ -12,6 +12,9 @@
 
 #include "core/basis.hpp"
 #include "core/spline.hpp"
+#include "gpu/curve_source.hpp"
+#include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
 
 namespace vks::gpu {
 
@@ -40,6 +43,17 @@ inline CurveConstants curve_constants(const CurveSpec& spec, std::size_t point_c
   out.gather_stride = rule.stride;
   const bool natural = spec.basis == BasisType::Natural;
   out.source_count = static_cast<std::uint32_t>(natural ? 2 * point_count : point_count);
+  return out;
+}
+
+// The constants of any source: a uniform cubic's as above; pieces gather degree + 1 points a
+// piece (no basis: the shaders evaluate the Bezier form directly).
+inline CurveConstants source_constants(const CurveSource& source) {
+  if (!source.is_pieces()) return curve_constants(source.spec(), source.curve().point_count());
+  CurveConstants out{};
+  const auto points = static_cast<std::uint32_t>(source.pieces().degree() + 1);
+  out.gather_stride = points;
+  out.source_count = static_cast<std::uint32_t>(source.segment_count() * points);
   return out;
 }
 

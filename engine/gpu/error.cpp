@@ -54,6 +54,27 @@ std::string result_name(VkResult result) {
   }
 }
 
+ErrorCode error_code_of(VkResult result) {
+  switch (result) {
+    case VK_ERROR_OUT_OF_HOST_MEMORY:
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+    case VK_ERROR_OUT_OF_POOL_MEMORY:
+    case VK_ERROR_FRAGMENTED_POOL:
+    case VK_ERROR_FRAGMENTATION:
+      return ErrorCode::OutOfDeviceMemory;
+    case VK_ERROR_DEVICE_LOST:
+      return ErrorCode::DeviceLost;
+    case VK_ERROR_INCOMPATIBLE_DRIVER:
+    case VK_ERROR_INITIALIZATION_FAILED:
+    case VK_ERROR_LAYER_NOT_PRESENT:
+    case VK_ERROR_EXTENSION_NOT_PRESENT:
+    case VK_ERROR_FEATURE_NOT_PRESENT:
+      return ErrorCode::DeviceUnavailable;
+    default:
+      return ErrorCode::DeviceError;
+  }
+}
+
 void throw_vulkan_error(VkResult result, const char* call, const char* file, int line) {
   const std::string message = result_name(result);
   const std::string where = std::filesystem::path(file).filename().string();

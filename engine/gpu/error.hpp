@@ -3,18 +3,29 @@
 
 #include <vulkan/vulkan.h>
 
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "core/error.hpp"
+
 namespace vks::gpu {
 
-// An unexpected VkResult: what() names the result, the call and where it was made.
-class VulkanError : public std::runtime_error {
+// The engine's error code for a VkResult: OutOfDeviceMemory for the out-of-memory results,
+// DeviceLost, DeviceUnavailable for a missing driver, layer, extension or feature, else
+// DeviceError.
+ErrorCode error_code_of(VkResult result);
+
+// An unexpected VkResult: what() names the result, the call and where it was made; code() is
+// error_code_of(result).
+class VulkanError : public Error {
  public:
   VulkanError(VkResult result, const std::string& message)
-      : std::runtime_error(message), result_(result) {}
+      : VulkanError(error_code_of(result), result, message) {}
   VkResult result() const { return result_; }
+
+ protected:
+  VulkanError(ErrorCode code, VkResult result, const std::string& message)
+      : Error(code, message), result_(result) {}
 
  private:
   VkResult result_;
@@ -22,9 +33,11 @@ class VulkanError : public std::runtime_error {
 
 // No usable Vulkan device: no driver (ICD) installed, no device, a device index out of range
 // or a device that lacks what the engine needs. The message says which and how to fix it.
+// Always ErrorCode::DeviceUnavailable.
 class NoDeviceError : public VulkanError {
  public:
-  using VulkanError::VulkanError;
+  NoDeviceError(VkResult result, const std::string& message)
+      : VulkanError(ErrorCode::DeviceUnavailable, result, message) {}
 };
 
 // "VK_ERROR_OUT_OF_DEVICE_MEMORY", or "VkResult(-1234)" for a value this build does not know.

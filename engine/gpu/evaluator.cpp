@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cmath>
 #include <limits>
-#include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "core/error.hpp"
@@ -14,10 +11,12 @@
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/chunk_stream.hpp"
+#include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/timestamps.hpp"
+#include "gpu/detail/timing.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/resident_curve.hpp"
 #include "gpu/resident_pieces.hpp"
 #include "gpu/shader_binaries.hpp"
 #include "spirv/evaluate_pieces_comp.h"
@@ -25,7 +24,6 @@
 namespace vks::gpu {
 namespace {
 
-constexpr VkDeviceSize kDefaultChunkBytes = VkDeviceSize{64} << 20;
 constexpr std::uint32_t kMaxSamplesPerSegment = 1u << 24;  // j must be exact in float32
 
 // One dispatch's share of the evaluation: runs [run_begin, run_begin + run_count) of the
@@ -45,10 +43,6 @@ struct Evaluator::Pipelines {
   NaturalSolver natural;
   // evaluate_pieces.comp per degree, built on first use.
   std::array<std::unique_ptr<ComputePipeline>, VKS_MAX_PIECE_DEGREE + 1> pieces;
-
-  const ComputePipeline& get(Kernel kernel) const {
-    return kernel == Kernel::WriteOnly ? write_only : evaluate;
-  }
 };
 
 struct Evaluator::Plan {
@@ -93,97 +87,59 @@ struct Evaluator::Plan {
 Evaluator::Evaluator(Context& context, const EvaluatorOptions& options)
     : context_(&context), run_(options.samples_per_invocation) {
   if (run_ == 0 || run_ > 1024) {
-    throw std::invalid_argument("EvaluatorOptions::samples_per_invocation must be in 1..1024");
+    throw_bad_input("EvaluatorOptions::samples_per_invocation must be in 1..1024");
   }
-  const VkPhysicalDeviceLimits& limits = context.limits();
-  VkDeviceSize bytes = options.max_chunk_bytes;
-  if (bytes == 0) {
-    bytes = kDefaultChunkBytes;
-    // Two chunks in flight, each with a device buffer and a readback buffer: stay well
-    // inside the smallest heap (a small BAR or UMA heap included).
-    const VkPhysicalDeviceMemoryProperties& memory = context.memory_properties();
-    for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
-      bytes = std::min<VkDeviceSize>(bytes, memory.memoryHeaps[h].size / 8);
-    }
-  }
-  bytes = std::min<VkDeviceSize>(bytes, limits.maxStorageBufferRange);
+  const VkDeviceSize bytes = stream_chunk_bytes(context, options.max_chunk_bytes);
   // At least one run and the final row, so any limit can make progress.
   chunk_rows_ = std::max<std::uint64_t>(bytes / sizeof(GpuSample), run_ + 1);
-
-  // Where device-local memory is also host-visible and cached (lavapipe, UMA GPUs), the
-  // shader writes straight into the memory the host reads: the copy would only double the
-  // memory traffic.
-  const MemoryTypeChoice device_local =
-      choose_memory_type(context.memory_properties(), ~0u, MemoryUse::DeviceLocal);
-  constexpr VkMemoryPropertyFlags kDirect =
-      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_CACHED_BIT;
-  direct_readback_ = !options.force_staged_readback && (device_local.flags & kDirect) == kDirect;
+  direct_readback_ = gpu::direct_readback(context, options.force_staged_readback);
 
   const std::uint32_t specialization[] = {run_};
+  const auto push = static_cast<std::uint32_t>(sizeof(layout::EvaluatePush));
   pipelines_.reset(
-      new Pipelines{ComputePipeline(context, evaluate_spirv(), VKS_EVALUATE_BINDING_COUNT,
-                                    sizeof(layout::EvaluatePush), specialization),
-                    ComputePipeline(context, write_only_spirv(), VKS_EVALUATE_BINDING_COUNT,
-                                    sizeof(layout::EvaluatePush), specialization),
-                    NaturalSolver(context),
-                    {}});
+      new Pipelines{.evaluate = ComputePipeline(context, evaluate_spirv(),
+                                                VKS_EVALUATE_BINDING_COUNT, push, specialization),
+                    .write_only = ComputePipeline(context, write_only_spirv(),
+                                                  VKS_EVALUATE_BINDING_COUNT, push, specialization),
+                    .natural = NaturalSolver(context),
+                    .pieces = {}});
 }
 
 Evaluator::~Evaluator() = default;
 
-Evaluator::Plan Evaluator::plan(const ResidentCurve& curve, const CurveSpec& spec,
+Evaluator::Plan Evaluator::plan(const CurveSource& source,
                                 std::uint32_t samples_per_segment) const {
-  if (&curve.context() != context_) {
-    throw std::invalid_argument("the resident curve belongs to another gpu::Context");
-  }
-  const std::size_t n = curve.point_count();
-  if (auto error = point_count_error(spec.basis, n, spec.closed)) throw SplineError(*error);
-  if (!std::isfinite(spec.tension)) throw SplineError("the tension must be a finite number");
-
-  Plan p = grid_plan(segment_count(spec.basis, n, spec.closed), samples_per_segment, spec.closed);
-  p.natural = spec.basis == BasisType::Natural;
-  write_curve_constants(p.push, curve_constants(spec, n));
-  return p;
-}
-
-Evaluator::Plan Evaluator::grid_plan(std::uint64_t segments, std::uint32_t samples_per_segment,
-                                     bool closed) const {
+  source.check_context(*context_);
   if (samples_per_segment == 0 || samples_per_segment > kMaxSamplesPerSegment) {
-    throw std::invalid_argument("samples per segment must be in 1.." +
-                                std::to_string(kMaxSamplesPerSegment) + ", got " +
-                                std::to_string(samples_per_segment));
+    throw_bad_input("samples per segment must be in 1.." + std::to_string(kMaxSamplesPerSegment) +
+                    ", got " + std::to_string(samples_per_segment));
   }
   Plan p;
   p.run = run_;
-  p.grid.segments = segments;
+  p.natural = source.natural();
+  p.grid.segments = source.segment_count();
   p.grid.samples_per_segment = samples_per_segment;
-  p.grid.closed = closed;
+  p.grid.closed = source.closed();
   p.runs_per_segment = (samples_per_segment + run_ - 1) / run_;
   p.total_runs = p.grid.segments * p.runs_per_segment;
   const std::uint64_t max_groups = context_->limits().maxComputeWorkGroupCount[0];
   p.runs_per_chunk =
       std::min<std::uint64_t>((chunk_rows_ - 1) / run_, max_groups * VKS_WORKGROUP_SIZE);
+  write_curve_constants(p.push, source_constants(source));
   p.push.samples_per_segment = samples_per_segment;
   p.push.runs_per_segment = static_cast<std::uint32_t>(p.runs_per_segment);
-  p.push.final_segment = closed ? std::numeric_limits<std::uint32_t>::max()
-                                : static_cast<std::uint32_t>(p.grid.segments - 1);
+  p.push.final_segment = p.grid.closed ? std::numeric_limits<std::uint32_t>::max()
+                                       : static_cast<std::uint32_t>(p.grid.segments - 1);
   p.push.inv_samples = static_cast<float>(1.0 / samples_per_segment);
   return p;
 }
 
-Evaluator::Plan Evaluator::plan(const ResidentPieces& pieces,
-                                std::uint32_t samples_per_segment) const {
-  if (&pieces.context() != context_) {
-    throw std::invalid_argument("the resident pieces belong to another gpu::Context");
-  }
-  if (pieces.piece_count() == 0) throw SplineError("the curve has no pieces to sample");
-  Plan p = grid_plan(pieces.piece_count(), samples_per_segment, pieces.closed());
-  p.push.gather_stride = static_cast<std::uint32_t>(pieces.degree() + 1);
-  p.push.source_count = static_cast<std::uint32_t>(pieces.piece_count() * (pieces.degree() + 1));
-  return p;
-}
-
-const ComputePipeline& Evaluator::pieces_pipeline(int degree) {
+// The uniform cubics' evaluate.comp, pieces' evaluate_pieces.comp of their degree (built on
+// first use), or the write-only ceiling, which has the same dispatch shape and stores for both.
+const ComputePipeline& Evaluator::pipeline_for(const CurveSource& source, bool write_only) {
+  if (write_only) return pipelines_->write_only;
+  if (!source.is_pieces()) return pipelines_->evaluate;
+  const int degree = source.pieces().degree();
   if (degree < 1 || degree > VKS_MAX_PIECE_DEGREE) {
     throw SplineError("pieces of degree " + std::to_string(degree) + " are not supported (1.." +
                       std::to_string(VKS_MAX_PIECE_DEGREE) + ")");
@@ -198,191 +154,77 @@ const ComputePipeline& Evaluator::pieces_pipeline(int degree) {
   return *slot;
 }
 
-SampleGrid Evaluator::sample(const ResidentCurve& curve, const CurveSpec& spec,
-                             std::uint32_t samples_per_segment, const SampleCallback& consume) {
-  const Plan p = plan(curve, spec, samples_per_segment);
-  try {
-    return stream(
-        p, pipelines_->evaluate,
-        [&](VkCommandBuffer commands, DescriptorPool& descriptors) {
-          if (!p.natural) return curve.points_buffer();
-          return pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
-        },
-        consume);
-  } catch (...) {
-    // The tangents may not have been computed; recompute next time.
-    if (p.natural) curve.natural_cache().closed.reset();
-    throw;
-  }
-}
-
-SampleGrid Evaluator::sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
+SampleGrid Evaluator::sample(const CurveSource& source, std::uint32_t samples_per_segment,
                              const SampleCallback& consume) {
-  const Plan p = plan(pieces, samples_per_segment);
-  return stream(
-      p, pieces_pipeline(pieces.degree()),
-      [&](VkCommandBuffer, DescriptorPool&) { return pieces.pieces_buffer(); }, consume);
-}
-
-SampleGrid Evaluator::stream(const Plan& p, const ComputePipeline& pipeline,
-                             const SourceFunction& prepare_source, const SampleCallback& consume) {
-  const std::uint64_t chunks = p.chunk_count();
-  const VkDeviceSize capacity = p.max_chunk_rows() * sizeof(GpuSample);
-
-  // One slot per chunk in flight: the GPU fills one while the callback reads the other.
-  struct Slot {
-    Buffer output;           // the shader's storage buffer (the host reads it when direct)
-    Buffer readback;         // host-cached copy target (staged path only)
-    CommandBuffer commands;  // declared last: destroyed first, waiting for its work
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    std::optional<Chunk> chunk;
-    Slot(Context& context, VkDeviceSize bytes, bool direct)
-        : output(
-              context, bytes,
-              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | (direct ? 0 : VK_BUFFER_USAGE_TRANSFER_SRC_BIT),
-              direct ? MemoryUse::Readback : MemoryUse::DeviceLocal),
-          readback(direct ? Buffer()
-                          : Buffer(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                   MemoryUse::Readback)),
-          commands(context) {}
-  };
-  DescriptorPool descriptors(*context_, 3, 8);  // outlives the slots (declared before them)
-  std::vector<std::unique_ptr<Slot>> slots;
-  for (std::uint64_t s = 0; s < std::min<std::uint64_t>(chunks, 2); ++s) {
-    slots.push_back(std::make_unique<Slot>(*context_, capacity, direct_readback_));
-  }
-
-  auto deliver = [&](Slot& slot) {
-    slot.commands.wait();
-    const Buffer& host = direct_readback_ ? slot.output : slot.readback;
-    host.invalidate_for_host_reads();
-    const auto* rows = reinterpret_cast<const GpuSample*>(host.mapped());
-    consume(std::span<const GpuSample>(rows, slot.chunk->row_count), slot.chunk->row_begin);
-    slot.chunk.reset();
-  };
-
-  {
-    VkBuffer source = VK_NULL_HANDLE;
-    for (std::uint64_t c = 0; c < chunks; ++c) {
-      Slot& slot = *slots[c % 2];  // its previous chunk (c - 2) was delivered last round
-      const Chunk chunk = p.chunk(c);
-      slot.commands.begin();
-      const VkCommandBuffer commands = slot.commands.get();
-      if (c == 0) source = prepare_source(commands, descriptors);
-      if (slot.set == VK_NULL_HANDLE) {
-        slot.set = descriptors.allocate(pipeline, {source, slot.output.get()});
-      }
-      if (!direct_readback_) {
-        // Write-after-read: this slot's previous copy must have read the buffer first.
-        vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 0,
-                             nullptr);
-      }
-      const layout::EvaluatePush push = p.push_for(chunk);
-      pipeline.bind(commands, slot.set, &push);
-      vkCmdDispatch(commands, Plan::group_count(chunk), 1, 1);
-      const VkDeviceSize bytes = chunk.row_count * sizeof(GpuSample);
-      if (direct_readback_) {
-        memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                       VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-      } else {
-        memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                       VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-        const VkBufferCopy copy{0, 0, bytes};
-        vkCmdCopyBuffer(commands, slot.output.get(), slot.readback.get(), 1, &copy);
-        memory_barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                       VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-      }
-      slot.commands.submit();
-      slot.chunk = chunk;
-      // While the GPU computes chunk c, hand chunk c-1 to the caller.
-      if (c > 0) deliver(*slots[(c - 1) % 2]);
-    }
-    if (chunks > 0) deliver(*slots[(chunks - 1) % 2]);
-  }
+  const Plan p = plan(source, samples_per_segment);
+  const ComputePipeline& pipeline = pipeline_for(source, false);
+  GatherSource gather(source, pipelines_->natural);
+  // Declared before the stream: its sets outlive the slots' command buffers.
+  DescriptorPool descriptors(*context_, 3, 8);
+  std::array<VkDescriptorSet, 2> sets{};
+  ChunkStream stream(*context_, p.max_chunk_rows() * sizeof(GpuSample), p.chunk_count(),
+                     direct_readback_);
+  stream.run(
+      [&](VkCommandBuffer commands, VkBuffer output, std::size_t slot, std::uint64_t c) {
+        const VkBuffer buffer = gather.record(commands, descriptors);
+        if (sets[slot] == VK_NULL_HANDLE) {
+          sets[slot] = descriptors.allocate(pipeline, {{VKS_EVALUATE_BINDING_SOURCE, buffer},
+                                                       {VKS_EVALUATE_BINDING_SAMPLES, output}});
+        }
+        const Chunk chunk = p.chunk(c);
+        const layout::EvaluatePush push = p.push_for(chunk);
+        pipeline.bind(commands, sets[slot], &push);
+        vkCmdDispatch(commands, Plan::group_count(chunk), 1, 1);
+        return chunk.row_count * sizeof(GpuSample);
+      },
+      [&](const std::byte* data, VkDeviceSize bytes, std::uint64_t c) {
+        const auto* rows = reinterpret_cast<const GpuSample*>(data);
+        consume(std::span<const GpuSample>(rows, bytes / sizeof(GpuSample)), p.chunk(c).row_begin);
+      });
+  gather.keep();
   return p.grid;
 }
 
-std::vector<GpuSample> Evaluator::sample_all(const ResidentPieces& pieces,
-                                             std::uint32_t samples_per_segment) {
+std::vector<GpuSample> sample_all(Evaluator& evaluator, const CurveSource& source,
+                                  std::uint32_t samples_per_segment) {
   std::vector<GpuSample> out;
-  sample(pieces, samples_per_segment,
-         [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
-           if (first_row != out.size()) throw std::logic_error("chunks arrived out of order");
-           out.insert(out.end(), rows.begin(), rows.end());
-         });
+  evaluator.sample(source, samples_per_segment,
+                   [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
+                     if (first_row != out.size()) {
+                       throw Error(ErrorCode::Internal, "chunks arrived out of order");
+                     }
+                     out.insert(out.end(), rows.begin(), rows.end());
+                   });
   return out;
 }
 
-std::vector<GpuSample> Evaluator::sample_all(const ResidentCurve& curve, const CurveSpec& spec,
-                                             std::uint32_t samples_per_segment) {
-  std::vector<GpuSample> out;
-  sample(curve, spec, samples_per_segment,
-         [&](std::span<const GpuSample> rows, std::uint64_t first_row) {
-           if (first_row != out.size()) throw std::logic_error("chunks arrived out of order");
-           out.insert(out.end(), rows.begin(), rows.end());
-         });
-  return out;
-}
+namespace detail {
 
-DispatchTiming Evaluator::time_dispatch(const ResidentCurve& curve, const CurveSpec& spec,
-                                        std::uint32_t samples_per_segment, Kernel kernel,
-                                        int repetitions) {
-  const Plan p = plan(curve, spec, samples_per_segment);
-  DescriptorPool descriptors(*context_, 1, 3);
-  VkBuffer source = curve.points_buffer();
-  if (p.natural) {
-    try {
-      context_->submit_and_wait([&](VkCommandBuffer commands) {
-        source = pipelines_->natural.prepare(commands, curve, spec.closed, descriptors);
-      });
-    } catch (...) {
-      curve.natural_cache().closed.reset();  // the solve may not have run
-      throw;
-    }
-  }
-  return time_plan(p, pipelines_->get(kernel), source, repetitions);
-}
-
-DispatchTiming Evaluator::time_dispatch(const ResidentPieces& pieces,
-                                        std::uint32_t samples_per_segment, Kernel kernel,
-                                        int repetitions) {
-  const Plan p = plan(pieces, samples_per_segment);
-  const ComputePipeline& pipeline =
-      kernel == Kernel::WriteOnly ? pipelines_->write_only : pieces_pipeline(pieces.degree());
-  return time_plan(p, pipeline, pieces.pieces_buffer(), repetitions);
-}
-
-DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeline, VkBuffer source,
-                                    int repetitions) {
-  DescriptorPool descriptors(*context_, 1, 2);
-  const Buffer output(*context_, p.max_chunk_rows() * sizeof(GpuSample),
+DispatchTiming TimingAccess::time_sampling(Evaluator& evaluator, const CurveSource& source,
+                                           std::uint32_t samples_per_segment, Kernel kernel,
+                                           int repetitions) {
+  Context& context = *evaluator.context_;
+  const Evaluator::Plan p = evaluator.plan(source, samples_per_segment);
+  const ComputePipeline& pipeline = evaluator.pipeline_for(source, kernel == Kernel::WriteOnly);
+  DescriptorPool descriptors(context, 2, 5);
+  GatherSource gather(source, evaluator.pipelines_->natural);
+  context.submit_and_wait([&](VkCommandBuffer cb) { gather.record(cb, descriptors); });
+  gather.keep();
+  const Buffer output(context, p.max_chunk_rows() * sizeof(GpuSample),
                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
-  const VkDescriptorSet set = descriptors.allocate(pipeline, {source, output.get()});
-
-  DispatchTiming best;
-  best.samples = p.grid.row_count();
-  best.dispatches = static_cast<std::uint32_t>(p.chunk_count());
-  best.has_timestamps = context_->device_info().compute_timestamps;
-  UniqueQueryPool queries;
-  if (best.has_timestamps) {
-    VkQueryPoolCreateInfo create{};
-    create.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
-    create.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    create.queryCount = 2;
-    VkQueryPool pool = VK_NULL_HANDLE;
-    VKS_CHECK(vkCreateQueryPool(context_->device(), &create, nullptr, &pool));
-    queries = UniqueQueryPool(context_->device(), pool);
-  }
-
-  CommandBuffer commands(*context_);
+  const VkDescriptorSet set =
+      descriptors.allocate(pipeline, {{VKS_EVALUATE_BINDING_SOURCE, gather.buffer()},
+                                      {VKS_EVALUATE_BINDING_SAMPLES, output.get()}});
+  const Timestamps timestamps(context, 2);
+  DispatchTiming best{.samples = p.grid.row_count(),
+                      .dispatches = static_cast<std::uint32_t>(p.chunk_count()),
+                      .has_timestamps = timestamps.enabled()};
+  CommandBuffer commands(context);
   for (int rep = 0; rep < std::max(repetitions, 1); ++rep) {
     commands.begin();
     const VkCommandBuffer cb = commands.get();
-    if (queries) {
-      vkCmdResetQueryPool(cb, queries.get(), 0, 2);
-      vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries.get(), 0);
-    }
+    timestamps.reset(cb);
+    timestamps.write(cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0);
     for (std::uint64_t c = 0; c < p.chunk_count(); ++c) {
       const Chunk chunk = p.chunk(c);
       // Every chunk (and repetition) rewrites the one output buffer: order the writes.
@@ -390,22 +232,15 @@ DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeli
                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
       const layout::EvaluatePush push = p.push_for(chunk);
       pipeline.bind(cb, set, &push);
-      vkCmdDispatch(cb, Plan::group_count(chunk), 1, 1);
+      vkCmdDispatch(cb, Evaluator::Plan::group_count(chunk), 1, 1);
     }
-    if (queries) vkCmdWriteTimestamp(cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries.get(), 1);
+    timestamps.write(cb, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, 1);
     const auto start = std::chrono::steady_clock::now();
     commands.submit();
     commands.wait();
     const double wall =
         std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
-    double gpu = 0.0;
-    if (queries) {
-      std::uint64_t stamps[2] = {0, 0};
-      VKS_CHECK(vkGetQueryPoolResults(context_->device(), queries.get(), 0, 2, sizeof(stamps),
-                                      stamps, sizeof(std::uint64_t),
-                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-      gpu = static_cast<double>(stamps[1] - stamps[0]) * context_->device_info().timestamp_period;
-    }
+    const double gpu = best.has_timestamps ? timestamps.intervals_ns()[0] : 0.0;
     if (rep == 0 || (best.has_timestamps ? gpu < best.gpu_ns : wall < best.wall_ns)) {
       best.gpu_ns = gpu;
       best.wall_ns = wall;
@@ -414,4 +249,5 @@ DispatchTiming Evaluator::time_plan(const Plan& p, const ComputePipeline& pipeli
   return best;
 }
 
+}  // namespace detail
 }  // namespace vks::gpu

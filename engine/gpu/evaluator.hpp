@@ -1,5 +1,5 @@
-// Uniform samples of a resident curve on the GPU (shaders/evaluate.comp), streamed back in
-// bounded chunks.
+// Uniform samples of a resident curve on the GPU (shaders/evaluate.comp, and
+// shaders/evaluate_pieces.comp for pieces), streamed back in bounded chunks.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -10,16 +10,16 @@
 #include <span>
 #include <vector>
 
-#include "core/spline.hpp"
+#include "gpu/curve_source.hpp"
 #include "spline_layout.h"
 
 namespace vks::gpu {
 
 class ComputePipeline;
 class Context;
-class DescriptorPool;
-class ResidentCurve;
-class ResidentPieces;
+namespace detail {
+struct TimingAccess;  // the benchmarks' timing hooks (gpu/detail/timing.hpp)
+}  // namespace detail
 
 // One output row: position p(u) and first derivative dp/du, float32 (24 bytes).
 using GpuSample = layout::GpuSample;
@@ -61,23 +61,6 @@ struct EvaluatorOptions {
   bool force_staged_readback = false;
 };
 
-enum class Kernel {
-  Evaluate,   // evaluate.comp
-  WriteOnly,  // write_only.comp: same dispatch shape and stores, no arithmetic (the ceiling)
-};
-
-struct DispatchTiming {
-  double gpu_ns = 0.0;   // from timestamps around the dispatches (0 without timestamps)
-  double wall_ns = 0.0;  // host time from submit to fence, same work
-  std::uint64_t samples = 0;
-  std::uint32_t dispatches = 0;
-  bool has_timestamps = false;
-  double samples_per_second() const {
-    const double ns = has_timestamps ? gpu_ns : wall_ns;
-    return ns > 0.0 ? static_cast<double>(samples) * 1e9 / ns : 0.0;
-  }
-};
-
 // Owns the pipelines of the spline passes. Calls block until their GPU work is done, so
 // nothing stays in flight between calls. Not thread-safe: one call at a time per Context
 // (they share its queue, which Vulkan requires the caller to synchronize).
@@ -88,64 +71,37 @@ class Evaluator {
   Evaluator(const Evaluator&) = delete;
   Evaluator& operator=(const Evaluator&) = delete;
 
-  // Evaluates `curve` as `spec` with `samples_per_segment` (N) samples per segment and hands
-  // every row to `consume`, chunk by chunk in row order; the next chunk is computed while
-  // the callback runs. Host memory stays within two chunks whatever the row count. Nothing
-  // is uploaded: the points are resident, the basis matrix and gather rule are push
-  // constants, and a Natural curve's tangents are solved on the GPU (cached per closed
-  // flag). Throws SplineError when the point count does not suit the basis or the tension is
-  // not finite, std::invalid_argument for N = 0, N > 2^24 or a curve of another context.
-  SampleGrid sample(const ResidentCurve& curve, const CurveSpec& spec,
-                    std::uint32_t samples_per_segment, const SampleCallback& consume);
-
-  // All rows in one vector (for small outputs: the caller owns the memory).
-  std::vector<GpuSample> sample_all(const ResidentCurve& curve, const CurveSpec& spec,
-                                    std::uint32_t samples_per_segment);
-
-  // GPU time of the dispatches of sample() for `kernel`, without readback: all chunks in one
-  // command buffer into one device-local buffer, timestamps before and after; the best of
-  // `repetitions` runs. A Natural curve's tangent solve runs before and is not timed.
-  DispatchTiming time_dispatch(const ResidentCurve& curve, const CurveSpec& spec,
-                               std::uint32_t samples_per_segment, Kernel kernel = Kernel::Evaluate,
-                               int repetitions = 1);
-
-  // The same for pieces (NURBS, parameterized Catmull-Rom: gpu::ResidentPieces): segment k
-  // is piece k, u its own parameter in [0, 1], dC/du with respect to it; the rows of the CPU
-  // reference's rational de Casteljau (vks::rational_de_casteljau) at the same u. Nothing is
-  // uploaded. Throws std::invalid_argument for N out of range or pieces of another context.
-  SampleGrid sample(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
+  // Evaluates `source` with `samples_per_segment` (N) samples per segment and hands every
+  // row to `consume`, chunk by chunk in row order; the next chunk is computed while the
+  // callback runs. Host memory stays within two chunks whatever the row count. Nothing is
+  // uploaded: the points (or pieces) are resident, the basis matrix and gather rule are push
+  // constants, and a Natural curve's tangents are solved on the GPU (cached per closed flag).
+  // A uniform cubic's rows are those of its CPU reference at the same u; pieces' rows those of
+  // vks::rational_de_casteljau on piece k, u its own parameter in [0, 1], dC/du with respect to
+  // it. Throws Error(BadInput) for N = 0, N > 2^24 or a source of another context.
+  SampleGrid sample(const CurveSource& source, std::uint32_t samples_per_segment,
                     const SampleCallback& consume);
-  std::vector<GpuSample> sample_all(const ResidentPieces& pieces,
-                                    std::uint32_t samples_per_segment);
-  // Kernel::WriteOnly times the same write-only shader as for the uniform cubics (the rows
-  // and their stores are the same).
-  DispatchTiming time_dispatch(const ResidentPieces& pieces, std::uint32_t samples_per_segment,
-                               Kernel kernel = Kernel::Evaluate, int repetitions = 1);
 
   VkDeviceSize chunk_bytes() const { return chunk_rows_ * sizeof(GpuSample); }
   std::uint32_t samples_per_invocation() const { return run_; }
   bool direct_readback() const { return direct_readback_; }
 
  private:
+  friend struct detail::TimingAccess;
   struct Plan;
-  // Called once, inside the first chunk's command buffer: the buffer the kernel reads.
-  using SourceFunction = std::function<VkBuffer(VkCommandBuffer, DescriptorPool&)>;
-  Plan plan(const ResidentCurve& curve, const CurveSpec& spec,
-            std::uint32_t samples_per_segment) const;
-  Plan plan(const ResidentPieces& pieces, std::uint32_t samples_per_segment) const;
-  Plan grid_plan(std::uint64_t segments, std::uint32_t samples_per_segment, bool closed) const;
-  const ComputePipeline& pieces_pipeline(int degree);
-  SampleGrid stream(const Plan& plan, const ComputePipeline& pipeline,
-                    const SourceFunction& prepare_source, const SampleCallback& consume);
-  DispatchTiming time_plan(const Plan& plan, const ComputePipeline& pipeline, VkBuffer source,
-                           int repetitions);
+  struct Pipelines;
+  Plan plan(const CurveSource& source, std::uint32_t samples_per_segment) const;
+  const ComputePipeline& pipeline_for(const CurveSource& source, bool write_only);
 
   Context* context_;
   std::uint32_t run_;
   std::uint64_t chunk_rows_ = 0;
   bool direct_readback_ = false;
-  struct Pipelines;
   std::unique_ptr<Pipelines> pipelines_;
 };
+
+// All rows in one vector, for small outputs (the caller owns the memory): sample() collected.
+std::vector<GpuSample> sample_all(Evaluator& evaluator, const CurveSource& source,
+                                  std::uint32_t samples_per_segment);
 
 }  // namespace vks::gpu

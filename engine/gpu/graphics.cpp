@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 #include "gpu/memory.hpp"
@@ -212,11 +213,77 @@ UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout
   return UniquePipelineLayout(device, layout);
 }
 
+namespace {
+
+// The fixed-function state of a graphics pipeline, built from a spec. Holds pointers into
+// itself (blend -> blend_attachment, dynamic -> dynamic_states): built in place, never moved.
+struct FixedFunctionState {
+  VkPipelineVertexInputStateCreateInfo input{};
+  VkPipelineInputAssemblyStateCreateInfo assembly{};
+  VkPipelineTessellationStateCreateInfo tessellation{};
+  VkPipelineViewportStateCreateInfo viewport{};
+  VkPipelineRasterizationStateCreateInfo raster{};
+  VkPipelineMultisampleStateCreateInfo multisample{};
+  VkPipelineDepthStencilStateCreateInfo depth{};
+  VkPipelineColorBlendAttachmentState blend_attachment{};
+  VkPipelineColorBlendStateCreateInfo blend{};
+  std::array<VkDynamicState, 2> dynamic_states{VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{};
+
+  FixedFunctionState(const GraphicsPipelineSpec& spec, bool tessellated);
+  FixedFunctionState(const FixedFunctionState&) = delete;
+  FixedFunctionState& operator=(const FixedFunctionState&) = delete;
+};
+
+FixedFunctionState::FixedFunctionState(const GraphicsPipelineSpec& spec, bool tessellated) {
+  input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
+  input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(spec.vertex_bindings.size());
+  input.pVertexBindingDescriptions = spec.vertex_bindings.data();
+  input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(spec.vertex_attributes.size());
+  input.pVertexAttributeDescriptions = spec.vertex_attributes.data();
+  assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
+  assembly.topology =
+      tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
+  tessellation.patchControlPoints = spec.patch_control_points;
+  viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+
+  raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+  raster.rasterizerDiscardEnable = spec.rasterizer_discard ? VK_TRUE : VK_FALSE;
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = spec.cull;
+  // Counter-clockwise in Vulkan's sense, whose area formula carries the sign for y pointing
+  // down: under a projection that flips y (the coaster's), a face that winds counter-clockwise
+  // as seen is front.
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
+  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+
+  depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
+  depth.depthTestEnable = VK_TRUE;
+  depth.depthWriteEnable = spec.depth_write ? VK_TRUE : VK_FALSE;
+  depth.depthCompareOp = spec.depth_compare;
+  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+  blend.attachmentCount = 1;
+  blend.pAttachments = &blend_attachment;
+  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+  dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamic_states.size());
+  dynamic.pDynamicStates = dynamic_states.data();
+}
+
+}  // namespace
+
 UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
                                       VkRenderPass render_pass, const GraphicsPipelineSpec& spec) {
   const bool tessellated = !spec.tess_control_spirv.empty();
   if (tessellated == spec.tess_evaluation_spirv.empty()) {
-    throw std::logic_error("make_graphics_pipeline: give both tessellation shaders or neither");
+    throw Error(ErrorCode::Internal,
+                "make_graphics_pipeline: give both tessellation shaders or neither");
   }
   // The modules are only needed until the pipeline exists.
   std::vector<UniqueShaderModule> modules;
@@ -236,75 +303,21 @@ UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
   add_stage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, spec.tess_evaluation_spirv);
   add_stage(VK_SHADER_STAGE_FRAGMENT_BIT, spec.fragment_spirv);
 
-  VkPipelineVertexInputStateCreateInfo input{};
-  input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-  input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(spec.vertex_bindings.size());
-  input.pVertexBindingDescriptions = spec.vertex_bindings.data();
-  input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(spec.vertex_attributes.size());
-  input.pVertexAttributeDescriptions = spec.vertex_attributes.data();
-  VkPipelineInputAssemblyStateCreateInfo assembly{};
-  assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-  assembly.topology =
-      tessellated ? VK_PRIMITIVE_TOPOLOGY_PATCH_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  VkPipelineTessellationStateCreateInfo tessellation{};
-  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
-  tessellation.patchControlPoints = spec.patch_control_points;
-
-  VkPipelineViewportStateCreateInfo viewport{};
-  viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
-  viewport.viewportCount = 1;
-  viewport.scissorCount = 1;
-
-  VkPipelineRasterizationStateCreateInfo raster{};
-  raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-  raster.rasterizerDiscardEnable = spec.rasterizer_discard ? VK_TRUE : VK_FALSE;
-  raster.polygonMode = VK_POLYGON_MODE_FILL;
-  raster.cullMode = spec.cull;
-  // Counter-clockwise in Vulkan's sense, whose area formula carries the sign for y pointing
-  // down: under a projection that flips y (the coaster's), a face that winds counter-clockwise
-  // as seen is front.
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  raster.lineWidth = 1.0f;
-
-  VkPipelineMultisampleStateCreateInfo multisample{};
-  multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-  multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-
-  VkPipelineDepthStencilStateCreateInfo depth{};
-  depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
-  depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = spec.depth_write ? VK_TRUE : VK_FALSE;
-  depth.depthCompareOp = spec.depth_compare;
-
-  VkPipelineColorBlendAttachmentState blend_attachment{};
-  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-  VkPipelineColorBlendStateCreateInfo blend{};
-  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-  blend.attachmentCount = 1;
-  blend.pAttachments = &blend_attachment;
-
-  const std::array<VkDynamicState, 2> dynamic_states{VK_DYNAMIC_STATE_VIEWPORT,
-                                                     VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dynamic{};
-  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-  dynamic.dynamicStateCount = static_cast<std::uint32_t>(dynamic_states.size());
-  dynamic.pDynamicStates = dynamic_states.data();
-
+  const FixedFunctionState state(spec, tessellated);
   VkGraphicsPipelineCreateInfo create{};
   create.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
   create.stageCount = static_cast<std::uint32_t>(stages.size());
   create.pStages = stages.data();
-  create.pVertexInputState = &input;
-  create.pInputAssemblyState = &assembly;
-  if (tessellated) create.pTessellationState = &tessellation;
-  create.pRasterizationState = &raster;
+  create.pVertexInputState = &state.input;
+  create.pInputAssemblyState = &state.assembly;
+  if (tessellated) create.pTessellationState = &state.tessellation;
+  create.pRasterizationState = &state.raster;
   if (!spec.rasterizer_discard) {
-    create.pViewportState = &viewport;
-    create.pMultisampleState = &multisample;
-    create.pDepthStencilState = &depth;
-    create.pColorBlendState = &blend;
-    create.pDynamicState = &dynamic;
+    create.pViewportState = &state.viewport;
+    create.pMultisampleState = &state.multisample;
+    create.pDepthStencilState = &state.depth;
+    create.pColorBlendState = &state.blend;
+    create.pDynamicState = &state.dynamic;
   }
   create.layout = layout;
   create.renderPass = render_pass;

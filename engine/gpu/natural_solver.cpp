@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/shader_binaries.hpp"
@@ -55,10 +56,10 @@ VkBuffer NaturalSolver::prepare(VkCommandBuffer commands, const ResidentCurve& c
   const std::size_t n = curve.point_count();
   const VkDeviceSize bytes = 2 * n * sizeof(glm::vec4);
   if (bytes > context_->limits().maxStorageBufferRange) {
-    throw std::length_error("a natural curve of " + std::to_string(n) + " points needs a " +
-                            std::to_string(bytes) +
-                            "-byte tangent buffer, more than this "
-                            "device's maxStorageBufferRange");
+    throw_limit("a natural curve of " + std::to_string(n) + " points needs a " +
+                std::to_string(bytes) +
+                "-byte tangent buffer, more than this "
+                "device's maxStorageBufferRange");
   }
   if (cache.source.size() != bytes) {
     cache.source =
@@ -73,7 +74,9 @@ VkBuffer NaturalSolver::prepare(VkCommandBuffer commands, const ResidentCurve& c
 
   const layout::NaturalPush push{static_cast<std::uint32_t>(n), closed ? 1u : 0u, 0u, 0u};
   const VkDescriptorSet set =
-      descriptors.allocate(pipeline_, {curve.points_buffer(), cache.source.get(), pivots_.get()});
+      descriptors.allocate(pipeline_, {{VKS_NATURAL_BINDING_POINTS, curve.points_buffer()},
+                                       {VKS_NATURAL_BINDING_SOURCE, cache.source.get()},
+                                       {VKS_NATURAL_BINDING_PIVOTS, pivots_.get()}});
   pipeline_.bind(commands, set, &push);
   const std::size_t invocations = (n + VKS_NATURAL_RUN - 1) / VKS_NATURAL_RUN;
   const auto groups =

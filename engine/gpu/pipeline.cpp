@@ -1,8 +1,11 @@
 #include "gpu/pipeline.hpp"
 
-#include <stdexcept>
+#include <algorithm>
+#include <array>
+#include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 
@@ -81,24 +84,65 @@ void ComputePipeline::bind(VkCommandBuffer commands, VkDescriptorSet set, const 
 }
 
 DescriptorPool::DescriptorPool(Context& context, std::uint32_t max_sets, std::uint32_t max_buffers)
+    : DescriptorPool(context, max_sets,
+                     std::array{VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                     std::max(max_buffers, 1u)}}) {}
+
+DescriptorPool::DescriptorPool(Context& context, std::uint32_t max_sets,
+                               std::span<const VkDescriptorPoolSize> sizes,
+                               VkDescriptorPoolCreateFlags flags)
     : device_(context.device()) {
-  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, max_buffers};
   VkDescriptorPoolCreateInfo create{};
   create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  create.flags = flags;
   create.maxSets = max_sets;
-  create.poolSizeCount = 1;
-  create.pPoolSizes = &size;
+  create.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+  create.pPoolSizes = sizes.data();
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VKS_CHECK(vkCreateDescriptorPool(device_, &create, nullptr, &pool));
   pool_ = UniqueDescriptorPool(device_, pool);
 }
 
+namespace {
+
+std::uint32_t bindings_of(std::initializer_list<const ComputePipeline*> pipelines) {
+  std::uint32_t buffers = 0;
+  for (const ComputePipeline* pipeline : pipelines) buffers += pipeline->binding_count();
+  return buffers;
+}
+
+}  // namespace
+
+DescriptorPool::DescriptorPool(Context& context,
+                               std::initializer_list<const ComputePipeline*> pipelines,
+                               std::uint32_t sets)
+    : DescriptorPool(context, sets * static_cast<std::uint32_t>(pipelines.size()),
+                     sets * bindings_of(pipelines)) {}
+
 VkDescriptorSet DescriptorPool::allocate(const ComputePipeline& pipeline,
-                                         std::initializer_list<VkBuffer> buffers) {
-  if (buffers.size() != pipeline.binding_count()) {
-    throw std::logic_error("DescriptorPool::allocate: buffer count differs from the layout's");
+                                         std::initializer_list<BufferBinding> bindings) {
+  return allocate(pipeline.set_layout(), pipeline.binding_count(),
+                  std::span<const BufferBinding>(bindings.begin(), bindings.size()));
+}
+
+VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, std::uint32_t binding_count,
+                                         std::span<const BufferBinding> bindings,
+                                         VkDescriptorType type) {
+  std::vector<VkDescriptorBufferInfo> infos(binding_count);
+  std::vector<bool> seen(binding_count, false);
+  for (const BufferBinding& b : bindings) {
+    if (b.binding >= binding_count || seen[b.binding]) {
+      throw Error(ErrorCode::Internal, "descriptor binding " + std::to_string(b.binding) +
+                                           (b.binding >= binding_count ? " is outside the layout"
+                                                                       : " is written twice"));
+    }
+    seen[b.binding] = true;
+    infos[b.binding] = {b.buffer, b.offset, b.range};
   }
-  VkDescriptorSetLayout layout = pipeline.set_layout();
+  if (bindings.size() != binding_count) {
+    throw Error(ErrorCode::Internal, "a descriptor set of " + std::to_string(binding_count) +
+                                         " bindings was given " + std::to_string(bindings.size()));
+  }
   VkDescriptorSetAllocateInfo allocate{};
   allocate.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
   allocate.descriptorPool = pool_.get();
@@ -107,19 +151,16 @@ VkDescriptorSet DescriptorPool::allocate(const ComputePipeline& pipeline,
   VkDescriptorSet set = VK_NULL_HANDLE;
   VKS_CHECK(vkAllocateDescriptorSets(device_, &allocate, &set));
 
-  std::vector<VkDescriptorBufferInfo> infos;
-  for (VkBuffer buffer : buffers) infos.push_back({buffer, 0, VK_WHOLE_SIZE});
-  std::vector<VkWriteDescriptorSet> writes(infos.size());
-  for (std::uint32_t i = 0; i < writes.size(); ++i) {
+  std::vector<VkWriteDescriptorSet> writes(binding_count);
+  for (std::uint32_t i = 0; i < binding_count; ++i) {
     writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     writes[i].dstSet = set;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].descriptorType = type;
     writes[i].pBufferInfo = &infos[i];
   }
-  vkUpdateDescriptorSets(device_, static_cast<std::uint32_t>(writes.size()), writes.data(), 0,
-                         nullptr);
+  vkUpdateDescriptorSets(device_, binding_count, writes.data(), 0, nullptr);
   return set;
 }
 

@@ -1,6 +1,6 @@
 // A compute pipeline whose set 0 is `binding_count` storage buffers (bindings 0..count-1)
 // and whose push constants are one block of `push_constant_bytes`; plus the descriptor sets
-// that bind buffers to it.
+// that bind buffers to it, binding by binding, by the names spline_layout.h gives them.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -38,13 +38,36 @@ class ComputePipeline {
   std::uint32_t push_bytes_ = 0;
 };
 
-// A pool of storage-buffer descriptor sets; freed together when the pool goes.
+// One storage buffer of a descriptor set: which binding (a VKS_*_BINDING_* name), the buffer
+// and the range of it the shader sees.
+struct BufferBinding {
+  std::uint32_t binding = 0;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceSize offset = 0;
+  VkDeviceSize range = VK_WHOLE_SIZE;
+};
+
+// A pool of descriptor sets; freed together when the pool goes.
 class DescriptorPool {
  public:
+  // Room for `max_sets` sets of `max_buffers` storage buffers in all.
   DescriptorPool(Context& context, std::uint32_t max_sets, std::uint32_t max_buffers);
-  // A set of `pipeline`'s layout with buffers[i] (whole range) at binding i.
+  // Room for `max_sets` sets of any descriptor types (uniform buffers, images for a UI).
+  DescriptorPool(Context& context, std::uint32_t max_sets,
+                 std::span<const VkDescriptorPoolSize> sizes,
+                 VkDescriptorPoolCreateFlags flags = 0);
+  // Room for `sets` sets of each pipeline's layout.
+  DescriptorPool(Context& context, std::initializer_list<const ComputePipeline*> pipelines,
+                 std::uint32_t sets = 1);
+  // A set of `pipeline`'s layout with every binding given exactly once (else Error(Internal):
+  // a binding left out or written twice is a bug, never a default).
   VkDescriptorSet allocate(const ComputePipeline& pipeline,
-                           std::initializer_list<VkBuffer> buffers);
+                           std::initializer_list<BufferBinding> bindings);
+  // The same for any set layout of `binding_count` buffer bindings of one `type`.
+  VkDescriptorSet allocate(VkDescriptorSetLayout layout, std::uint32_t binding_count,
+                           std::span<const BufferBinding> bindings,
+                           VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  VkDescriptorPool get() const { return pool_.get(); }
 
  private:
   VkDevice device_;

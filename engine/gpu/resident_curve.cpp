@@ -16,11 +16,10 @@ ResidentCurve::ResidentCurve(Context& context, std::span<const Vec3> points)
   if (points.empty()) throw SplineError("a resident curve needs at least one control point");
   const VkDeviceSize bytes = points.size() * sizeof(glm::vec4);
   if (bytes > context.limits().maxStorageBufferRange) {
-    throw std::length_error(std::to_string(points.size()) + " control points need " +
-                            std::to_string(bytes) +
-                            " bytes, more than this device's "
-                            "maxStorageBufferRange of " +
-                            std::to_string(context.limits().maxStorageBufferRange));
+    throw_limit(std::to_string(points.size()) + " control points need " + std::to_string(bytes) +
+                " bytes, more than this device's "
+                "maxStorageBufferRange of " +
+                std::to_string(context.limits().maxStorageBufferRange));
   }
   std::vector<glm::vec4> packed(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -26,9 +26,9 @@ static_assert(VKS_SPEED_BOUND_PIECES == 8, "rational.glsl halves three times");
 
 void check_fits(const Context& context, VkDeviceSize bytes, const std::string& what) {
   if (bytes > context.limits().maxStorageBufferRange) {
-    throw std::length_error(what + " need " + std::to_string(bytes) +
-                            " bytes, more than this device's maxStorageBufferRange of " +
-                            std::to_string(context.limits().maxStorageBufferRange));
+    throw_limit(what + " need " + std::to_string(bytes) +
+                " bytes, more than this device's maxStorageBufferRange of " +
+                std::to_string(context.limits().maxStorageBufferRange));
   }
 }
 
@@ -43,9 +43,9 @@ Buffer upload(Context& context, const std::vector<T>& values, std::uint64_t& cou
 // are visible to later compute work (submit_and_wait ends with a full wait, and every
 // consumer's submission comes later on the same queue).
 void run_once(Context& context, const ComputePipeline& pipeline,
-              std::initializer_list<VkBuffer> buffers, const layout::PiecesPush& push) {
-  DescriptorPool descriptors(context, 1, static_cast<std::uint32_t>(buffers.size()));
-  const VkDescriptorSet set = descriptors.allocate(pipeline, buffers);
+              std::initializer_list<BufferBinding> bindings, const layout::PiecesPush& push) {
+  DescriptorPool descriptors(context, {&pipeline});
+  const VkDescriptorSet set = descriptors.allocate(pipeline, bindings);
   context.submit_and_wait([&](VkCommandBuffer cb) {
     pipeline.bind(cb, set, &push);
     const std::uint32_t groups = (push.piece_count + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
@@ -119,7 +119,10 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
   push.piece_count = static_cast<std::uint32_t>(out.piece_count_);
   push.point_count = static_cast<std::uint32_t>(points.size());
   run_once(context, pipeline,
-           {out.sources_[0].get(), out.sources_[1].get(), out.sources_[2].get(), out.pieces_.get()},
+           {{VKS_NURBS_BINDING_POINTS, out.sources_[0].get()},
+            {VKS_NURBS_BINDING_KNOTS, out.sources_[1].get()},
+            {VKS_NURBS_BINDING_SPANS, out.sources_[2].get()},
+            {VKS_NURBS_BINDING_PIECES, out.pieces_.get()}},
            push);
   return out;
 }
@@ -148,24 +151,16 @@ ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double a
   push.point_count = static_cast<std::uint32_t>(n);
   push.closed = closed ? 1u : 0u;
   push.alpha = static_cast<float>(alpha);
-  run_once(context, pipeline, {points.points_buffer(), out.pieces_.get()}, push);
+  run_once(
+      context, pipeline,
+      {{VKS_CR_BINDING_POINTS, points.points_buffer()}, {VKS_CR_BINDING_PIECES, out.pieces_.get()}},
+      push);
   return out;
 }
 
 std::vector<glm::vec4> ResidentPieces::read_pieces() const {
-  const std::size_t count = piece_count_ * static_cast<std::size_t>(degree_ + 1);
-  std::vector<glm::vec4> out(count);
-  if (count == 0) return out;
-  const VkDeviceSize bytes = count * sizeof(glm::vec4);
-  const Buffer readback(*context_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
-  context_->submit_and_wait([&](VkCommandBuffer cb) {
-    const VkBufferCopy copy{0, 0, bytes};
-    vkCmdCopyBuffer(cb, pieces_.get(), readback.get(), 1, &copy);
-    memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-  });
-  readback.invalidate_for_host_reads();
-  std::memcpy(out.data(), readback.mapped(), bytes);
+  std::vector<glm::vec4> out(piece_count_ * static_cast<std::size_t>(degree_ + 1));
+  read_device_buffer(*context_, pieces_.get(), out.data(), out.size() * sizeof(glm::vec4));
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "spline_layout.h"
@@ -51,9 +52,9 @@ std::unique_ptr<ExclusiveScan::Recording> ExclusiveScan::record(VkCommandBuffer 
                                                                 VkBuffer data,
                                                                 std::uint64_t count) const {
   if (count > max_count_) {
-    throw std::length_error("a scan of " + std::to_string(count) +
-                            " values exceeds one storage buffer on this device (at most " +
-                            std::to_string(max_count_) + ")");
+    throw_limit("a scan of " + std::to_string(count) +
+                " values exceeds one storage buffer on this device (at most " +
+                std::to_string(max_count_) + ")");
   }
   // Level j scans counts[j] values of buffer data_of(j) and writes its block sums into
   // level j+1's buffer; the last level fits one block and writes the grand total.
@@ -73,9 +74,10 @@ std::unique_ptr<ExclusiveScan::Recording> ExclusiveScan::record(VkCommandBuffer 
   };
   std::vector<VkDescriptorSet> block_sets, add_sets;
   for (std::uint32_t j = 0; j < levels; ++j) {
-    block_sets.push_back(out->descriptors_->allocate(blocks_, {data_of(j), sums_of(j)}));
-    if (j + 1 < levels)
-      add_sets.push_back(out->descriptors_->allocate(add_, {data_of(j), sums_of(j)}));
+    const std::initializer_list<BufferBinding> bindings = {{VKS_SCAN_BINDING_DATA, data_of(j)},
+                                                           {VKS_SCAN_BINDING_SUMS, sums_of(j)}};
+    block_sets.push_back(out->descriptors_->allocate(blocks_, bindings));
+    if (j + 1 < levels) add_sets.push_back(out->descriptors_->allocate(add_, bindings));
   }
 
   // One level's blocks, in dispatches of at most maxComputeWorkGroupCount[0] groups (at

@@ -1,4 +1,4 @@
-// The tessellation-shader path: each segment of a resident curve drawn as a 4-point patch,
+// The tessellation-shader path: each segment of a resident uniform cubic drawn as a 4-point patch,
 // its level chosen per patch by the control shader (MaxLength, Flatness or ScreenFlatness:
 // the bounds of core/subdivision.hpp, in shaders/shared/bounds.glsl), evaluated by the
 // evaluation shader as [u^3 u^2 u 1].B.G; as polylines (isolines) or as tubes (a cross-
@@ -18,15 +18,16 @@
 #include <memory>
 #include <vector>
 
-#include "core/spline.hpp"
 #include "core/subdivision.hpp"
 #include "core/vec.hpp"
+#include "gpu/curve_source.hpp"
 #include "spline_layout.h"
 
 namespace vks::gpu {
 
 class Context;
-class ResidentCurve;
+class Timestamps;
+struct TessPlan;
 
 // One captured curve vertex: segment, u, p(u), dp/du (float32, 32 bytes).
 using TessVertex = layout::TessVertex;
@@ -40,9 +41,9 @@ struct TessellatorOptions {
   std::uint32_t max_level = 0;
   // The most vertices one patch may produce (curves: isolines x (steps + 1); tubes: (steps +
   // 1) x (R + 1)); longer segments are drawn as more pieces. 0: kCpuPatchVertices on a CPU
-  // device, whose tessellator slows down sharply with the patch size (lavapipe, goodRide at
-  // L = 0.002, 97k vertices: 216 ms a frame with patches up to 64 x 65, 9 ms with 32 x 33),
-  // and no limit beyond max_level on a GPU, whose tessellator is built for large patches.
+  // device, whose tessellator slows down sharply with the patch size (the lavapipe figures
+  // are in docs/TESSELLATION.md), and no limit beyond max_level on a GPU, whose tessellator is
+  // built for large patches.
   std::uint32_t max_patch_vertices = 0;
 };
 
@@ -141,29 +142,28 @@ struct RenderedFrame {
 // Calls block until their GPU work is done. One call at a time per Context.
 class Tessellator {
  public:
-  // Throws NoDeviceError when the device lacks tessellation shaders or vertex-pipeline
-  // stores, or the context's queue cannot do graphics.
+  // Throws NoDeviceError (Error(DeviceUnavailable)) when the device lacks tessellation
+  // shaders or vertex-pipeline stores, or the context's queue cannot do graphics.
   explicit Tessellator(Context& context, const TessellatorOptions& options = {});
   ~Tessellator();
   Tessellator(const Tessellator&) = delete;
   Tessellator& operator=(const Tessellator&) = delete;
 
-  // Tessellates `curve` read as `spec` with `options` (MaxLength, Flatness or ScreenFlatness;
-  // Recursive has no closed form and throws std::invalid_argument) and reads back every
-  // vertex. Throws as core::subdivide for bad options, SplineError for a point count the
-  // basis cannot take, std::length_error past options.max_vertices or the memory budget.
-  CurveCapture capture_curve(const ResidentCurve& curve, const CurveSpec& spec,
-                             const SubdivisionOptions& options);
+  // Tessellates `source` (a uniform cubic) with `options` (MaxLength, Flatness or
+  // ScreenFlatness; Recursive has no closed form) and reads back every vertex. Throws what
+  // vks::validate throws for bad options; Error(BadInput) for Recursive, pieces or a length or
+  // tolerance that float32 cannot hold; Error(LimitExceeded) past options.max_vertices or the
+  // memory budget.
+  CurveCapture capture_curve(const CurveSource& source, const SubdivisionOptions& options);
   // The same along the curve, with `tube`'s cross-section around it.
-  TubeCapture capture_tube(const ResidentCurve& curve, const CurveSpec& spec,
-                           const SubdivisionOptions& options, const TubeOptions& tube);
+  TubeCapture capture_tube(const CurveSource& source, const SubdivisionOptions& options,
+                           const TubeOptions& tube);
 
   // Renders the curve (tube == nullptr) or the tube into an offscreen colour + depth target
   // of options.width x options.height, `repetitions` times, timing each frame (the count pass
   // and the draws) with timestamps.
-  RenderedFrame render(const ResidentCurve& curve, const CurveSpec& spec,
-                       const SubdivisionOptions& options, const RenderOptions& view,
-                       const TubeOptions* tube = nullptr);
+  RenderedFrame render(const CurveSource& source, const SubdivisionOptions& options,
+                       const RenderOptions& view, const TubeOptions* tube = nullptr);
 
   // The most steps one patch takes (the device's maxTessellationGenerationLevel unless
   // TessellatorOptions lowered it).
@@ -173,14 +173,16 @@ class Tessellator {
 
  private:
   struct Pipelines;
-  struct Plan;
   struct Prepared;
   struct Captured;
-  Plan plan(const ResidentCurve& curve, const CurveSpec& spec, const SubdivisionOptions& options,
-            const TubeOptions* tube) const;
-  Prepared prepare(const ResidentCurve& curve, const Plan& plan, bool host_reads);
-  void record_count_pass(VkCommandBuffer commands, Prepared& prepared, const Plan& plan);
-  Captured capture(Prepared& prepared, const Plan& plan, VkDeviceSize record_bytes);
+  struct Target;
+  TessPlan plan(const CurveSource& source, const SubdivisionOptions& options,
+                const TubeOptions* tube) const;
+  void record_count_pass(VkCommandBuffer commands, Prepared& prepared, const TessPlan& plan);
+  Captured count_for_capture(Prepared& prepared, const TessPlan& plan, VkDeviceSize slot_bytes);
+  Captured capture(Prepared& prepared, const TessPlan& plan, VkDeviceSize record_bytes);
+  void record_frame(VkCommandBuffer commands, Prepared& prepared, const TessPlan& plan,
+                    const Target& target, const Timestamps& timestamps, bool copy_pixels);
 
   Context* context_;
   std::uint32_t max_level_ = 64;

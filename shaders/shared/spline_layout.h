@@ -153,11 +153,18 @@ struct ScanPush {
   uint pad1;
 };
 
-// SubdivideParams::mode
+// The subdivision modes (vks::SubdivisionMode), one numbering for every GPU pass: the
+// compute subdivider (SubdivideParams::mode, the count and emit pipelines' VKS_SPEC_SUBDIVIDE_MODE)
+// and the tessellator (TessParams::mode). The host refuses any other value
+// (engine/gpu/detail/subdivision_modes.hpp); a shader that meets one anyway counts no lines,
+// sets VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE in its header (SubdivideHeader::errors,
+// TessBatch::errors) and writes no plausible vertex.
 #define VKS_SUBDIVIDE_RECURSIVE 0
 #define VKS_SUBDIVIDE_MAX_LENGTH 1
 #define VKS_SUBDIVIDE_FLATNESS 2
 #define VKS_SUBDIVIDE_SCREEN_FLATNESS 3
+#define VKS_SUBDIVIDE_MODE_COUNT 4
+#define VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE 1u
 // Pieces of MaxLength's piecewise-constant speed bound (vks::kSpeedBoundPieces).
 #define VKS_SPEED_BOUND_PIECES 8
 
@@ -198,9 +205,16 @@ struct ScanPush {
 #define VKS_SPLIT_BINDING_LIMIT 4
 #define VKS_SPLIT_BINDING_HEADER 5
 #define VKS_SPLIT_BINDING_COUNT 6
-// subdivide_expand.comp, subdivide_leaves.comp, subdivide_offsets.comp: three buffers each,
-// (intervals d, scan d, intervals d+1), (scan d, leaves d, leaves d+1),
-// (scan d, offsets d, leaves d+1 -> offsets d+1)
+// subdivide_expand.comp: level d's intervals, their scanned split flags, level d+1's intervals
+#define VKS_EXPAND_BINDING_PARENTS 0
+#define VKS_EXPAND_BINDING_SCAN 1
+#define VKS_EXPAND_BINDING_CHILDREN 2
+// subdivide_leaves.comp (bottom-up: leaves under each interval of level d from level d+1's)
+// and subdivide_offsets.comp (top-down: level d+1's first vertices from level d's): level d's
+// scanned split flags, level d's leaves (offsets, once scanned), level d+1's
+#define VKS_TREE_BINDING_SCAN 0
+#define VKS_TREE_BINDING_LEVEL 1
+#define VKS_TREE_BINDING_BELOW 2
 #define VKS_TREE_BINDING_COUNT 3
 // subdivide_emit_leaves.comp
 #define VKS_LEAVES_BINDING_INTERVALS 2
@@ -256,7 +270,7 @@ struct SubdivideHeader {
   uint total;                    // every vertex of the subdivision (VKS_SCAN_SATURATED: overflow)
   uint segments_at_depth_limit;  // Recursive (atomic)
   uint segments_behind_camera;   // ScreenFlatness (atomic)
-  uint pad0;
+  uint errors;                   // VKS_SUBDIVIDE_ERROR_* bits (atomic): 0 unless a pass failed
   uint pad1;
 };
 
@@ -345,10 +359,6 @@ struct PiecesPush {
 // count past it is clamped and reported (CurveCapture::clamped_segments).
 #define VKS_MAX_SEGMENT_COUNT 16777216u
 
-// TessParams::mode.
-#define VKS_TESS_MODE_MAX_LENGTH 0
-#define VKS_TESS_MODE_FLATNESS 1
-#define VKS_TESS_MODE_SCREEN_FLATNESS 2
 // TessParams::frame_mode (tubes).
 #define VKS_TESS_FRAME_UP 0            // tangent and a fixed up vector, with a fallback axis
 #define VKS_TESS_FRAME_KNOT_NORMALS 1  // normals at the knots from the engine (frames[])
@@ -381,7 +391,7 @@ struct TessParams {
   uint source_count;
   uint segment_count;
   uint closed;               // 1: segment S-1 ends where segment 0 starts
-  uint mode;                 // VKS_TESS_MODE_*
+  uint mode;                 // VKS_SUBDIVIDE_MAX_LENGTH, _FLATNESS or _SCREEN_FLATNESS
   float max_length;          // MaxLength: curve units
   float tolerance;           // Flatness: curve units; ScreenFlatness: pixels
   float fallback_tolerance;  // ScreenFlatness, segments not in front: Flatness in curve units
@@ -414,7 +424,7 @@ struct TessBatch {
   uint first_instance;  // 0
   uint slot_count;      // sum of n_k + 1 over the batch's segments
   uint max_count;       // the largest n_k of the batch
-  uint pad0;
+  uint errors;          // VKS_SUBDIVIDE_ERROR_* bits: 0 unless the count pass failed
   uint pad1;
 };
 

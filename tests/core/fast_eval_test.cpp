@@ -9,6 +9,7 @@
 
 #include "core/conversion.hpp"
 #include "core/reference.hpp"
+#include "expect_error.hpp"
 
 namespace {
 
@@ -83,8 +84,8 @@ TEST(FastEval, a_row_range_equals_the_same_rows_of_a_whole_run) {
     }
   }
   std::vector<vks::FastSample> too_many(2);
-  EXPECT_THROW(fast.sample_rows(10, all.size() - 1, too_many), std::invalid_argument);
-  EXPECT_THROW(fast.sample_rows(0, 0, part), std::invalid_argument);
+  EXPECT_ERROR(fast.sample_rows(10, all.size() - 1, too_many), vks::ErrorCode::BadInput);
+  EXPECT_ERROR(fast.sample_rows(0, 0, part), vks::ErrorCode::BadInput);
 }
 
 }  // namespace

@@ -41,6 +41,7 @@
 #include "core/reference.hpp"
 #include "core/spline.hpp"
 #include "core/track.hpp"
+#include "expect_error.hpp"
 
 namespace {
 
@@ -943,7 +944,7 @@ TEST(Nurbs, evaluation_clamps_to_the_range_and_rejects_nan) {
   EXPECT_EQ(curve.position(-1.0), curve.position(0.0));
   EXPECT_EQ(curve.position(2.0), curve.position(1.0));
   EXPECT_EQ(curve.position(1.0), Vec3(1, 0, 0));
-  EXPECT_THROW((void)curve.position(std::nan("")), std::domain_error);
-  EXPECT_THROW((void)curve.derivatives(std::nan(""), 1), std::domain_error);
-  EXPECT_THROW((void)curve.derivatives(0.5, -1), std::invalid_argument);
+  EXPECT_ERROR((void)curve.position(std::nan("")), vks::ErrorCode::BadInput);
+  EXPECT_ERROR((void)curve.derivatives(std::nan(""), 1), vks::ErrorCode::BadInput);
+  EXPECT_ERROR((void)curve.derivatives(0.5, -1), vks::ErrorCode::BadInput);
 }

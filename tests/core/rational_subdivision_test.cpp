@@ -28,6 +28,7 @@
 #include "core/error.hpp"
 #include "core/reference.hpp"
 #include "core/spline.hpp"
+#include "expect_error.hpp"
 #include "property_support.hpp"
 
 namespace {
@@ -274,7 +275,7 @@ struct LineStats {
   std::uint64_t lines_checked = 0;
   std::size_t pieces = 0;
   std::size_t spread_pieces = 0;  // checked by a spread of lines
-  std::size_t refused = 0;        // needing more than 4e9 lines: std::length_error, unchecked
+  std::size_t refused = 0;        // needing more than 4e9 lines: Error(LimitExceeded), unchecked
   std::uint32_t most_lines = 0;   // the largest count of one piece
 };
 
@@ -293,7 +294,8 @@ void for_lines_of_piece(const BezierPiece& piece, SubdivisionOptions options, Li
                     f(u0, u1, a, b);
                   });
     return;
-  } catch (const std::length_error&) {
+  } catch (const vks::Error& error) {
+    if (error.code() != vks::ErrorCode::LimitExceeded) throw;
   }
   std::uint32_t n = 0;
   std::array<double, vks::kSpeedBoundPieces> bounds{};
@@ -316,7 +318,8 @@ void for_lines_of_piece(const BezierPiece& piece, SubdivisionOptions options, Li
       case SubdivisionMode::Recursive:
         FAIL() << "Recursive has no closed-form count";
     }
-  } catch (const std::length_error&) {
+  } catch (const vks::Error& error) {
+    if (error.code() != vks::ErrorCode::LimitExceeded) throw;
     ++stats.refused;  // the count itself would not fit in 32 bits
     return;
   }
@@ -689,8 +692,8 @@ TEST(RationalSubdivision, rejects_bad_lengths_and_tolerances) {
                      std::numeric_limits<double>::infinity()}) {
     for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
                       SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
-      EXPECT_THROW(vks::subdivide_pieces(pieces, false, options_for(mode, bad)),
-                   std::invalid_argument)
+      EXPECT_ERROR(vks::subdivide_pieces(pieces, false, options_for(mode, bad)),
+                   vks::ErrorCode::BadInput)
           << "mode " << static_cast<int>(mode) << " value " << bad;
     }
   }
@@ -752,15 +755,15 @@ TEST(RationalSubdivision, refuses_outputs_above_the_vertex_limit_before_allocati
     options.max_vertices = needed;
     EXPECT_NO_THROW(vks::subdivide_pieces(pieces, false, options));
     options.max_vertices = needed - 1;
-    EXPECT_THROW(vks::subdivide_pieces(pieces, false, options), std::length_error)
+    EXPECT_ERROR(vks::subdivide_pieces(pieces, false, options), vks::ErrorCode::LimitExceeded)
         << "mode " << static_cast<int>(mode);
   }
   SubdivisionOptions huge = options_for(SubdivisionMode::MaxLength, 1e-12);  // ~6e12 vertices
-  EXPECT_THROW(vks::subdivide_pieces(pieces, false, huge), std::length_error);
+  EXPECT_ERROR(vks::subdivide_pieces(pieces, false, huge), vks::ErrorCode::LimitExceeded);
   huge.mode = SubdivisionMode::Recursive;
   huge.max_depth = 40;
   huge.max_vertices = 100000;
-  EXPECT_THROW(vks::subdivide_pieces(pieces, false, huge), std::length_error);
+  EXPECT_ERROR(vks::subdivide_pieces(pieces, false, huge), vks::ErrorCode::LimitExceeded);
 }
 
 // ---- Recursive, order, looseness ------------------------------------------------------------

@@ -19,6 +19,7 @@
 #include "core/reference.hpp"
 #include "core/spline.hpp"
 #include "core/track.hpp"
+#include "expect_error.hpp"
 
 namespace fs = std::filesystem;
 using vks::ArcLengthTable;
@@ -386,9 +387,9 @@ TEST(Frames, reject_a_bad_spacing) {
   const ArcLengthTable path({Segment{Vec3(0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)}});
   FrameOptions options;
   options.spacing = 0.0;
-  EXPECT_THROW(FrameTable(path, false, options), std::invalid_argument);
+  EXPECT_ERROR(FrameTable(path, false, options), vks::ErrorCode::BadInput);
   options.spacing = NAN;
-  EXPECT_THROW(FrameTable(path, false, options), std::invalid_argument);
+  EXPECT_ERROR(FrameTable(path, false, options), vks::ErrorCode::BadInput);
 }
 
 TEST(Speed, conserves_energy_and_never_drops_below_the_minimum) {
@@ -482,12 +483,12 @@ TEST(Speed, rejects_bad_options) {
   const ArcLengthTable path({Segment{Vec3(0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(3, 0, 0)}});
   RideOptions options;
   options.gravity = 0.0;
-  EXPECT_THROW(Ride(path, false, options), std::invalid_argument);
+  EXPECT_ERROR(Ride(path, false, options), vks::ErrorCode::BadInput);
   options = {};
   options.min_speed = -1.0;
-  EXPECT_THROW(Ride(path, false, options), std::invalid_argument);
+  EXPECT_ERROR(Ride(path, false, options), vks::ErrorCode::BadInput);
   options = {};
   options.model = SpeedModel::Constant;
   options.constant_speed = 0.0;
-  EXPECT_THROW(Ride(path, false, options), std::invalid_argument);
+  EXPECT_ERROR(Ride(path, false, options), vks::ErrorCode::BadInput);
 }

@@ -12,6 +12,8 @@
 #include <limits>
 #include <random>
 
+#include "expect_error.hpp"
+
 namespace {
 
 using vks::BasisType;
@@ -223,7 +225,7 @@ TEST(Subdivision, rejects_zero_negative_and_nan_lengths) {
     for (auto mode :
          {SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness}) {
       options.mode = mode;
-      EXPECT_THROW(vks::subdivide(ref, false, options), std::invalid_argument);
+      EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::BadInput);
     }
   }
 }
@@ -234,11 +236,11 @@ TEST(Subdivision, refuses_outputs_above_the_vertex_limit_before_allocating) {
   SubdivisionOptions options;
   options.length = 1e-9;  // ~1e15 vertices
   options.mode = SubdivisionMode::MaxLength;
-  EXPECT_THROW(vks::subdivide(ref, false, options), std::length_error);
+  EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::LimitExceeded);
   options.mode = SubdivisionMode::Recursive;
   options.max_depth = 40;
   options.max_vertices = 100000;
-  EXPECT_THROW(vks::subdivide(ref, false, options), std::length_error);
+  EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::LimitExceeded);
 }
 
 TEST(Subdivision, vertices_are_ordered_and_open_curves_end_at_u_one) {
@@ -434,7 +436,7 @@ TEST(Subdivision, screen_flatness_rejects_bad_screens) {
         options.screen.min_w = std::numeric_limits<double>::infinity();
         break;
     }
-    EXPECT_THROW(vks::subdivide(ref, false, options), std::invalid_argument) << "case " << bad;
+    EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::BadInput) << "case " << bad;
   }
 }
 

@@ -4,7 +4,7 @@
 file(GLOB VKSPLINE_GPU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(gpu_tests ${VKSPLINE_GPU_TEST_SOURCES})
 target_link_libraries(gpu_tests PRIVATE engine_gpu GTest::gtest_main vkspline_warnings ${CMAKE_DL_LIBS})
-target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(gpu_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VKS_USC_TRACKS="${VKSPLINE_USC_TRACKS}")

@@ -36,7 +36,7 @@ Stream stream(gpu::Evaluator& evaluator, const gpu::ResidentCurve& curve, const 
               std::uint32_t samples) {
   Stream out;
   evaluator.sample(
-      curve, spec, samples, [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
+      {curve, spec}, samples, [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
         EXPECT_EQ(first, out.rows.size()) << "chunks must arrive in row order, each once";
         out.rows.insert(out.rows.end(), rows.begin(), rows.end());
         out.largest = std::max(out.largest, rows.size());
@@ -90,7 +90,7 @@ TEST_F(Chunking, a_million_rows_stream_through_bounded_chunks) {
   std::size_t chunks = 0;
   double max_x = 0.0;
   const gpu::SampleGrid grid =
-      evaluator().sample(curve, {BasisType::CatmullRom, 0.5, false}, 128,
+      evaluator().sample({curve, {BasisType::CatmullRom, 0.5, false}}, 128,
                          [&](std::span<const gpu::GpuSample> part, std::uint64_t first) {
                            EXPECT_EQ(first, rows);
                            rows += part.size();
@@ -127,7 +127,7 @@ TEST_F(Chunking, a_billion_samples_stream_in_bounded_memory) {
   std::uint64_t rows = 0;
   double checksum = 0.0;
   const gpu::SampleGrid grid =
-      evaluator().sample(curve, {BasisType::CatmullRom, 0.5, false}, 1024,
+      evaluator().sample({curve, {BasisType::CatmullRom, 0.5, false}}, 1024,
                          [&](std::span<const gpu::GpuSample> part, std::uint64_t first) {
                            ASSERT_EQ(first, rows);
                            rows += part.size();

@@ -63,7 +63,7 @@ Accuracy compare_with_reference(gpu::Context& context, gpu::Evaluator& evaluator
   Accuracy accuracy;
   std::uint64_t expected_row = 0;
   const gpu::SampleGrid grid = evaluator.sample(
-      curve, spec, samples_per_segment,
+      {curve, spec}, samples_per_segment,
       [&](std::span<const gpu::GpuSample> rows, std::uint64_t first_row) {
         EXPECT_EQ(first_row, expected_row) << label;
         expected_row = first_row + rows.size();

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "gpu/detail/timing.hpp"
 #include "gpu/error.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu_fixture.hpp"
@@ -81,8 +82,11 @@ TEST_F(ContextTest, a_whole_session_tears_down_without_validation_messages) {
     gpu::Evaluator evaluator(own);
     const std::vector<Vec3> points = {{0, 0, 0}, {1, 2, 0}, {3, 1, 1}, {4, 4, 2}, {6, 2, 3}};
     const gpu::ResidentCurve curve(own, points);
-    EXPECT_EQ(evaluator.sample_all(curve, {BasisType::Natural, 0.5, true}, 9).size(), 45u);
-    EXPECT_GT(evaluator.time_dispatch(curve, {BasisType::CatmullRom, 0.5, false}, 64).samples, 0u);
+    EXPECT_EQ(gpu::sample_all(evaluator, {curve, {BasisType::Natural, 0.5, true}}, 9).size(), 45u);
+    EXPECT_GT(
+        gpu::detail::time_sampling(evaluator, {curve, {BasisType::CatmullRom, 0.5, false}}, 64)
+            .samples,
+        0u);
   }
   EXPECT_EQ(messages, 0u);
 }

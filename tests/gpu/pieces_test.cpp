@@ -21,6 +21,7 @@
 #include "core/nurbs.hpp"
 #include "core/rational_subdivision.hpp"
 #include "core/track.hpp"
+#include "expect_error.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/resident_pieces.hpp"
 #include "gpu/subdivider.hpp"
@@ -161,7 +162,7 @@ Worst check(gpu::Evaluator& evaluator, const gpu::ResidentPieces& resident,
       }
     }
   }
-  const std::vector<gpu::GpuSample> rows = evaluator.sample_all(resident, n);
+  const std::vector<gpu::GpuSample> rows = gpu::sample_all(evaluator, resident, n);
   const std::uint64_t expected = bound.piece_count() * n + (resident.closed() ? 0 : 1);
   EXPECT_EQ(rows.size(), expected) << label;
   if (rows.size() != expected) return worst;
@@ -235,13 +236,13 @@ TEST_F(PiecesTest, nurbs_uploads_once) {
   gpu::Subdivider subdivider(context());  // (its constructor uploads the natural pivot tables)
   const std::uint64_t after_upload = context().bytes_uploaded();
   for (std::uint32_t samples : {4u, 64u, 1000u}) {
-    const auto rows = evaluator().sample_all(resident, samples);
+    const auto rows = gpu::sample_all(evaluator(), resident, samples);
     EXPECT_EQ(rows.size(), resident.piece_count() * samples + 1);
   }
   SubdivisionOptions options;
   options.mode = SubdivisionMode::Flatness;
   options.tolerance = 0.01;
-  EXPECT_GT(subdivider.subdivide_all(resident, options).size(), resident.piece_count());
+  EXPECT_GT(gpu::subdivide_all(subdivider, resident, options).size(), resident.piece_count());
   EXPECT_EQ(context().bytes_uploaded(), after_upload) << "evaluations must not upload";
 }
 
@@ -258,7 +259,7 @@ TEST_F(PiecesTest, nurbs_circle_samples_lie_on_the_circle) {
     const Worst w = check(evaluator(), resident, bound, 1000, name);
     EXPECT_EQ(w.violations, 0u) << w.first_violation;
     // On the circle: | |C^| - 1 | within the norm of the sample's bound (|C| = 1 exactly).
-    const auto rows = evaluator().sample_all(resident, 1000);
+    const auto rows = gpu::sample_all(evaluator(), resident, 1000);
     double worst_radius = 0.0;
     double worst_bound_units = 0.0;
     Vec3 center(0.0);
@@ -418,14 +419,15 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
           Subdivision cpu;
           try {
             cpu = subdivide_pieces(exact, c.closed, options);
-          } catch (const std::length_error&) {
+          } catch (const vks::Error& error) {
+            if (error.code() != vks::ErrorCode::LimitExceeded) throw;
             ++st.over_budget;
             EXPECT_EQ(weights, Weights::Extreme) << label << ": over the vertex budget";
             continue;
           }
           gpu::GpuSubdivisionSummary summary;
           const std::vector<gpu::GpuVertex> vertices =
-              subdivider.subdivide_all(resident, options, &summary);
+              gpu::subdivide_all(subdivider, resident, options, &summary);
           ASSERT_EQ(vertices.size(), summary.vertex_count) << label;
           // Per-piece counts of the GPU output.
           std::vector<std::uint32_t> counts(exact.size(), 0);
@@ -534,11 +536,11 @@ TEST_F(PiecesTest, bad_input_is_refused_with_a_clear_error) {
                         clamped_knots(3, c.curve.point_count()));
   EXPECT_THROW(gpu::ResidentPieces::nurbs(context(), tiny, false), SplineError);
   const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, false);
-  EXPECT_THROW(evaluator().sample_all(resident, 0), std::invalid_argument);
+  EXPECT_ERROR(gpu::sample_all(evaluator(), resident, 0), vks::ErrorCode::BadInput);
   gpu::Subdivider subdivider(context());
   SubdivisionOptions recursive;
   recursive.mode = SubdivisionMode::Recursive;
-  EXPECT_THROW(subdivider.subdivide_all(resident, recursive), std::invalid_argument);
+  EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, recursive), vks::ErrorCode::BadInput);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "expect_error.hpp"
 #include "gpu_fixture.hpp"
 
 namespace vks::gpu_test {
@@ -34,7 +35,7 @@ TEST_F(ResidentCurveTest, later_evaluations_upload_no_control_points) {
 
   const std::uint64_t after_upload = context().bytes_uploaded();
   const std::vector<gpu::GpuSample> first =
-      evaluator().sample_all(curve, {BasisType::CatmullRom, 0.5, false}, 16);
+      gpu::sample_all(evaluator(), {curve, {BasisType::CatmullRom, 0.5, false}}, 16);
   EXPECT_EQ(first.size(), (points.size() - 3) * 16 + 1);
   EXPECT_EQ(context().bytes_uploaded(), after_upload) << "the first evaluation uploaded data";
 
@@ -46,7 +47,7 @@ TEST_F(ResidentCurveTest, later_evaluations_upload_no_control_points) {
       {BasisType::Natural, 0.5, false}};
   std::uint32_t samples = 5;
   for (const CurveSpec& spec : others) {
-    const auto rows = evaluator().sample_all(curve, spec, samples);
+    const auto rows = gpu::sample_all(evaluator(), {curve, spec}, samples);
     EXPECT_EQ(rows.size(), segment_count(spec.basis, points.size(), spec.closed) * samples +
                                (spec.closed ? 0 : 1));
     EXPECT_EQ(context().bytes_uploaded(), after_upload)
@@ -61,9 +62,10 @@ TEST_F(ResidentCurveTest, natural_tangents_follow_the_closed_flag) {
   // Open then closed then open on one resident curve: the cached tangents must be re-solved
   // each time the flag changes (the first and last runs equal, the middle one differs).
   const gpu::ResidentCurve curve(context(), spiral(40));
-  const auto open = evaluator().sample_all(curve, {BasisType::Natural, 0.5, false}, 8);
-  const auto closed = evaluator().sample_all(curve, {BasisType::Natural, 0.5, true}, 8);
-  const auto open_again = evaluator().sample_all(curve, {BasisType::Natural, 0.5, false}, 8);
+  const auto open = gpu::sample_all(evaluator(), {curve, {BasisType::Natural, 0.5, false}}, 8);
+  const auto closed = gpu::sample_all(evaluator(), {curve, {BasisType::Natural, 0.5, true}}, 8);
+  const auto open_again =
+      gpu::sample_all(evaluator(), {curve, {BasisType::Natural, 0.5, false}}, 8);
   ASSERT_EQ(open.size(), open_again.size());
   EXPECT_EQ(0, std::memcmp(open.data(), open_again.data(), open.size() * sizeof(gpu::GpuSample)));
   EXPECT_NE(0, std::memcmp(open.data(), closed.data(), 8 * sizeof(gpu::GpuSample)));
@@ -71,13 +73,16 @@ TEST_F(ResidentCurveTest, natural_tangents_follow_the_closed_flag) {
 
 TEST_F(ResidentCurveTest, a_point_count_the_basis_cannot_use_is_refused_per_evaluation) {
   const gpu::ResidentCurve curve(context(), spiral(6));
-  EXPECT_THROW(evaluator().sample_all(curve, {BasisType::Bezier, 0.5, false}, 4), SplineError);
-  EXPECT_THROW(evaluator().sample_all(curve, {BasisType::CatmullRom, 0.5, false}, 0),
-               std::invalid_argument);
-  EXPECT_THROW(evaluator().sample_all(curve, {BasisType::CatmullRom, std::nan(""), false}, 4),
+  EXPECT_THROW(gpu::sample_all(evaluator(), {curve, {BasisType::Bezier, 0.5, false}}, 4),
                SplineError);
+  EXPECT_ERROR(gpu::sample_all(evaluator(), {curve, {BasisType::CatmullRom, 0.5, false}}, 0),
+               vks::ErrorCode::BadInput);
+  EXPECT_THROW(
+      gpu::sample_all(evaluator(), {curve, {BasisType::CatmullRom, std::nan(""), false}}, 4),
+      SplineError);
   // The same resident points still serve a basis they suit.
-  EXPECT_EQ(evaluator().sample_all(curve, {BasisType::Hermite, 0.5, false}, 4).size(), 2u * 4 + 1);
+  EXPECT_EQ(gpu::sample_all(evaluator(), {curve, {BasisType::Hermite, 0.5, false}}, 4).size(),
+            2u * 4 + 1);
   const std::vector<Vec3> bad = {Vec3(0.0), Vec3(1e300, 0.0, 0.0)};
   EXPECT_THROW(gpu::ResidentCurve(context(), bad), SplineError);
   EXPECT_THROW(gpu::ResidentCurve(context(), std::vector<Vec3>{}), SplineError);

@@ -36,7 +36,9 @@
 #include "core/error.hpp"
 #include "core/track.hpp"
 #include "error_bound.hpp"
+#include "expect_error.hpp"
 #include "gpu/buffer.hpp"
+#include "gpu/detail/timing.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/scan.hpp"
 #include "gpu_fixture.hpp"
@@ -875,7 +877,7 @@ struct RunResult {
 RunResult run_gpu(gpu::Subdivider& subdivider, const gpu::ResidentCurve& curve,
                   const CurveSpec& spec, const SubdivisionOptions& options) {
   RunResult out;
-  out.vertices = subdivider.subdivide_all(curve, spec, options, &out.summary);
+  out.vertices = gpu::subdivide_all(subdivider, {curve, spec}, options, &out.summary);
   return out;
 }
 
@@ -981,7 +983,7 @@ TEST_F(SubdividerTest, recursive_reports_the_depth_limit_like_the_cpu) {
   options.length = 0.5;
   EXPECT_NO_THROW(run_gpu(subdivider(), curve, spec, options));
   options.max_depth = gpu::Subdivider::kMaxDepth + 1;
-  EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::invalid_argument);
+  EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::BadInput);
 }
 
 TEST_F(SubdividerTest, recursive_flaw_draws_a_loop_segment_as_one_line_on_the_gpu_too) {
@@ -1080,7 +1082,7 @@ TEST_F(SubdividerTest, bad_lengths_and_tolerances_are_refused_before_any_work) {
       options.mode = mode;
       options.length = bad;
       options.tolerance = bad;
-      EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::invalid_argument) << bad;
+      EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::BadInput) << bad;
     }
   }
   // Too few points for the basis, a non-finite tension.
@@ -1095,18 +1097,18 @@ TEST_F(SubdividerTest, huge_outputs_are_refused_without_allocating_them) {
   SubdivisionOptions options;
   options.mode = SubdivisionMode::MaxLength;
   options.length = 1e-3;  // ~1e10 lines a segment: the counts saturate
-  EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::length_error);
+  EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::LimitExceeded);
   options.length = 1.0;  // ~1e7 lines in all: above a small limit
   options.max_vertices = 100000;
-  EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::length_error);
+  EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::LimitExceeded);
   options.mode = SubdivisionMode::Flatness;
   options.tolerance = 1e-6;
-  EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::length_error);
+  EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::LimitExceeded);
   options.mode = SubdivisionMode::Recursive;
   options.length = 1.0;
   options.max_depth = 24;
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_THROW(run_gpu(subdivider(), curve, spec, options), std::length_error);
+  EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::LimitExceeded);
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10))
       << "the recursion must stop at the budget, level by level";
 }
@@ -1126,7 +1128,7 @@ TEST_F(SubdividerTest, resident_polyline_draw_command_holds_the_vertex_count) {
       const std::uint64_t total = streamed.vertices.size();
       gpu::GpuSubdivisionSummary summary;
       const gpu::ResidentPolyline resident =
-          subdivider().subdivide_resident(curve, spec, options, total + 100, &summary);
+          subdivider().subdivide_resident({curve, spec}, options, total + 100, &summary);
       const gpu::layout::SubdivideHeader header = resident.read_header();
       EXPECT_EQ(header.vertex_count, total);
       EXPECT_EQ(header.instance_count, 1u);
@@ -1140,7 +1142,7 @@ TEST_F(SubdividerTest, resident_polyline_draw_command_holds_the_vertex_count) {
           << "resident and streamed vertices differ";
       // A buffer too small: the draw covers what fits, the header tells the truth.
       const gpu::ResidentPolyline small =
-          subdivider().subdivide_resident(curve, spec, options, total / 3);
+          subdivider().subdivide_resident({curve, spec}, options, total / 3);
       const gpu::layout::SubdivideHeader cut = small.read_header();
       EXPECT_EQ(cut.vertex_count, total / 3);
       EXPECT_EQ(cut.total, total);
@@ -1149,7 +1151,7 @@ TEST_F(SubdividerTest, resident_polyline_draw_command_holds_the_vertex_count) {
           0, std::memcmp(part.data(), streamed.vertices.data(), part.size() * sizeof(GpuVertex)));
     }
   }
-  EXPECT_THROW(subdivider().subdivide_resident(curve, {}, {}, 0), std::invalid_argument);
+  EXPECT_ERROR(subdivider().subdivide_resident({curve, {}}, {}, 0), vks::ErrorCode::BadInput);
 }
 
 TEST_F(SubdividerTest, small_chunks_stream_the_vertices_of_one_chunk) {
@@ -1173,7 +1175,7 @@ TEST_F(SubdividerTest, small_chunks_stream_the_vertices_of_one_chunk) {
         const RunResult whole = run_gpu(subdivider(), curve, spec, options);
         std::vector<GpuVertex> parts;
         std::size_t chunks = 0, largest = 0;
-        chunked.subdivide(curve, spec, options,
+        chunked.subdivide({curve, spec}, options,
                           [&](std::span<const GpuVertex> v, std::uint64_t first) {
                             EXPECT_EQ(first, parts.size());
                             parts.insert(parts.end(), v.begin(), v.end());
@@ -1207,7 +1209,7 @@ TEST_F(SubdividerTest, uploads_no_control_points) {
       options.tolerance = mode == SubdivisionMode::ScreenFlatness ? 1.0 : 1e-3;
       options.screen = perspective_camera(20.0, 800, 600);
       run_gpu(subdivider(), curve, spec, options);
-      subdivider().subdivide_resident(curve, spec, options, 1000);
+      subdivider().subdivide_resident({curve, spec}, options, 1000);
     }
   }
   EXPECT_EQ(context().bytes_uploaded(), before);
@@ -1407,16 +1409,16 @@ TEST_F(SubdividerTest, DISABLED_vertices_per_second_on_1e5_segments_of_good_ride
   modes[3].options.screen.min_w = 0.1;
   {
     // The evaluator on the same curve and machine, for scale: uniform samples, no decisions.
-    const gpu::DispatchTiming evaluate =
-        evaluator().time_dispatch(curve, spec, 16, gpu::Kernel::Evaluate, 3);
+    const gpu::detail::DispatchTiming evaluate = gpu::detail::time_sampling(
+        evaluator(), {curve, spec}, 16, gpu::detail::Kernel::Evaluate, 3);
     std::printf("[ speed    ] evaluate   %9llu samples:  GPU %7.2f ms (%6.1f M samples/s)\n",
                 static_cast<unsigned long long>(evaluate.samples), evaluate.gpu_ns * 1e-6,
                 evaluate.samples_per_second() * 1e-6);
   }
   for (const Mode& mode : modes) {
     if (std::getenv("ONLY") && std::string(std::getenv("ONLY")) != mode.name) continue;
-    const gpu::SubdivisionTiming gpu_time =
-        subdivider().time_dispatch(curve, spec, mode.options, 3);
+    const gpu::detail::SubdivisionTiming gpu_time =
+        gpu::detail::time_subdivision(subdivider(), {curve, spec}, mode.options, 3);
     const auto start = std::chrono::steady_clock::now();
     const Subdivision cpu = subdivide(ref, false, mode.options);
     const double cpu_s =

@@ -26,6 +26,8 @@
 #include "core/subdivision.hpp"
 #include "core/track.hpp"
 #include "error_bound.hpp"
+#include "expect_error.hpp"
+#include "gpu/detail/timing.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/subdivider.hpp"
 #include "gpu_fixture.hpp"
@@ -326,7 +328,7 @@ class TessellatorTest : public GpuTest {
     const Spline spline(points, spec);
     const gpu::ResidentCurve curve(context(), points);
     const gpu::CurveCapture capture =
-        (with ? *with : tessellator()).capture_curve(curve, spec, options);
+        (with ? *with : tessellator()).capture_curve({curve, spec}, options);
     const Report report = check_capture(spline, capture, options, label);
     EXPECT_EQ(report.violations, 0u) << report.first_violation;
     EXPECT_EQ(capture.clamped_segments, 0u) << label;
@@ -467,7 +469,7 @@ TEST_F(TessellatorTest, levels_above_the_device_maximum_are_honoured_not_clamped
 
   // Several isolines per patch: segments of 64+ lines at the device's maximum level.
   const SubdivisionOptions fine = max_length(0.05);
-  const gpu::CurveCapture capture = tessellator().capture_curve(curve, spec, fine);
+  const gpu::CurveCapture capture = tessellator().capture_curve({curve, spec}, fine);
   const Report report = check_capture(spline, capture, fine, "fine");
   EXPECT_EQ(report.violations, 0u) << report.first_violation;
   EXPECT_GT(report.most_lines, tessellator().max_level()) << "no segment needed several lines";
@@ -477,8 +479,8 @@ TEST_F(TessellatorTest, levels_above_the_device_maximum_are_honoured_not_clamped
   // Several pieces (instances) per segment: max level 4 turns 40 lines into 10 isolines of 4,
   // drawn as 3 pieces of at most 4 isolines. The output is the same, bit for bit.
   const SubdivisionOptions coarse = max_length(0.6);
-  const gpu::CurveCapture reference_capture = tessellator().capture_curve(curve, spec, coarse);
-  const gpu::CurveCapture pieces = low_level().capture_curve(curve, spec, coarse);
+  const gpu::CurveCapture reference_capture = tessellator().capture_curve({curve, spec}, coarse);
+  const gpu::CurveCapture pieces = low_level().capture_curve({curve, spec}, coarse);
   const Report pieces_report = check_capture(spline, pieces, coarse, "max level 4");
   EXPECT_EQ(pieces_report.violations, 0u) << pieces_report.first_violation;
   EXPECT_GT(pieces.max_instances, 1u);
@@ -497,7 +499,7 @@ TEST_F(TessellatorTest, polyline_has_the_rows_of_the_cpu_subdivision) {
     const Spline spline(points, spec);
     const gpu::ResidentCurve curve(context(), points);
     const SubdivisionOptions options = flatness(0.01);
-    const gpu::CurveCapture capture = tessellator().capture_curve(curve, spec, options);
+    const gpu::CurveCapture capture = tessellator().capture_curve({curve, spec}, options);
     const Subdivision cpu = subdivide(ReferenceEvaluator(spline), closed, options);
     const std::vector<gpu::TessVertex> rows = capture.polyline();
     ASSERT_EQ(rows.size(), cpu.vertices.size());
@@ -521,8 +523,9 @@ TEST_F(TessellatorTest, gives_the_compute_subdividers_vertices_bit_for_bit) {
       const gpu::ResidentCurve curve(context(), points);
       for (const SubdivisionOptions& options : {max_length(0.1), flatness(0.002)}) {
         const std::vector<gpu::TessVertex> rows =
-            tessellator().capture_curve(curve, spec, options).polyline();
-        const std::vector<gpu::GpuVertex> want = subdivider.subdivide_all(curve, spec, options);
+            tessellator().capture_curve({curve, spec}, options).polyline();
+        const std::vector<gpu::GpuVertex> want =
+            gpu::subdivide_all(subdivider, {curve, spec}, options);
         ASSERT_EQ(rows.size(), want.size()) << basis_name(basis);
         for (std::size_t r = 0; r < rows.size(); ++r) {
           ASSERT_EQ(rows[r].segment, want[r].segment) << basis_name(basis) << " row " << r;
@@ -634,7 +637,7 @@ TEST_F(TessellatorTest, tube_vertices_lie_on_the_cross_section_around_the_curve)
       tube.sides = 10;
       tube.offset = shape == gpu::ProfileShape::Rail ? glm::dvec2(0.4, 0.1) : glm::dvec2(0.0);
       const gpu::TubeCapture capture =
-          tessellator().capture_tube(curve, spec, max_length(0.5), tube);
+          tessellator().capture_tube({curve, spec}, max_length(0.5), tube);
       const std::string label =
           std::string(basis_name(basis)) + " shape " + std::to_string(static_cast<int>(shape));
       const TubeReport report = check_tube(spline, capture, true, label);
@@ -667,7 +670,7 @@ TEST_F(TessellatorTest, tube_follows_the_engine_supplied_knot_normals) {
         k < spline.segment_count() ? reference.at(k, 0.0) : reference.at(k - 1, 1.0);
     tube.knot_normals.push_back(Vec3(-c.position.x, -c.position.y, 0.0));  // towards the axis
   }
-  const gpu::TubeCapture capture = tessellator().capture_tube(curve, spec, max_length(0.3), tube);
+  const gpu::TubeCapture capture = tessellator().capture_tube({curve, spec}, max_length(0.3), tube);
   const TubeReport report = check_tube(spline, capture, true, "helix rail");
   EXPECT_EQ(report.violations, 0u) << report.first_violation;
   // At each knot the profile's top (the head's centre line, (0, r)) lies along the normal.
@@ -683,13 +686,13 @@ TEST_F(TessellatorTest, tube_follows_the_engine_supplied_knot_normals) {
     EXPECT_GT(glm::dot(up, n), 1.0 - 1e-5) << "segment " << k;
   }
 
-  EXPECT_THROW(
+  EXPECT_ERROR(
       {
         gpu::TubeOptions wrong = tube;
         wrong.knot_normals.pop_back();
-        (void)tessellator().capture_tube(curve, spec, max_length(0.3), wrong);
+        (void)tessellator().capture_tube({curve, spec}, max_length(0.3), wrong);
       },
-      std::invalid_argument);
+      vks::ErrorCode::BadInput);
 }
 
 TEST_F(TessellatorTest, every_course_track_tessellates_within_bound_and_guarantees) {
@@ -725,7 +728,7 @@ TEST_F(TessellatorTest, every_course_track_tessellates_within_bound_and_guarante
       gpu::TubeOptions tube;
       tube.radius = extent / 300;
       const gpu::TubeCapture capture =
-          tessellator().capture_tube(curve, spec, max_length(extent / 100), tube);
+          tessellator().capture_tube({curve, spec}, max_length(extent / 100), tube);
       const TubeReport tube_report = check_tube(spline, capture, true, name + " tube");
       EXPECT_EQ(tube_report.violations, 0u) << tube_report.first_violation;
     }
@@ -766,7 +769,7 @@ TEST_F(TessellatorTest, renders_the_curve_and_the_tube_where_the_camera_says) {
     gpu::TubeOptions tube;
     tube.radius = 0.1;
     const gpu::RenderedFrame frame =
-        tessellator().render(curve, spec, max_length(0.1), view, as_tube ? &tube : nullptr);
+        tessellator().render({curve, spec}, max_length(0.1), view, as_tube ? &tube : nullptr);
     ASSERT_EQ(frame.rgba.size(), 128u * 128u * 4u);
     EXPECT_TRUE(lit(frame, 2.0, 0.0) && lit(frame, 0.0, 2.0) && lit(frame, -2.0, 0.0) &&
                 lit(frame, 0.0, -2.0))
@@ -782,25 +785,27 @@ TEST_F(TessellatorTest, refuses_what_it_cannot_tessellate) {
   const CurveSpec spec{BasisType::CatmullRom, 0.5, false};
   SubdivisionOptions recursive;
   recursive.mode = SubdivisionMode::Recursive;
-  EXPECT_THROW((void)tessellator().capture_curve(curve, spec, recursive), std::invalid_argument);
-  EXPECT_THROW((void)tessellator().capture_curve(curve, spec, max_length(0.0)),
-               std::invalid_argument);
-  EXPECT_THROW((void)tessellator().capture_curve(curve, spec, flatness(std::nan(""))),
-               std::invalid_argument);
-  EXPECT_THROW((void)tessellator().capture_curve(curve, spec, max_length(1e-60)),
-               std::invalid_argument);                    // not a positive float32
+  EXPECT_ERROR((void)tessellator().capture_curve({curve, spec}, recursive),
+               vks::ErrorCode::BadInput);
+  EXPECT_ERROR((void)tessellator().capture_curve({curve, spec}, max_length(0.0)),
+               vks::ErrorCode::BadInput);
+  EXPECT_ERROR((void)tessellator().capture_curve({curve, spec}, flatness(std::nan(""))),
+               vks::ErrorCode::BadInput);
+  EXPECT_ERROR((void)tessellator().capture_curve({curve, spec}, max_length(1e-60)),
+               vks::ErrorCode::BadInput);                 // not a positive float32
   const CurveSpec bezier{BasisType::Bezier, 0.5, false};  // 6 points are not 3m + 1
-  EXPECT_THROW((void)tessellator().capture_curve(curve, bezier, max_length(0.1)), SplineError);
+  EXPECT_THROW((void)tessellator().capture_curve({curve, bezier}, max_length(0.1)), SplineError);
   SubdivisionOptions too_many = max_length(1e-4);
   too_many.max_vertices = 1000;
-  EXPECT_THROW((void)tessellator().capture_curve(curve, spec, too_many), std::length_error);
+  EXPECT_ERROR((void)tessellator().capture_curve({curve, spec}, too_many),
+               vks::ErrorCode::LimitExceeded);
   gpu::TubeOptions tube;
   tube.sides = 2;
-  EXPECT_THROW((void)tessellator().capture_tube(curve, spec, max_length(0.1), tube),
-               std::invalid_argument);
+  EXPECT_ERROR((void)tessellator().capture_tube({curve, spec}, max_length(0.1), tube),
+               vks::ErrorCode::BadInput);
   tube.sides = 65;
-  EXPECT_THROW((void)tessellator().capture_tube(curve, spec, max_length(0.1), tube),
-               std::invalid_argument);
+  EXPECT_ERROR((void)tessellator().capture_tube({curve, spec}, max_length(0.1), tube),
+               vks::ErrorCode::BadInput);
 }
 
 TEST_F(TessellatorTest, tessellation_uploads_no_control_points) {
@@ -811,8 +816,9 @@ TEST_F(TessellatorTest, tessellation_uploads_no_control_points) {
   gpu::Tessellator& path = tessellator();
   const std::uint64_t before = context().bytes_uploaded();
   for (BasisType basis : {BasisType::CatmullRom, BasisType::Natural}) {
-    (void)path.capture_curve(curve, CurveSpec{basis, 0.5, false}, max_length(0.2));
-    (void)path.capture_tube(curve, CurveSpec{basis, 0.5, true}, flatness(0.01), gpu::TubeOptions{});
+    (void)path.capture_curve({curve, CurveSpec{basis, 0.5, false}}, max_length(0.2));
+    (void)path.capture_tube({curve, CurveSpec{basis, 0.5, true}}, flatness(0.01),
+                            gpu::TubeOptions{});
   }
   EXPECT_EQ(context().bytes_uploaded(), before);
 }
@@ -837,7 +843,7 @@ TEST_F(TessellatorTest, DISABLED_reports_time_per_frame_against_the_compute_eval
     const CurveSpec spec = data.spec_from_file ? data.spec : CurveSpec{};
     const gpu::ResidentCurve curve(context(), data.points);
     const SubdivisionOptions options = max_length(run.length);
-    const gpu::CurveCapture capture = tessellator().capture_curve(curve, spec, options);
+    const gpu::CurveCapture capture = tessellator().capture_curve({curve, spec}, options);
     // Seen from above, the track filling a 256 x 256 target: the frame rasterizes too.
     Vec3 lo(data.points.front()), hi(lo);
     for (const Vec3& p : data.points) {
@@ -853,18 +859,18 @@ TEST_F(TessellatorTest, DISABLED_reports_time_per_frame_against_the_compute_eval
     view.view_projection =
         glm::dmat4(1.0 / half, 0, 0, 0, 0, -1.0 / half, 0, 0, 0, 0, -0.25 / half, 0,
                    -centre.x / half, centre.y / half, 0.5 + 0.25 * centre.z / half, 1);
-    const gpu::RenderedFrame frame = tessellator().render(curve, spec, options, view);
+    const gpu::RenderedFrame frame = tessellator().render({curve, spec}, options, view);
     gpu::TubeOptions tube;
     tube.radius = 0.3;
     tube.sides = 8;
-    const gpu::RenderedFrame tube_frame = tessellator().render(curve, spec, options, view, &tube);
+    const gpu::RenderedFrame tube_frame = tessellator().render({curve, spec}, options, view, &tube);
 
     const std::size_t segments = capture.counts.size();
     const std::uint64_t lines = capture.vertices.size() - segments;  // n_k + 1 vertices each
     // The compute evaluator at the same number of vertices: N uniform samples per segment.
     const auto per_segment = static_cast<std::uint32_t>((lines + segments - 1) / segments);
-    const gpu::DispatchTiming compute =
-        evaluator().time_dispatch(curve, spec, std::max(per_segment, 1u), gpu::Kernel::Evaluate, 3);
+    const gpu::detail::DispatchTiming compute = gpu::detail::time_sampling(
+        evaluator(), {curve, spec}, std::max(per_segment, 1u), gpu::detail::Kernel::Evaluate, 3);
     const std::uint64_t tube_vertices = (lines + segments) * (tube.sides + 1);
     std::printf(
         "[ tess     ] %s L %.3g: %zu segments, %llu lines (%u draws); tess curve %.3f ms "

@@ -1,0 +1,25 @@
+#include "core/error.hpp"
+
+namespace vks {
+
+const char* error_code_name(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::BadInput:
+      return "bad input";
+    case ErrorCode::LimitExceeded:
+      return "limit exceeded";
+    case ErrorCode::DeviceUnavailable:
+      return "device unavailable";
+    case ErrorCode::OutOfDeviceMemory:
+      return "out of device memory";
+    case ErrorCode::DeviceLost:
+      return "device lost";
+    case ErrorCode::DeviceError:
+      return "device error";
+    case ErrorCode::Internal:
+      return "internal error";
+  }
+  return "unknown error code";
+}
+
+}  // namespace vks

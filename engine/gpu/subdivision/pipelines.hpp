@@ -1,0 +1,82 @@
+// gpu::Subdivider's pipelines, built on first use, and the buffers kept from call to call.
+// The bounded count and emit pipelines exist per source kind (uniform cubics, pieces of each
+// degree) and per bounded mode: the mode is a specialization constant (VKS_SPEC_SUBDIVIDE_MODE
+// in subdivide_common.glsl), so the other modes' branches compile out, which on lavapipe is
+// the difference between paying for one mode and for all three. Internal to engine/gpu.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "gpu/buffer.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
+#include "gpu/natural_solver.hpp"
+#include "gpu/pipeline.hpp"
+#include "gpu/scan.hpp"
+#include "gpu/subdivision/plan.hpp"
+
+namespace vks::gpu {
+
+class Context;
+
+class SubdivisionPipelines {
+ public:
+  // `items_per_invocation`: the run of items (segments, intervals, vertices) each invocation
+  // takes (VKS_SPEC_ITEMS_PER_INVOCATION).
+  SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation);
+  ~SubdivisionPipelines();
+
+  std::uint32_t items_per_invocation() const { return run_; }
+  NaturalSolver& natural() { return natural_; }
+  const ExclusiveScan& scan() const { return scan_; }
+  const ComputePipeline& finish() const { return finish_; }
+
+  // The plan's bounded count or emit pipeline.
+  const ComputePipeline& count(const SubdivisionPlan& plan) { return bounded(plan, false); }
+  const ComputePipeline& emit(const SubdivisionPlan& plan) { return bounded(plan, true); }
+
+  // The breadth-first recursion's five passes.
+  struct Recursive {
+    ComputePipeline split;        // subdivide_split.comp
+    ComputePipeline expand;       // subdivide_expand.comp
+    ComputePipeline leaves;       // subdivide_leaves.comp
+    ComputePipeline offsets;      // subdivide_offsets.comp
+    ComputePipeline emit_leaves;  // subdivide_emit_leaves.comp
+  };
+  const Recursive& recursive();
+
+  // MaxLength's break tables (16 unused bytes when the plan stores none), kept from call to
+  // call and grown as needed: a fresh buffer per call pays its first-touch page faults inside
+  // the count pass on lavapipe (docs/BENCHMARKS.md). Calls do not overlap and each waits for
+  // its GPU work, so one buffer serves them all.
+  VkBuffer tables_for(const SubdivisionPlan& plan);
+
+  // Dispatches `pipeline` over `items` in runs of items_per_invocation, split at the device's
+  // workgroup-count limit (push.first says where each dispatch starts).
+  void dispatch(VkCommandBuffer commands, const ComputePipeline& pipeline, VkDescriptorSet set,
+                layout::SubdividePush push, std::uint64_t items) const;
+
+ private:
+  // One source kind's count and emit pipelines per mode; slot kSubdivisionModes.size() is
+  // MaxLength without stored break tables (SubdivisionPlan::stored_tables).
+  struct Stage {
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 1> count;
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 1> emit;
+  };
+  const ComputePipeline& bounded(const SubdivisionPlan& plan, bool emit);
+  Stage& stage_for(const SubdivisionPlan& plan);
+
+  Context* context_;
+  std::uint32_t run_;
+  std::uint32_t max_groups_;
+  NaturalSolver natural_;
+  ExclusiveScan scan_;
+  ComputePipeline finish_;
+  Stage cubic_;  // subdivide_count.comp, subdivide_emit.comp
+  std::array<std::unique_ptr<Stage>, VKS_MAX_PIECE_DEGREE + 1> pieces_;  // per degree
+  std::unique_ptr<Recursive> recursive_;
+  Buffer tables_;
+};
+
+}  // namespace vks::gpu

@@ -1,0 +1,152 @@
+#include "gpu/subdivision/plan.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "core/basis.hpp"
+#include "core/error.hpp"
+#include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
+#include "gpu/detail/float_params.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
+
+namespace vks::gpu {
+namespace {
+
+// The count and emit passes take segment k + 1's shared rows from segment k's
+// (subdivide_common.glsl, Rows): the gather offsets must be a permutation of 0..3.
+void check_gather_permutation(const layout::SubdivideParams& params, BasisType basis) {
+  unsigned rows_seen = 0;
+  for (int r = 0; r < 4; ++r) {
+    const std::uint32_t offset = params.gather_offsets[r];
+    if (offset < 4) rows_seen |= 1u << offset;
+  }
+  if (rows_seen != 0xfu) {
+    throw Error(ErrorCode::Internal, "the gather offsets of " + std::string(basis_name(basis)) +
+                                         " are not a permutation of 0..3");
+  }
+}
+
+void fill_screen(layout::SubdivideParams& q, const SubdivisionOptions& options) {
+  const ScreenSpace& s = options.screen;
+  q.tolerance = positive_float32(options.tolerance, "the screen tolerance");
+  q.fallback_tolerance = positive_float32(s.fallback_tolerance, "the fallback tolerance");
+  q.min_w = finite_float32(s.min_w, "min_w");
+  q.half_width = positive_float32(0.5 * s.viewport_width, "half the viewport width");
+  q.half_height = positive_float32(0.5 * s.viewport_height, "half the viewport height");
+  for (int col = 0; col < 4; ++col) {
+    for (int row = 0; row < 4; ++row) {
+      q.view_projection[col][row] =
+          finite_float32(s.view_projection[col][row], "the view-projection matrix");
+    }
+  }
+}
+
+void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context) {
+  p.stored_tables =
+      options.mode == SubdivisionMode::MaxLength &&
+      p.segments * kSpeedBoundPieces * sizeof(float) <= context.limits().maxStorageBufferRange;
+  layout::SubdivideParams& q = p.params;
+  q.segment_count = static_cast<std::uint32_t>(p.segments);
+  q.final_vertex = p.closed ? 0u : 1u;
+  q.mode = mode_info(options.mode).code;
+  q.max_depth = options.max_depth;
+  q.capacity = VKS_SCAN_SATURATED;
+  switch (options.mode) {
+    case SubdivisionMode::Recursive:
+    case SubdivisionMode::MaxLength:
+      q.line_length = positive_float32(options.length, "the maximum line length");
+      break;
+    case SubdivisionMode::Flatness:
+      q.tolerance = positive_float32(options.tolerance, "the tolerance");
+      break;
+    case SubdivisionMode::ScreenFlatness:
+      fill_screen(q, options);
+      break;
+  }
+}
+
+}  // namespace
+
+SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& source,
+                                 const SubdivisionOptions& options) {
+  source.check_context(context);
+  validate(options);  // the CPU reference's checks, so both sides refuse the same options
+  const ModeInfo& mode = mode_info(options.mode);
+  if (!mode.bounded && source.is_pieces()) {
+    throw_bad_input(
+        "the GPU subdivides NURBS and parameterized Catmull-Rom curves by max-length, flatness "
+        "or screen flatness; the recursive mode is for the uniform cubics");
+  }
+  if (!mode.bounded && options.max_depth > Subdivider::kMaxDepth) {
+    throw_bad_input(
+        "the GPU recursion depth limit is at most " + std::to_string(Subdivider::kMaxDepth) +
+        " (u = i 2^-depth must be exact in float32), got " + std::to_string(options.max_depth));
+  }
+  SubdivisionPlan p;
+  p.source = &source;
+  p.mode = options.mode;
+  p.bounded = mode.bounded;
+  p.closed = source.closed();
+  p.segments = source.segment_count();
+  p.entries = p.segments + (p.closed ? 0 : 1);
+  p.max_vertices = options.max_vertices;
+  if (p.entries * sizeof(std::uint32_t) > context.limits().maxStorageBufferRange) {
+    throw_limit("a curve of " + std::to_string(p.segments) +
+                (source.is_pieces() ? " pieces" : " segments") +
+                " needs more counts than one storage buffer holds");
+  }
+  write_curve_constants(p.params, source_constants(source));
+  if (source.is_pieces()) {
+    p.params.rational = source.pieces().rational() ? 1u : 0u;
+  } else {
+    check_gather_permutation(p.params, source.spec().basis);
+  }
+  fill_mode(p, options, context);
+  return p;
+}
+
+Buffer make_header(Context& context) {
+  Buffer header(context, sizeof(layout::SubdivideHeader),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                MemoryUse::Readback);
+  std::memset(header.mapped(), 0, sizeof(layout::SubdivideHeader));
+  header.flush_host_writes();
+  return header;
+}
+
+layout::SubdivideHeader read_header(const Buffer& header) {
+  header.invalidate_for_host_reads();
+  layout::SubdivideHeader out{};
+  std::memcpy(&out, header.mapped(), sizeof(out));
+  return out;
+}
+
+void check_errors(const layout::SubdivideHeader& header, const SubdivisionPlan& plan) {
+  if (header.errors & VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE) {
+    throw Error(ErrorCode::Internal, "the GPU count pass does not know subdivision mode " +
+                                         std::to_string(plan.params.mode));
+  }
+  if (header.errors != 0) {
+    throw Error(ErrorCode::Internal,
+                "the GPU subdivision reported errors " + std::to_string(header.errors));
+  }
+}
+
+GpuSubdivisionSummary check_total(const SubdivisionPlan& plan,
+                                  const layout::SubdivideHeader& header, std::uint32_t levels) {
+  check_errors(header, plan);
+  if (header.total == VKS_SCAN_SATURATED || header.total > plan.max_vertices) {
+    const std::uint64_t limit = std::min<std::uint64_t>(plan.max_vertices, VKS_SCAN_SATURATED - 1);
+    throw_limit("the subdivision would emit more than " + std::to_string(limit) +
+                " vertices; use a larger length or tolerance");
+  }
+  return {.vertex_count = header.total,
+          .segments = plan.segments,
+          .segments_at_depth_limit = header.segments_at_depth_limit,
+          .segments_behind_camera = header.segments_behind_camera,
+          .levels = levels};
+}
+
+}  // namespace vks::gpu

@@ -1,0 +1,152 @@
+#include "gpu/tessellation/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "gpu/context.hpp"
+#include "gpu/curve_constants.hpp"
+#include "gpu/detail/float_params.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
+
+namespace vks::gpu {
+namespace {
+
+void check_source(const Context& context, const CurveSource& source,
+                  const SubdivisionOptions& options) {
+  source.check_context(context);
+  if (source.is_pieces()) {
+    throw_bad_input(
+        "the tessellation path draws uniform cubics; use the compute subdivider "
+        "(gpu::Subdivider) for NURBS and parameterized Catmull-Rom curves");
+  }
+  if (options.mode == SubdivisionMode::Recursive) {
+    throw_bad_input(
+        "the tessellation path has no recursive mode (a patch's level is chosen in closed "
+        "form): use --max-length or --tolerance, or the cpu/gpu backends for --recursive");
+  }
+  validate(options);
+}
+
+// The mode and its parameters, rounded as gpu::Subdivider rounds them so both paths count
+// alike.
+void fill_mode(layout::TessParams& t, const SubdivisionOptions& options) {
+  t.screen_view_projection = glm::mat4(1.0f);
+  t.view_projection = glm::mat4(1.0f);
+  t.screen_half_width = t.screen_half_height = 1.0f;
+  t.max_length = t.tolerance = t.fallback_tolerance = 1.0f;
+  t.mode = mode_info(options.mode).code;
+  switch (options.mode) {
+    case SubdivisionMode::MaxLength:
+      t.max_length = positive_float32(options.length, "the maximum line length");
+      break;
+    case SubdivisionMode::Flatness:
+      t.tolerance = positive_float32(options.tolerance, "the tolerance");
+      break;
+    case SubdivisionMode::ScreenFlatness:
+      t.tolerance = positive_float32(options.tolerance, "the screen tolerance (pixels)");
+      t.fallback_tolerance =
+          positive_float32(options.screen.fallback_tolerance, "the fallback tolerance");
+      t.screen_view_projection = glm::mat4(options.screen.view_projection);
+      t.screen_half_width =
+          positive_float32(0.5 * options.screen.viewport_width, "half the viewport width");
+      t.screen_half_height =
+          positive_float32(0.5 * options.screen.viewport_height, "half the viewport height");
+      t.min_w = static_cast<float>(options.screen.min_w);
+      break;
+    case SubdivisionMode::Recursive:
+      break;  // refused by check_source
+  }
+}
+
+std::vector<glm::vec4> checked_knot_normals(const TubeOptions& tube, std::size_t knots,
+                                            std::uint32_t segments) {
+  if (tube.knot_normals.size() != knots) {
+    throw_bad_input("a tube of " + std::to_string(segments) + " segments needs " +
+                    std::to_string(knots) + " knot normals, got " +
+                    std::to_string(tube.knot_normals.size()));
+  }
+  std::vector<glm::vec4> out;
+  for (const Vec3& normal : tube.knot_normals) {
+    if (!std::isfinite(normal.x) || !std::isfinite(normal.y) || !std::isfinite(normal.z)) {
+      throw_bad_input("the knot normals must be finite");
+    }
+    out.emplace_back(glm::vec3(normal), 0.0f);
+  }
+  return out;
+}
+
+void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const TessLimits& limits) {
+  layout::TessParams& t = p.params;
+  p.profile = tube_profile(tube);
+  if (p.profile.size() > limits.max_level) {
+    throw_bad_input("the tube's cross-section has " + std::to_string(p.profile.size()) +
+                    " vertices, more than the patch limit of " + std::to_string(limits.max_level));
+  }
+  p.ring = static_cast<std::uint32_t>(p.profile.size()) + 1;
+  if (limits.max_patch_vertices > 0) {
+    // (steps + 1) rings of R + 1 vertices per patch; a piece takes at least 2 steps.
+    t.piece_steps = std::clamp(limits.max_patch_vertices / p.ring, 3u, limits.max_level + 1) - 1;
+  }
+  t.tube = 1;
+  t.profile_count = static_cast<std::uint32_t>(p.profile.size());
+  // Every basis but Bezier shares its tangent at a knot by construction (Catmull-Rom,
+  // B-spline and Natural are C1 or C2, Hermite reads the same tangent point).
+  t.shared_end_tangent = basis == BasisType::Bezier ? 0u : 1u;
+  const glm::dvec3 up = tube.up;
+  if (!std::isfinite(up.x) || !std::isfinite(up.y) || !std::isfinite(up.z) ||
+      glm::dot(up, up) == 0.0) {
+    throw_bad_input("the tube's up vector must be finite and non-zero");
+  }
+  t.up = glm::vec4(glm::vec3(up), 0.0f);
+  t.frame_mode = VKS_TESS_FRAME_UP;
+  if (!tube.knot_normals.empty()) {
+    p.knot_normals = checked_knot_normals(tube, p.segments + (p.closed ? 0 : 1), p.segments);
+    t.frame_mode = VKS_TESS_FRAME_KNOT_NORMALS;
+  }
+}
+
+}  // namespace
+
+TessPlan plan_tessellation(const Context& context, const CurveSource& source,
+                           const SubdivisionOptions& options, const TubeOptions* tube,
+                           const TessLimits& limits) {
+  check_source(context, source, options);
+  const CurveSpec& spec = source.spec();
+  TessPlan p;
+  // gl_VertexIndex = 4 k + r must fit in 32 bits.
+  if (source.segment_count() > (std::numeric_limits<std::uint32_t>::max() >> 2)) {
+    throw_limit("too many segments for one tessellated draw list");
+  }
+  p.segments = static_cast<std::uint32_t>(source.segment_count());
+  p.batches = (p.segments + VKS_TESS_BATCH_SEGMENTS - 1) / VKS_TESS_BATCH_SEGMENTS;
+  if (p.batches > context.limits().maxComputeWorkGroupCount[0]) {
+    throw_limit(std::to_string(p.segments) +
+                " segments need more count-pass workgroups than the device allows");
+  }
+  p.closed = spec.closed;
+  p.tube = tube != nullptr;
+  p.max_vertices = options.max_vertices;
+
+  layout::TessParams& t = p.params;
+  // The same constants as gpu::Subdivider, so both GPU paths see the same Bezier points and
+  // count alike.
+  write_curve_constants(t, source_constants(source));
+  t.segment_count = p.segments;
+  t.closed = spec.closed ? 1u : 0u;
+  t.max_level = limits.max_level;
+  // Isolines per patch: as many as the budget allows at the longest line (max_level steps).
+  t.piece_lines = limits.max_level;
+  if (limits.max_patch_vertices > 0) {
+    t.piece_lines =
+        std::clamp(limits.max_patch_vertices / (limits.max_level + 1), 1u, limits.max_level);
+  }
+  t.piece_steps = limits.max_level;
+  fill_mode(t, options);
+  if (tube) fill_tube(p, *tube, spec.basis, limits);
+  return p;
+}
+
+}  // namespace vks::gpu
