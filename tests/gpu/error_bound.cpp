@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "spline_layout.h"
-
 namespace vks::gpu_test {
 namespace {
 
@@ -14,23 +12,65 @@ constexpr double gamma(int k) {
 }
 constexpr double kReferenceSlack = 0x1p-40;
 constexpr double kUnderflow = 0x1p-120;
+// What the windowed solve may cost against the full one, relative to the largest tangent:
+// the requirement "the window answer equals the full solve to float precision", stated here
+// and not derived from the shader's window (docs/GPU_ERROR_BOUND.md, section 3: W = 32 rows
+// give 2^-62.4; any W >= 21 meets 2^-40, W = 6 misses it by 2^27).
+constexpr double kTruncationTolerance = 0x1p-40;
 
-// Solves the M-matrix system A' y = s over a window: diagonal `diag`, off-diagonals -1.
-// All quantities are non-negative, so Thomas in double is accurate to a few 2^-53.
-std::vector<Vec3> solve_m_matrix(const std::vector<double>& diag, const std::vector<Vec3>& s) {
-  const std::size_t n = diag.size();
-  std::vector<double> cp(n);
-  std::vector<Vec3> y(n);
-  double m = diag[0];
-  cp[0] = -1.0 / m;
-  y[0] = s[0] / m;
-  for (std::size_t k = 1; k < n; ++k) {
-    m = diag[k] + cp[k - 1];  // diag - (-1)(cp) with sub-diagonal -1
-    cp[k] = -1.0 / m;
-    y[k] = (s[k] + y[k - 1]) / m;
+// The natural spline's matrix A (open: rows [2 1], [1 4 1] ..., [1 2]; closed: the cyclic
+// [1 4 1]) has |A^-1| = A'^-1, A' the M-matrix with the same diagonal and off-diagonals -1
+// (A = S A' S, S = diag(+-1)), so |A^-1| y (y >= 0) is a solve with A'. Open: Thomas in double
+// (every quantity non-negative: accurate to a few 2^-53). Closed: the cyclic solve is the
+// periodic solution of the infinite system, whose inverse is c rho^|i-j| with rho = 2 - sqrt 3
+// and c = 1 / (2 sqrt 3) (check: c (4 - 2 rho) = 1 and rho^2 - 4 rho + 1 = 0); the sum is
+// taken to |i-j| <= kKernelReach and the rest bounded by its geometric tail.
+constexpr int kKernelReach = 40;
+
+std::vector<Vec3> abs_inverse_times(const std::vector<Vec3>& y, bool closed) {
+  const std::size_t n = y.size();
+  std::vector<Vec3> out(n, Vec3(0.0));
+  if (closed) {
+    const double rho = 2.0 - std::sqrt(3.0);
+    const double c = 1.0 / (2.0 * std::sqrt(3.0));
+    Vec3 y_max(0.0);
+    for (const Vec3& v : y) y_max = glm::max(y_max, v);
+    const Vec3 tail = 2.0 * c * std::pow(rho, kKernelReach + 1) / (1.0 - rho) * y_max;
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 sum = c * y[i];
+      double weight = c;
+      for (std::size_t k = 1; k <= kKernelReach; ++k) {
+        weight *= rho;
+        sum += weight * (y[(i + k) % n] + y[(i + n - k % n) % n]);
+      }
+      out[i] = sum + tail;
+    }
+    return out;
   }
-  for (std::size_t k = n - 1; k-- > 0;) y[k] = y[k] - cp[k] * y[k + 1];
-  return y;
+  std::vector<double> cp(n);
+  double m = 2.0;
+  cp[0] = -1.0 / m;
+  out[0] = y[0] / m;
+  for (std::size_t k = 1; k < n; ++k) {
+    m = (k + 1 == n ? 2.0 : 4.0) + cp[k - 1];  // diag - (-1)(cp) with sub-diagonal -1
+    cp[k] = -1.0 / m;
+    out[k] = (y[k] + out[k - 1]) / m;
+  }
+  for (std::size_t k = n - 1; k-- > 0;) out[k] = out[k] - cp[k] * out[k + 1];
+  return out;
+}
+
+// |A| z for z >= 0.
+std::vector<Vec3> abs_matrix_times(const std::vector<Vec3>& z, bool closed) {
+  const std::size_t n = z.size();
+  std::vector<Vec3> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool end = !closed && (i == 0 || i + 1 == n);
+    out[i] = (end ? 2.0 : 4.0) * z[i];
+    if (closed || i > 0) out[i] += z[(i + n - 1) % n];
+    if (closed || i + 1 < n) out[i] += z[(i + 1) % n];
+  }
+  return out;
 }
 
 }  // namespace
@@ -42,40 +82,27 @@ std::vector<Vec3> natural_tangent_bound(std::span<const Vec3> p, std::span<const
     if (closed) return static_cast<std::size_t>(((i % n) + n) % n);
     return static_cast<std::size_t>(std::clamp(i, 0L, n - 1));
   };
-  std::vector<Vec3> bound(p.size());
-  const double second_order = 6.0 * gamma(6) / (1.0 - 6.0 * gamma(6));
-  for (long first = 0; first < n; first += VKS_NATURAL_RUN) {
-    const long last = std::min(first + VKS_NATURAL_RUN, n) - 1;
-    long lo = first - VKS_NATURAL_HALF_WINDOW;
-    long hi = last + VKS_NATURAL_HALF_WINDOW;
-    if (!closed) {
-      lo = std::max(lo, 0L);
-      hi = std::min(hi, n - 1);
-    }
-    const auto rows = static_cast<std::size_t>(hi - lo + 1);
-    std::vector<double> diag(rows, 4.0);
-    if (!closed && lo == 0) diag.front() = 2.0;
-    if (!closed && hi == n - 1) diag.back() = 2.0;
-    std::vector<Vec3> s(rows);
-    for (std::size_t k = 0; k < rows; ++k) {
-      const long row = lo + static_cast<long>(k);
-      const Vec3 rho = gamma(3) * 3.0 * (glm::abs(p[wrap(row + 1)]) + glm::abs(p[wrap(row - 1)]));
-      Vec3 ax = diag[k] * glm::abs(x[wrap(row)]);
-      if (k > 0) ax += glm::abs(x[wrap(row - 1)]);
-      if (k + 1 < rows) ax += glm::abs(x[wrap(row + 1)]);
-      s[k] = rho + gamma(6) * ax;
-    }
-    // Truncated edges: the dropped couplings to the true solution outside the window.
-    if (closed || lo > 0) s.front() += glm::abs(x[wrap(lo - 1)]);
-    if (closed || hi < n - 1) s.back() += glm::abs(x[wrap(hi + 1)]);
-    const std::vector<Vec3> v = solve_m_matrix(diag, s);
-    Vec3 v_max(0.0);
-    for (const Vec3& e : v) v_max = glm::max(v_max, e);
-    for (long row = first; row <= last; ++row) {
-      bound[static_cast<std::size_t>(row)] =
-          v[static_cast<std::size_t>(row - lo)] + second_order * v_max;
-    }
+  std::vector<Vec3> abs_x(p.size()), rho(p.size());
+  double x_max = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    abs_x[k] = glm::abs(x[k]);
+    rho[k] = gamma(3) * 3.0 * (glm::abs(p[wrap(i + 1)]) + glm::abs(p[wrap(i - 1)]));
+    x_max = std::max({x_max, abs_x[k].x, abs_x[k].y, abs_x[k].z});
   }
+  // First order: V = |A^-1| (rho + gamma_6 |A| |x|), which bounds every window's
+  // |A_W^-1| (rho + gamma_6 A_W |x|) (section 5 of the header).
+  std::vector<Vec3> s = abs_matrix_times(abs_x, closed);
+  for (std::size_t k = 0; k < s.size(); ++k) s[k] = rho[k] + gamma(6) * s[k];
+  const std::vector<Vec3> v = abs_inverse_times(s, closed);
+  // Second order: G V with G = gamma_6 |A^-1| |A|, and ||G|| <= 6 gamma_6 for the rest.
+  const std::vector<Vec3> gv = abs_inverse_times(abs_matrix_times(v, closed), closed);
+  double v_max = 0.0;
+  for (const Vec3& e : v) v_max = std::max({v_max, e.x, e.y, e.z});
+  const double g = 6.0 * gamma(6);
+  const double rest = g * g / (1.0 - g) * v_max + kTruncationTolerance * x_max;
+  std::vector<Vec3> bound(p.size());
+  for (std::size_t k = 0; k < bound.size(); ++k) bound[k] = v[k] + gamma(6) * gv[k] + Vec3(rest);
   return bound;
 }
 

@@ -35,11 +35,17 @@
 //      |dA| <= gamma_6 A_W (one spare gamma for the double pivots). Higham Thm 9.14 in form.
 //    - truncation: x_W - x = A_W^-1 (x_lo-1 e_lo + x_hi+1 e_hi) for the edges that are not the
 //      true ends of an open curve.
-//    So |x^ - x| <= |A_W^-1| (rho + gamma_6 A_W |x| + |x_lo-1| e_lo + |x_hi+1| e_hi) =: v, to
-//    which the second-order term gamma_6 |A_W^-1| A_W |x^ - x| adds at most
-//    6 gamma_6 / (1 - 6 gamma_6) max(v) (||A_W^-1|| <= 1, ||A_W|| <= 6). |A_W^-1| is the
-//    inverse of the M-matrix A'_W with negated off-diagonals (A_W = S A'_W S, S = diag(+-1)),
-//    so |A_W^-1| y is one more tridiagonal solve, done here in double per window.
+//    So |x^ - x| <= |A_W^-1| (rho + gamma_6 A_W |x|) + G_W |x^ - x| + truncation, G_W =
+//    gamma_6 |A_W^-1| A_W, ||G_W|| <= 6 gamma_6 (||A_W^-1|| <= 1, ||A_W|| <= 6). The bound
+//    does not depend on where the shader puts its windows: |A_W^-1| is the inverse of the
+//    M-matrix A'_W (negated off-diagonals, A_W = S A'_W S), a principal submatrix of A' (open)
+//    or of the infinite [-1 4 -1] (closed, unrolled), and an M-matrix's principal submatrix
+//    has an inverse no larger than the matching block of the whole inverse. Hence, with the
+//    whole system's |A^-1| = A'^-1 (open: the full tridiagonal; closed: the cyclic one),
+//       V = |A^-1| (rho + gamma_6 |A| |x|),
+//       |x^ - x| <= V + gamma_6 |A^-1| |A| V + (6 gamma_6)^2 / (1 - 6 gamma_6) max V + T,
+//    T the truncation the test allows: 2^-40 max |x| (error_bound.cpp's
+//    kTruncationTolerance), a requirement fixed in the test, not the shader's own window.
 // 6. The double reference (de Casteljau on the exact Bezier form, Sherman-Morrison tangents)
 //    has its own error of order 2^-53; 2^-40 sum_r M_r |G_r| (M_r = sum_i |B_ir|) and
 //    2^-40 max|D| cover it, and 2^-120 covers the flushed float denormals.
