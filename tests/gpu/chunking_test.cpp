@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/reference.hpp"
+#include "error_bound.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu_fixture.hpp"
 
@@ -25,6 +27,53 @@ std::vector<Vec3> wave(std::size_t n) {
   }
   return points;
 }
+
+// Checks the first and the last row of every streamed chunk, and every kStride-th row, against
+// the double reference within each row's derived bound (error_bound.hpp): a chunk that holds
+// another segment's rows, wrong parameters or wrong values fails, for a small fraction of the
+// cost of checking every row.
+class SpotCheck {
+ public:
+  // Prime, so that the checked rows fall on every sample index j of a segment.
+  static constexpr std::uint64_t kStride = 4099;
+  SpotCheck(const Spline& spline, std::uint32_t samples)
+      : reference_(spline),
+        bound_(spline),
+        grid_{spline.segment_count(), samples, spline.spec().closed} {}
+
+  void check(std::span<const gpu::GpuSample> rows, std::uint64_t first) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (i % kStride != 0 && i + 1 != rows.size()) continue;
+      const std::uint64_t row = first + i;
+      const std::size_t k = grid_.segment_of(row);
+      const double u = grid_.u_of(row);
+      const CurvePoint want = reference_.at(k, u);
+      const SampleBound limit = bound_.at(k, u);
+      double units = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        units =
+            std::max(units, std::abs(rows[i].position[c] - want.position[c]) / limit.position[c]);
+        units = std::max(units, std::abs(rows[i].derivative[c] - want.d1[c]) / limit.derivative[c]);
+      }
+      ++checked;
+      worst = std::max(worst, units);
+      if (!(units <= 1.0) && violations++ == 0) {
+        first_violation = "row " + std::to_string(row) + " (segment " + std::to_string(k) + ", u " +
+                          std::to_string(u) + "): " + std::to_string(units) + " bound";
+      }
+    }
+  }
+
+  std::uint64_t checked = 0;
+  std::uint64_t violations = 0;
+  double worst = 0.0;  // in units of the row's bound
+  std::string first_violation;
+
+ private:
+  ReferenceEvaluator reference_;
+  ErrorBound bound_;
+  gpu::SampleGrid grid_;
+};
 
 struct Stream {
   std::vector<gpu::GpuSample> rows;
@@ -123,19 +172,26 @@ std::uint64_t peak_resident_bytes() {
 // 1e6 segments x 1024 samples = 1.02e9 rows, 24.6 GB of output, streamed through 64 MiB
 // chunks (13-20 s on lavapipe with validation): the process stays within a few hundred MB.
 TEST_F(Chunking, a_billion_samples_stream_in_bounded_memory) {
-  const gpu::ResidentCurve curve(context(), wave(1000003));
+  const std::vector<Vec3> points = wave(1000003);
+  const CurveSpec spec{BasisType::CatmullRom, 0.5, false};
+  const gpu::ResidentCurve curve(context(), points);
+  const Spline spline(points, spec);
+  SpotCheck spot(spline, 1024);
   std::uint64_t rows = 0;
-  double checksum = 0.0;
-  const gpu::SampleGrid grid =
-      evaluator().sample(curve, {BasisType::CatmullRom, 0.5, false}, 1024,
-                         [&](std::span<const gpu::GpuSample> part, std::uint64_t first) {
-                           ASSERT_EQ(first, rows);
-                           rows += part.size();
-                           checksum += part.front().position[0] + part.back().position[0];
-                         });
+  std::size_t chunks = 0;
+  const gpu::SampleGrid grid = evaluator().sample(
+      curve, spec, 1024, [&](std::span<const gpu::GpuSample> part, std::uint64_t first) {
+        ASSERT_EQ(first, rows);
+        rows += part.size();
+        ++chunks;
+        spot.check(part, first);
+      });
   EXPECT_EQ(rows, grid.row_count());
   EXPECT_EQ(rows, 1000000ull * 1024ull + 1ull);
-  EXPECT_GT(checksum, 0.0);
+  EXPECT_EQ(spot.violations, 0u) << spot.first_violation;
+  EXPECT_GE(spot.checked, rows / SpotCheck::kStride);
+  std::cout << "[ chunks   ] " << chunks << " chunks, " << spot.checked << " rows checked, worst "
+            << spot.worst << " of the bound\n";
   const std::uint64_t peak = peak_resident_bytes();
   std::cout << "[ memory   ] peak resident set " << peak / (1024 * 1024) << " MiB for "
             << rows * sizeof(gpu::GpuSample) / (1024 * 1024) << " MiB of rows\n";
