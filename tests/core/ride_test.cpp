@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <iostream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -412,23 +413,34 @@ TEST(Speed, conserves_energy_and_never_drops_below_the_minimum) {
   }
 }
 
+namespace {
+// A straight Bezier segment from a to b at constant speed |b - a| in t.
+Segment straight(const Vec3& a, const Vec3& b) {
+  return Segment{a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b};
+}
+}  // namespace
+
 TEST(Speed, the_car_takes_the_time_physics_says_for_a_lap) {
-  // Advancing in frame-sized time steps, a lap of the showcase takes the time integral of
-  // ds / v(s), computed here independently by Simpson's rule on a fine grid.
-  const RideCase c = cases_of(kShowcase, false).front();
-  const ArcLengthTable path(c.bezier);
+  // A closed triangle of straight track: down a ramp from the top A to the bottom B, up a
+  // ramp to C at A's height, level back to A. Energy conservation with the minimum speed v0
+  // at the top gives constant acceleration g sin(theta) along each ramp, so each ramp takes
+  // (v_B - v0) / (g sin(theta)) with v_B = sqrt(v0^2 + 2 g H) (the textbook v^2 = v0^2 + 2 a s),
+  // and the level return |CA| / v0: a lap time in closed form, independent of the code.
+  const double height = 20.0;
+  const Vec3 a(0.0, 0.0, height), b(40.0, 0.0, 0.0), c(0.0, 10.0, height);
+  const ArcLengthTable path({straight(a, b), straight(b, c), straight(c, a)});
+  const double down = glm::length(b - a), up = glm::length(c - b), back = glm::length(a - c);
   for (SpeedModel model : {SpeedModel::Physics, SpeedModel::Constant}) {
     RideOptions options;
     options.model = model;
     Ride ride(path, true, options);
-    constexpr int kIntervals = 20000;
-    const double h = path.length() / kIntervals;
-    double expected = 0.0;
-    for (int i = 0; i <= kIntervals; ++i) {
-      const double weight = (i == 0 || i == kIntervals) ? 1.0 : (i % 2 ? 4.0 : 2.0);
-      expected += weight / ride.speed_at(i * h);
+    double expected = (down + up + back) / options.constant_speed;
+    if (model == SpeedModel::Physics) {
+      const double g = options.gravity, v0 = options.min_speed;
+      const double v_bottom = std::sqrt(v0 * v0 + 2.0 * g * height);
+      expected =
+          (v_bottom - v0) / (g * height / down) + (v_bottom - v0) / (g * height / up) + back / v0;
     }
-    expected *= h / 3.0;
 
     constexpr double kDt = 1.0 / 60.0;
     double time = 0.0;
@@ -450,10 +462,10 @@ TEST(Speed, the_car_takes_the_time_physics_says_for_a_lap) {
       ASSERT_LT(time, 10.0 * expected) << "the car does not get round";
     }
     // The lap ends somewhere inside the last step.
-    EXPECT_NEAR(time, expected, kDt);
-    if (model == SpeedModel::Constant) {
-      EXPECT_NEAR(expected, path.length() / 12.0, 1e-6);
-    }
+    const char* name = model == SpeedModel::Physics ? "physics" : "constant";
+    EXPECT_NEAR(time, expected, kDt) << name;
+    std::cout << "[ lap      ] " << name << ": " << time << " s in steps of " << kDt
+              << " s, closed form " << expected << " s\n";
   }
 }
 
