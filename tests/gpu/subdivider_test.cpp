@@ -386,9 +386,23 @@ Grouped group_gpu(const std::vector<GpuVertex>& vertices, std::size_t segments, 
   return out;
 }
 
+// How many segments may be ambiguous, independently of the running error bound that decides
+// which are (so that a bound grown too wide, which would excuse any count, fails): a count
+// x = max(1, ceil(m)) is ambiguous when an integer lies within e of its measure m, and the
+// float32 measures (some 30 roundings of coordinates of the curve's own extent) are good to
+// kCountAccuracy relative; m falls anywhere between integers, so a segment is ambiguous with
+// chance at most 2 kCountAccuracy m. A report allows the sum of those chances, plus a Poisson
+// margin of 4 standard deviations and 2 (docs/SUBDIVISION.md measured 0 of 348 per mode).
+constexpr double kCountAccuracy = 0x1p-16;
+
+std::size_t ambiguity_cap(double expected) {
+  return static_cast<std::size_t>(expected + 4.0 * std::sqrt(expected) + 2.0);
+}
+
 struct Report {
   std::size_t segments = 0;
   std::size_t ambiguous = 0;         // segments with an ambiguous decision
+  double expected_ambiguous = 0.0;   // the sum of each segment's chance (kCountAccuracy)
   std::size_t differing = 0;         // ambiguous segments where GPU and CPU differ
   std::size_t count_mismatches = 0;  // unambiguous segments with another count: failures
   std::size_t u_mismatches = 0;      // unambiguous u outside its bound: failures
@@ -407,6 +421,7 @@ struct Report {
   void merge(const Report& o) {
     segments += o.segments;
     ambiguous += o.ambiguous;
+    expected_ambiguous += o.expected_ambiguous;
     differing += o.differing;
     count_mismatches += o.count_mismatches;
     u_mismatches += o.u_mismatches;
@@ -432,9 +447,10 @@ struct Report {
                     segments, ambiguous, differing, ambiguous_decisions, decisions, worst_position);
     } else {
       std::snprintf(text, sizeof(text),
-                    "%zu segments, %zu ambiguous (%zu differ), worst position %.3g bound, "
-                    "worst guarantee %.4g of allowed (%.4g raw)",
-                    segments, ambiguous, differing, worst_position, worst_guarantee, worst_raw);
+                    "%zu segments, %zu ambiguous (at most %zu allowed; %zu differ), worst "
+                    "position %.3g bound, worst guarantee %.4g of allowed (%.4g raw)",
+                    segments, ambiguous, ambiguity_cap(expected_ambiguous), differing,
+                    worst_position, worst_guarantee, worst_raw);
     }
     return text;
   }
@@ -529,6 +545,9 @@ Report compare_bounded(const Spline& spline, const SubdivisionOptions& options,
     }
     ambiguous = ambiguous || ceil_ambiguous(measure);
     report.ambiguous += ambiguous ? 1 : 0;
+    report.expected_ambiguous +=
+        std::isfinite(measure.v) ? std::min(1.0, 2.0 * kCountAccuracy * std::max(1.0, measure.v))
+                                 : 1.0;
     if (n_gpu != n_cpu) {
       if (ambiguous) {
         ++report.differing;
@@ -923,6 +942,10 @@ TEST_F(SubdividerTest, bounded_modes_match_the_cpu_and_keep_their_guarantees) {
   std::cout << "[ subdiv   ] max-length: " << max_length.summary() << "\n"
             << "[ subdiv   ] flatness:   " << flatness.summary() << "\n"
             << "[ subdiv   ] screen:     " << screen.summary() << "\n";
+  // An ambiguous segment is excused from matching the CPU: their number is capped.
+  for (const Report* r : {&max_length, &flatness, &screen}) {
+    EXPECT_LE(r->ambiguous, ambiguity_cap(r->expected_ambiguous)) << r->summary();
+  }
   RecordProperty("max_length", max_length.summary());
   RecordProperty("flatness", flatness.summary());
   RecordProperty("screen", screen.summary());
@@ -1283,6 +1306,10 @@ TEST_F(SubdividerTest, every_course_track_in_every_mode) {
   for (int m = 0; m < 4; ++m) {
     std::cout << "[ tracks   ] " << names[m] << ": " << per_mode[m].summary() << "\n";
     RecordProperty(names[m], per_mode[m].summary());
+    if (static_cast<SubdivisionMode>(m) != SubdivisionMode::Recursive) {
+      EXPECT_LE(per_mode[m].ambiguous, ambiguity_cap(per_mode[m].expected_ambiguous))
+          << names[m] << ": " << per_mode[m].summary();
+    }
   }
 }
 
