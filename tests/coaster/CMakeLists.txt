@@ -2,8 +2,10 @@
 # vkspline_coaster binary end to end (headless frames, help, errors, benchmark, and the window
 # under Xvfb). Without a Vulkan device the gtest cases skip, except when CI=true, where they
 # fail; the binary's runs always fail without one.
-add_executable(coaster_tests coaster_test.cpp)
+# The rails' float32 bound is the evaluator's (tests/gpu/error_bound).
+add_executable(coaster_tests coaster_test.cpp ${PROJECT_SOURCE_DIR}/tests/gpu/error_bound.cpp)
 target_link_libraries(coaster_tests PRIVATE coaster_lib GTest::gtest_main vkspline_warnings)
+target_include_directories(coaster_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/gpu)
 target_compile_definitions(coaster_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VKS_USC_TRACKS="${VKSPLINE_USC_TRACKS}")

@@ -9,13 +9,18 @@
 #include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <iostream>
+#include <map>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "camera.hpp"
 #include "coaster_layout.h"
+#include "core/spline.hpp"
 #include "core/track.hpp"
+#include "error_bound.hpp"
 #include "gpu/buffer.hpp"
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
@@ -151,6 +156,90 @@ bool project(const Scene& scene, double aspect, const Vec3& p, int* x, int* y) {
          *y < static_cast<int>(kExtent.height);
 }
 
+// The mesh's vertices, read back from the GPU.
+std::vector<layout::TrackVertex> read_vertices(vks::gpu::Context& context, const TrackMesh& mesh) {
+  vks::gpu::Buffer readback(context,
+                            VkDeviceSize{mesh.vertex_count()} * sizeof(layout::TrackVertex),
+                            VK_BUFFER_USAGE_TRANSFER_DST_BIT, vks::gpu::MemoryUse::Readback);
+  context.submit_and_wait([&](VkCommandBuffer commands) {
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+    const VkBufferCopy copy{0, 0, readback.size()};
+    vkCmdCopyBuffer(commands, mesh.vertices(), readback.get(), 1, &copy);
+    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                         &barrier, 0, nullptr, 0, nullptr);
+  });
+  readback.invalidate_for_host_reads();
+  const auto* first = reinterpret_cast<const layout::TrackVertex*>(readback.mapped());
+  return {first, first + mesh.vertex_count()};
+}
+
+// The track's dimensions (m) as the design gives them (coaster_layout.h's "track's shape";
+// the crossbar 4 cm beyond the rails' centres, the post 10 cm wide), stated again here: the
+// tests check the header and coaster_track.comp against these, so neither is their source.
+constexpr double kHalfGauge = 0.55;
+constexpr double kRailRadius = 0.065;
+constexpr double kSpineDrop = 0.45;
+constexpr double kSpineRadius = 0.15;
+constexpr double kTieWidth = 0.09;   // along the track
+constexpr double kTieHeight = 0.07;  // along N
+constexpr double kTieDrop = 0.06;
+constexpr double kCrossbarHalfLength = kHalfGauge + 0.04;
+constexpr double kPostHalfWidth = 0.05;
+constexpr double kPostHalfDepth = 0.4 * kTieWidth;
+constexpr double kSupportRadius = 0.16;
+constexpr int kRingSides = 12;
+constexpr int kSupportSides = 12;
+
+// The frame a TrackSample describes, from the CPU in double, with the float32 bounds of the
+// GPU's own frame_of (coaster_track.comp): p and p' are evaluate.comp's arithmetic, within
+// the derived bound of tests/gpu/error_bound.hpp (e_p, e_d per coordinate); t = p'/|p'|
+// is then within 2 |e_d| / |p'| plus 16u of the rounding of the length and the division; the
+// normal n0 - (n0.t) t moves by at most 2 |dt| + 6u and its normalisation doubles that over
+// its length; b = t x n adds |dt| + |dn| + 4u. `dir` bounds the error of t, n and b.
+struct CpuFrame {
+  Vec3 p, t, n, b;
+  double position_error = 0.0;
+  double dir = 0.0;
+};
+
+constexpr double kUnit = 0x1p-24;
+
+CpuFrame cpu_frame(const Scene& scene, const vks::gpu_test::ErrorBound& bound,
+                   const layout::TrackSample& sample) {
+  CpuFrame f;
+  const vks::CurvePoint c = scene.path().at(sample.segment + static_cast<double>(sample.u));
+  const vks::gpu_test::SampleBound e = bound.at(sample.segment, sample.u);
+  const Vec3 n0(sample.normal[0], sample.normal[1], sample.normal[2]);
+  f.p = c.position;
+  f.t = glm::normalize(c.d1);
+  const Vec3 m = n0 - glm::dot(n0, f.t) * f.t;
+  f.n = glm::normalize(m);
+  f.b = glm::cross(f.t, f.n);
+  f.position_error = glm::length(e.position);
+  const double dt = 2.0 * glm::length(e.derivative) / glm::length(c.d1) + 16.0 * kUnit;
+  const double dn = 2.0 * (2.0 * dt + 6.0 * kUnit) / glm::length(m) + 16.0 * kUnit;
+  f.dir = dt + dn + 4.0 * kUnit;
+  return f;
+}
+
+// The bound on a GPU vertex at offset o (in the frame, |o| its length) from the sample's point:
+// the point's error, the frame's turned by |o|, and the final sums' roundings.
+double vertex_bound(const CpuFrame& f, double offset) {
+  return f.position_error + offset * f.dir +
+         8.0 * kUnit * std::sqrt(3.0) * (glm::length(f.p) + offset);
+}
+
+// cos and sin on a Vulkan device: absolute error 2^-11 (the specification's precision table),
+// plus the float angle's own rounding.
+constexpr double kTrigError = 0x1p-11 + 8.0 * 6.3 * kUnit;
+
 }  // namespace
 
 TEST_F(CoasterTest,
@@ -254,50 +343,138 @@ TEST_F(CoasterTest, frames_upload_nothing_but_uniforms_after_loading) {
 }
 
 TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
+  // Every vertex of every ring of the two rails and the spine where the design puts it: at
+  // its tube's radius from the tube's centre (the rails kHalfGauge either side, the spine
+  // kSpineDrop below), at angle 2 pi j / kRingSides from the binormal, on the CPU's curve and
+  // frame, within the GPU's float32 bound; its normal the ring's direction.
   Rig rig(context(), showcase(), VkExtent2D{64, 36});
-  const auto count = rig.mesh.vertex_count();
-  vks::gpu::Buffer readback(context(), VkDeviceSize{count} * sizeof(layout::TrackVertex),
-                            VK_BUFFER_USAGE_TRANSFER_DST_BIT, vks::gpu::MemoryUse::Readback);
-  context().submit_and_wait([&](VkCommandBuffer commands) {
-    VkMemoryBarrier barrier{};
-    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &barrier, 0, nullptr, 0, nullptr);
-    const VkBufferCopy copy{0, 0, readback.size()};
-    vkCmdCopyBuffer(commands, rig.mesh.vertices(), readback.get(), 1, &copy);
-    barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
-  });
-  readback.invalidate_for_host_reads();
-  const auto* vertices = reinterpret_cast<const layout::TrackVertex*>(readback.mapped());
+  const std::vector<layout::TrackVertex> vertices = read_vertices(context(), rig.mesh);
+  const vks::Spline spline(rig.scene.points(), rig.scene.spec());
+  const vks::gpu_test::ErrorBound bound(spline);
   const auto& samples = rig.scene.samples();
   const SampleRanges& r = rig.scene.ranges();
-  double worst = 0.0;
+  ASSERT_EQ(VKS_RING_SIDES, kRingSides);
+  ASSERT_GE(vertices.size(), std::size_t{r.ring_count} * 3 * kRingSides);
+  const struct {
+    double side, drop, radius;
+    float material;
+  } tubes[3] = {{-kHalfGauge, 0.0, kRailRadius, VKS_MATERIAL_RAIL},
+                {kHalfGauge, 0.0, kRailRadius, VKS_MATERIAL_RAIL},
+                {0.0, kSpineDrop, kSpineRadius, VKS_MATERIAL_SPINE}};
+  double worst = 0.0, worst_metres = 0.0;
+  std::size_t wrong = 0;
   for (std::uint32_t i = 0; i < r.ring_count; ++i) {
-    const layout::TrackSample& sample = samples[r.ring_first + i];
-    // The CPU's curve in double at the sample's parameter, and the sample's frame.
-    const vks::CurvePoint p = rig.scene.path().at(sample.segment + static_cast<double>(sample.u));
-    const Vec3 n(sample.normal[0], sample.normal[1], sample.normal[2]);
-    const Vec3 t = glm::normalize(p.d1);
-    const Vec3 b = glm::cross(t, glm::normalize(n - glm::dot(n, t) * t));
-    for (int tube = 0; tube < 2; ++tube) {
-      Vec3 centre(0.0);
-      const std::uint32_t ring = (i * VKS_TUBE_COUNT + tube) * VKS_RING_SIDES;
-      for (std::uint32_t j = 0; j < VKS_RING_SIDES; ++j) {
-        centre += Vec3(glm::vec3(vertices[ring + j].position));
-        EXPECT_EQ(vertices[ring + j].position.w, static_cast<float>(VKS_MATERIAL_RAIL));
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.ring_first + i]);
+    for (int tube = 0; tube < 3; ++tube) {
+      const auto& shape = tubes[tube];
+      const Vec3 centre = f.p + shape.side * f.b - shape.drop * f.n;
+      const double offset = std::hypot(shape.side, shape.drop) + shape.radius;
+      for (int j = 0; j < kRingSides; ++j) {
+        const layout::TrackVertex& v = vertices[(i * 3 + tube) * kRingSides + j];
+        const double angle = 2.0 * std::numbers::pi * j / kRingSides;
+        const Vec3 dir = std::cos(angle) * f.b + std::sin(angle) * f.n;
+        const double allowed = vertex_bound(f, offset) + 2.0 * shape.radius * kTrigError;
+        const double error =
+            glm::length(Vec3(glm::vec3(v.position)) - (centre + shape.radius * dir));
+        const double normal_error = glm::length(Vec3(glm::vec3(v.normal)) - dir);
+        worst = std::max(worst, error / allowed);
+        worst_metres = std::max(worst_metres, error);
+        if (!(error <= allowed) || !(normal_error <= f.dir + 2.0 * kTrigError + 4.0 * kUnit) ||
+            v.position.w != shape.material) {
+          if (wrong++ == 0) {
+            ADD_FAILURE() << "ring " << i << " tube " << tube << " vertex " << j << ": " << error
+                          << " m from the design (" << allowed << " allowed), normal "
+                          << normal_error << " off, material " << v.position.w;
+          }
+        }
       }
-      centre /= static_cast<double>(VKS_RING_SIDES);
-      const Vec3 expected = p.position + (tube == 0 ? -1.0 : 1.0) * VKS_RAIL_HALF_GAUGE * b;
-      worst = std::max(worst, glm::length(centre - expected));
     }
   }
-  // float32 on a 600 m track: positions good to about 1e-5 m relative to 200 m.
-  EXPECT_LT(worst, 2e-3) << "a rail ring is off the CPU's curve by " << worst << " m";
+  EXPECT_EQ(wrong, 0u);
+  std::cout << "[ rails    ] " << r.ring_count << " rings: worst vertex " << worst_metres
+            << " m from the design, " << worst << " of its float32 bound\n";
+}
+
+TEST_F(CoasterTest, gpu_built_ties_and_supports_have_the_designed_size_on_the_cpu_frame) {
+  // Every tie is two boxes in the frame (b, t, n): the crossbar of half sizes
+  // (kCrossbarHalfLength, kTieWidth / 2, kTieHeight / 2) kTieDrop below the rails' centre
+  // line, the post (kPostHalfWidth, kPostHalfDepth, half the drop) from the crossbar's centre
+  // down to the spine's; every vertex of a box is one of its 8 corners, each corner on 3
+  // faces. Every support is a ring of kSupportRadius round the point kSpineDrop below the
+  // rails' centre line, each rim vertex above its twin on the ground.
+  Rig rig(context(), showcase(), VkExtent2D{64, 36});
+  const std::vector<layout::TrackVertex> vertices = read_vertices(context(), rig.mesh);
+  const vks::Spline spline(rig.scene.points(), rig.scene.spec());
+  const vks::gpu_test::ErrorBound bound(spline);
+  const auto& samples = rig.scene.samples();
+  const SampleRanges& r = rig.scene.ranges();
+  ASSERT_GT(r.tie_count, 0u);
+  ASSERT_GT(r.support_count, 0u);
+  const std::size_t tie_vertex = std::size_t{r.ring_count} * VKS_TUBE_RING_VERTICES;
+  const std::size_t support_vertex = tie_vertex + std::size_t{r.tie_count} * VKS_TIE_VERTICES;
+  ASSERT_EQ(vertices.size(), support_vertex + std::size_t{r.support_count} * 2 * kSupportSides);
+  double worst = 0.0;
+  std::size_t wrong = 0;
+  auto check = [&](bool ok, const std::string& what) {
+    if (!ok && wrong++ == 0) ADD_FAILURE() << what;
+  };
+  const struct {
+    double drop;
+    Vec3 half;  // along b, t, n
+  } boxes[2] = {{kTieDrop, Vec3(kCrossbarHalfLength, 0.5 * kTieWidth, 0.5 * kTieHeight)},
+                {0.5 * (kTieDrop + kSpineDrop),
+                 Vec3(kPostHalfWidth, kPostHalfDepth, 0.5 * (kSpineDrop - kTieDrop))}};
+  for (std::uint32_t i = 0; i < r.tie_count; ++i) {
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.tie_first + i]);
+    for (int box = 0; box < 2; ++box) {
+      const Vec3 centre = f.p - boxes[box].drop * f.n;
+      const Vec3 h = boxes[box].half;
+      const double allowed = vertex_bound(f, boxes[box].drop + glm::length(h));
+      std::map<int, int> corners;  // corner (signs as bits) -> vertices on it
+      for (int k = 0; k < VKS_BOX_VERTICES; ++k) {
+        const layout::TrackVertex& v =
+            vertices[tie_vertex + i * VKS_TIE_VERTICES + box * VKS_BOX_VERTICES + k];
+        const Vec3 d = Vec3(glm::vec3(v.position)) - centre;
+        const Vec3 sign(glm::dot(d, f.b) < 0 ? -1 : 1, glm::dot(d, f.t) < 0 ? -1 : 1,
+                        glm::dot(d, f.n) < 0 ? -1 : 1);
+        const Vec3 corner = centre + sign.x * h.x * f.b + sign.y * h.y * f.t + sign.z * h.z * f.n;
+        const double error = glm::length(Vec3(glm::vec3(v.position)) - corner);
+        worst = std::max(worst, error / allowed);
+        ++corners[(sign.x > 0) + 2 * (sign.y > 0) + 4 * (sign.z > 0)];
+        check(error <= allowed && v.position.w == VKS_MATERIAL_TIE,
+              "tie " + std::to_string(i) + " box " + std::to_string(box) + " vertex " +
+                  std::to_string(k) + ": " + std::to_string(error) + " m off its corner");
+      }
+      for (int c = 0; c < 8; ++c) {
+        check(corners[c] == 3, "tie " + std::to_string(i) + " box " + std::to_string(box) +
+                                   ": corner " + std::to_string(c) + " on " +
+                                   std::to_string(corners[c]) + " vertices, not 3");
+      }
+    }
+  }
+  for (std::uint32_t i = 0; i < r.support_count; ++i) {
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.support_first + i]);
+    const Vec3 top = f.p - kSpineDrop * f.n;
+    const double allowed = vertex_bound(f, kSpineDrop + kSupportRadius) +
+                           2.0 * kSupportRadius * kTrigError +
+                           kUnit * std::abs(rig.scene.ground_z());
+    for (int j = 0; j < kSupportSides; ++j) {
+      const double angle = 2.0 * std::numbers::pi * j / kSupportSides;
+      const Vec3 rim = top + kSupportRadius * Vec3(std::cos(angle), std::sin(angle), 0.0);
+      const Vec3 foot(rim.x, rim.y, rig.scene.ground_z());
+      const auto& up = vertices[support_vertex + i * 2 * kSupportSides + 2 * j];
+      const auto& down = vertices[support_vertex + i * 2 * kSupportSides + 2 * j + 1];
+      const double error = std::max(glm::length(Vec3(glm::vec3(up.position)) - rim),
+                                    glm::length(Vec3(glm::vec3(down.position)) - foot));
+      worst = std::max(worst, error / allowed);
+      check(error <= allowed && up.position.w == VKS_MATERIAL_SUPPORT,
+            "support " + std::to_string(i) + " side " + std::to_string(j) + ": " +
+                std::to_string(error) + " m off the design");
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  std::cout << "[ ties     ] " << r.tie_count << " ties, " << r.support_count
+            << " supports: worst vertex " << worst << " of its float32 bound\n";
 }
 
 TEST_F(CoasterTest, culling_draws_less_from_the_station_and_everything_from_outside) {
