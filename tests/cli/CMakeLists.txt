@@ -1,5 +1,14 @@
 # End-to-end tests of the vkspline command-line tool, one CTest test per property.
 set(cli_test_script ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+
+# The scripts' row checker: GPU rows against the derived float32 bounds of tests/gpu, the
+# binary format against the CSV. Reads tracks the way the CLI does (track_selection.cpp).
+add_executable(cli_rows_check rows_check.cpp ${PROJECT_SOURCE_DIR}/apps/cli/track_selection.cpp
+                              ${PROJECT_SOURCE_DIR}/tests/gpu/error_bound.cpp
+                              ${PROJECT_SOURCE_DIR}/tests/gpu/pieces_bound.cpp)
+target_include_directories(cli_rows_check PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli
+                                                  ${PROJECT_SOURCE_DIR}/tests/gpu)
+target_link_libraries(cli_rows_check PRIVATE engine_core vkspline_warnings)
 foreach(name
     samples_every_course_track_with_every_applicable_basis
     sample_rows_follow_the_contract
@@ -11,7 +20,7 @@ foreach(name
     samples_nurbs_circle_on_the_circle)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
-                   ${VKSPLINE_USC_TRACKS})
+                   ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)
   # 77: the course tracks are absent (reported as skipped, never as passed).
   set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
@@ -26,7 +35,7 @@ foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_on
              gpu_tessellates_nurbs_and_parameterized_catmull_rom)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
-                   ${VKSPLINE_USC_TRACKS})
+                   ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)
   set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
@@ -36,6 +45,7 @@ foreach(name gpu_matches_cpu_on_good_ride gpu_writes_float32_digits gpu_closed_a
              gpu_bad_options_fail_clearly_and_leave_no_file)
   add_test(NAME cli_tessellate_${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tessellate_gpu_test.sh ${name}
-                   $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR} ${VKSPLINE_USC_TRACKS})
+                   $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR} ${VKSPLINE_USC_TRACKS}
+                   $<TARGET_FILE:cli_rows_check>)
   set_tests_properties(cli_tessellate_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()

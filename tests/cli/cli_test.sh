@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# End-to-end tests of the vkspline CLI: cli_test.sh TEST VKSPLINE SOURCE_DIR USC_TRACKS
+# End-to-end tests of the vkspline CLI: cli_test.sh TEST VKSPLINE SOURCE_DIR USC_TRACKS ROWS_CHECK
+# (ROWS_CHECK: tests/cli/rows_check.cpp, which checks output rows against derived bounds)
 set -uo pipefail
-test_name=$1 vkspline=$2 source_dir=$3 usc=$4
+test_name=$1 vkspline=$2 source_dir=$3 usc=$4 rows_check=$5
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -19,18 +20,27 @@ segments() {
 }
 
 # c.csv and g.csv (sample rows of the CPU and GPU backends) hold the same rows in the same
-# order, with values within float32 evaluation error: a scale-relative 1e-5 (the derived bound
-# is checked sample by sample in gpu_tests).
+# order, and every GPU value lies within its sample's derived float32 bound of the CPU's
+# (docs/GPU_ERROR_BOUND.md): same_samples NAME TRACK [sample options: -n N, --basis ...].
 same_samples() {
-  local name=$1
+  local name=$1; shift
   cut -d, -f1-3 "$work/c.csv" >"$work/ck"; cut -d, -f1-3 "$work/g.csv" >"$work/gk"
   cmp -s "$work/ck" "$work/gk" || fail "$name: GPU rows differ from CPU rows"
-  paste -d, "$work/c.csv" "$work/g.csv" | awk -F, -v name="$name" '
-    NR == 1 { next }
-    { for (i = 4; i <= 9; i++) { a = $i < 0 ? -$i : $i; if (a > scale) scale = a }
-      for (i = 4; i <= 9; i++) { d = $i - $(i + 9); d = d < 0 ? -d : d; if (d > worst) worst = d } }
-    END { printf "%s: worst |gpu - cpu| %.3g at scale %.3g\n", name, worst, scale
-          exit !(worst <= 1e-5 * (1 + scale)) }' || fail "$name: values differ"
+  "$rows_check" samples "$work/c.csv" "$work/g.csv" "$@" >"$work/check" 2>&1
+  local rc=$?
+  echo "$name: $(head -n 1 "$work/check")"
+  ((rc == 0)) || fail "$name: values outside the bound: $(cat "$work/check")"
+}
+
+# GPU tessellation vertices (g.csv) against the CPU's (c.csv): the same rows, each GPU position
+# within the evaluator's bound at its own u, each u the CPU's (rows_check.cpp says how close):
+# same_vertices NAME TRACK MODE VALUE [options].
+same_vertices() {
+  local name=$1; shift
+  "$rows_check" vertices "$work/c.csv" "$work/g.csv" "$@" >"$work/check" 2>&1
+  local rc=$?
+  echo "$name: $(head -n 1 "$work/check")"
+  ((rc == 0)) || fail "$name: vertices differ: $(cat "$work/check")"
 }
 
 # Exit 77 (skipped) without a Vulkan device, except under CI=true, where that fails. Leaves
@@ -61,10 +71,15 @@ case $test_name in
           fail "$file as $basis: $(cat "$work/err")"
         rows=$(($(wc -l <"$work/s.csv") - 1))
         ((rows == seg * 8 + 1)) || fail "$file as $basis: $rows rows, expected $((seg * 8 + 1))"
+        # The rows' places and the values at every knot, from the control points alone.
+        "$rows_check" knots "$work/s.csv" "$file" --basis $basis -n 8 >>"$work/knots" 2>&1 ||
+          fail "$file as $basis: $(tail -n 2 "$work/knots")"
         count=$((count + 1))
       done
     done
-    echo "sampled $count (track, basis) pairs"
+    worst=$(awk '/worst/ { for (i = 1; i < NF; ++i) if ($i == "worst" && $(i + 1) > w) w = $(i + 1) }
+                 END { print w + 0 }' "$work/knots")
+    echo "sampled $count (track, basis) pairs; knots within $worst of 2^-40 of their magnitudes"
     ((count >= 14 * 3)) || fail "only $count pairs sampled"
     ;;
   sample_rows_follow_the_contract)
@@ -131,15 +146,11 @@ case $test_name in
     rows=$(($(wc -l <"$work/t.csv") - 1))
     bytes=$(stat -c %s "$work/t.bin")
     ((bytes == rows * 24)) || fail "bin has $bytes bytes for $rows rows (24 per row expected)"
-    # The first row's x (float32) equals the CSV's x.
-    x_bin=$(od -A n -t f4 -N 4 "$work/t.bin" | tr -d ' ')
-    x_csv=$(sed -n 2p "$work/t.csv" | cut -d, -f4)
-    awk -v a="$x_bin" -v b="$x_csv" 'BEGIN { exit !(a - b < 1e-6 && b - a < 1e-6) }' ||
-      fail "bin x $x_bin != csv x $x_csv"
+    # Every value of every row: the CSV's (shortest round-trip double) rounded to float32.
+    "$rows_check" bin "$work/t.csv" "$work/t.bin" || fail "bin values differ from the CSV's"
     ;;
   gpu_backend_gives_the_cpu_rows)
-    # Same rows in the same order; values within float32 evaluation error (the derived bound
-    # is checked sample by sample in gpu_tests; here a scale-relative 1e-5 suffices).
+    # Same rows in the same order; every value within its sample's derived float32 bound.
     need_device
     tracks=("$source_dir/tracks/showcase.json")
     [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp" "$usc/splines/circle.sp")
@@ -148,13 +159,13 @@ case $test_name in
         "$vkspline" sample "$track" --basis $basis -n 5 --out "$work/c.csv" 2>/dev/null || fail "cpu $track"
         "$vkspline" sample "$track" --basis $basis -n 5 --backend gpu --validation \
           --out "$work/g.csv" 2>"$work/err" || fail "gpu $track $basis: $(cat "$work/err")"
-        same_samples "$track $basis"
+        same_samples "$track $basis" "$track" --basis $basis -n 5
       done
     done
     ;;
   tess_backend_gives_the_compute_vertices)
     # The hardware tessellator and the compute subdivider share the bounds and the
-    # evaluation: the same CSV byte for byte, and the CPU reference's rows and u.
+    # evaluation: the same CSV byte for byte, and the CPU reference's rows, u and positions.
     need_device
     tracks=("$source_dir/tracks/showcase.json")
     [[ -d $usc/splines ]] && tracks+=("$usc/splines/goodRide.sp")
@@ -165,9 +176,9 @@ case $test_name in
             --out "$work/$backend.csv" 2>"$work/err" || fail "$backend $track $mode: $(cat "$work/err")"
         done
         cmp -s "$work/gpu.csv" "$work/tess.csv" || fail "$track $mode: tess differs from gpu"
-        cut -d, -f1-2 "$work/cpu.csv" >"$work/ck"; cut -d, -f1-2 "$work/tess.csv" >"$work/tk"
-        cmp -s "$work/ck" "$work/tk" || fail "$track $mode: tess rows differ from the cpu's"
-        echo "$track $mode: $(($(wc -l <"$work/tess.csv") - 1)) vertices, tess = gpu"
+        cp "$work/cpu.csv" "$work/c.csv"; cp "$work/tess.csv" "$work/g.csv"
+        # shellcheck disable=SC2086
+        same_vertices "$track $mode: tess = gpu, against the cpu" "$track" $mode
       done
     done
     "$vkspline" tessellate "$source_dir/tracks/showcase.json" --recursive 1 --backend tess \
@@ -176,14 +187,15 @@ case $test_name in
     ;;
   gpu_backend_samples_nurbs_and_parameterized_catmull_rom)
     # NURBS and alpha Catmull-Rom curves go to the GPU as pieces: the CPU's rows, values
-    # within float32 evaluation error, and the circle still on the circle.
+    # within their derived float32 bound (tests/gpu/pieces_bound), and the circle still on
+    # the circle.
     need_device
     for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
       "$vkspline" sample "$track" -n 7 --out "$work/c.csv" 2>/dev/null || fail "cpu $name"
       "$vkspline" sample "$track" -n 7 --backend gpu --validation --out "$work/g.csv" 2>"$work/err" ||
         fail "gpu $name: $(cat "$work/err")"
-      same_samples "$name"
+      same_samples "$name" "$track" -n 7
     done
     "$vkspline" sample "$source_dir/tracks/nurbs_circle.json" -n 64 --backend gpu --out "$work/g.csv" 2>/dev/null
     awk -F, 'NR > 1 { r = sqrt($4 * $4 + $5 * $5); d = r - 1; d = d < 0 ? -d : d; if (d > w) w = d }
@@ -191,8 +203,9 @@ case $test_name in
       fail "GPU nurbs circle samples leave the circle"
     ;;
   gpu_tessellates_nurbs_and_parameterized_catmull_rom)
-    # The GPU subdivider on pieces: the CPU reference's vertex count and rows; the
-    # tessellation-shader backend refuses such curves, naming the curve and the way out.
+    # The GPU subdivider on pieces: the CPU reference's vertex count, rows, u and positions
+    # (within the pieces' derived bound); the tessellation-shader backend refuses such
+    # curves, naming the curve and the way out.
     need_device
     for name in nurbs_circle centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
@@ -200,11 +213,10 @@ case $test_name in
         "$vkspline" tessellate "$track" $mode --out "$work/c.csv" 2>/dev/null || fail "cpu $name $mode"
         "$vkspline" tessellate "$track" $mode --backend gpu --validation --out "$work/g.csv" \
           2>"$work/err" || fail "gpu $name $mode: $(cat "$work/err")"
-        cut -d, -f1-2 "$work/c.csv" >"$work/ck"; cut -d, -f1-2 "$work/g.csv" >"$work/gk"
-        cmp -s "$work/ck" "$work/gk" || fail "$name $mode: GPU vertices differ from the CPU's"
+        # shellcheck disable=SC2086
+        same_vertices "$name $mode" "$track" $mode
         rows=$(($(wc -l <"$work/g.csv") - 1))
         ((rows > 50)) || fail "$name $mode: only $rows vertices"
-        echo "$name $mode: $rows vertices on both backends"
       done
     done
     "$vkspline" tessellate "$source_dir/tracks/nurbs_circle.json" --max-length 0.1 --backend tess \

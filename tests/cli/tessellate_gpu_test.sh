@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end tests of `vkspline tessellate --backend gpu` against --backend cpu:
-#   tessellate_gpu_test.sh TEST VKSPLINE SOURCE_DIR USC_TRACKS
-# Exit 77 (skipped) without a Vulkan device, except under CI=true, where that fails.
+#   tessellate_gpu_test.sh TEST VKSPLINE SOURCE_DIR USC_TRACKS ROWS_CHECK
+# (ROWS_CHECK: tests/cli/rows_check.cpp). Exit 77 (skipped) without a Vulkan device, except
+# under CI=true, where that fails.
 set -uo pipefail
-test_name=$1 vkspline=$2 source_dir=$3 usc=$4
+test_name=$1 vkspline=$2 source_dir=$3 usc=$4 rows_check=$5
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -15,8 +16,9 @@ need_device() {
   fi
 }
 
-# Both backends on one track and mode; sets rows_cpu, rows_gpu.
+# Both backends on one track and mode; sets rows_cpu, rows_gpu and both_args (for same_rows).
 both() {
+  both_args=("$@")
   local track=$1; shift
   "$vkspline" tessellate "$track" "$@" --backend cpu --out "$work/cpu.csv" 2>"$work/err" ||
     fail "cpu $*: $(cat "$work/err")"
@@ -26,7 +28,10 @@ both() {
   rows_gpu=$(($(wc -l <"$work/gpu.csv") - 1))
 }
 
-# Same rows: curve and segment equal, u within du, positions within dp (relative to 1 + |x|).
+# Same rows as the last `both`: curve and segment equal, u within du, positions within dp
+# (relative to 1 + |x|); and every GPU position within the evaluator's derived bound at its
+# own u, u the CPU's exactly for --recursive and within float(i) / float(n)'s 5u of i / n for
+# --tolerance (rows_check.cpp).
 same_rows() {
   local du=$1 dp=$2
   paste -d, "$work/cpu.csv" "$work/gpu.csv" | awk -F, -v du="$du" -v dp="$dp" '
@@ -37,6 +42,9 @@ same_rows() {
     { for (i = 4; i <= 6; ++i) if (abs($i - $(i + 6)) > dp * (1 + abs($i))) {
         print "row " NR ": coordinate " $i " vs " $(i + 6); bad = 1; exit } }
     END { exit bad }' || fail "rows differ"
+  "$rows_check" vertices "$work/cpu.csv" "$work/gpu.csv" "${both_args[@]}" >"$work/check" 2>&1 ||
+    fail "rows differ: $(cat "$work/check")"
+  echo "${both_args[*]}: $(head -n 1 "$work/check")"
 }
 
 case $test_name in
@@ -62,12 +70,14 @@ case $test_name in
   gpu_writes_float32_digits)
     need_device
     printf '5 0\n0 0 0\n1 2 0\n2 1 3\n3 1 1\n4 0 1\n' >"$work/t.sp"
-    "$vkspline" tessellate "$work/t.sp" --tolerance 0.01 --backend gpu --out "$work/g.csv" 2>/dev/null ||
-      fail "gpu tessellate"
+    both "$work/t.sp" --tolerance 0.01
+    cp "$work/gpu.csv" "$work/g.csv"
     # float32 shortest decimals: at most 9 significant digits in any field.
     awk -F, 'NR > 1 { for (i = 3; i <= 6; ++i) { v = $i; gsub(/[-.]/, "", v); sub(/e.*/, "", v);
                 sub(/^0+/, "", v); if (length(v) > 9) { print "field " i ": " $i; exit 1 } } }' \
       "$work/g.csv" || fail "a GPU value is printed with more digits than a float has"
+    # and those digits are the right values: the CPU's rows, positions within their bound.
+    same_rows 1e-5 1e-5
     ;;
   gpu_closed_and_natural_curves)
     need_device
