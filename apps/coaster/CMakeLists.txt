@@ -39,6 +39,7 @@ add_library(coaster_lib STATIC
   headless.cpp
   offscreen.cpp
   options.cpp
+  readback.cpp
   renderer.cpp
   scene.cpp
   session.cpp

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gpu/context.hpp"
+#include "readback.hpp"
 #include "renderer.hpp"
 #include "track_mesh.hpp"
 
@@ -50,33 +51,7 @@ void OffscreenTarget::render(Renderer& renderer, const TrackMesh& mesh, const Fr
   if (readback) {
     // The render pass's final layout is TRANSFER_SRC and its external dependency orders the
     // colour writes before this copy.
-    // The last frame's copy wrote the same buffer: order this copy's writes after it (the
-    // host's read in between was ordered by the fence wait and this submission).
-    VkBufferMemoryBarrier reuse{};
-    reuse.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
-    reuse.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    reuse.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    reuse.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    reuse.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    reuse.buffer = readback_.get();
-    reuse.size = VK_WHOLE_SIZE;
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0,
-                         nullptr, 1, &reuse, 0, nullptr);
-    VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    copy.imageExtent = {extent_.width, extent_.height, 1};
-    vkCmdCopyImageToBuffer(cb, color_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(),
-                           1, &copy);
-    VkBufferMemoryBarrier to_host{};
-    to_host.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
-    to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    to_host.buffer = readback_.get();
-    to_host.size = VK_WHOLE_SIZE;
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0,
-                         nullptr, 1, &to_host, 0, nullptr);
+    record_readback(cb, color_.get(), extent_, readback_.get());
   }
   commands_.submit();
   commands_.wait();

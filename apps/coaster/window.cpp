@@ -27,6 +27,7 @@
 #include "gpu/error.hpp"
 #include "gpu/graphics.hpp"
 #include "offscreen.hpp"
+#include "readback.hpp"
 #include "renderer.hpp"
 #include "session.hpp"
 
@@ -321,44 +322,6 @@ void on_scroll(GLFWwindow* window, double, double dy) {
 
 void on_resize(GLFWwindow* window, int, int) {
   controls_of(window)->resized = true;
-}
-
-// Records the copy of a presentable image (after the render pass) into `buffer`, and returns
-// it to the presentation layout.
-void record_capture(VkCommandBuffer commands, VkImage image, VkExtent2D extent, VkBuffer buffer) {
-  VkImageMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER;
-  barrier.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-  barrier.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-  barrier.oldLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-  barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  barrier.image = image;
-  barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
-                       VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &barrier);
-  VkBufferImageCopy copy{};
-  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  copy.imageExtent = {extent.width, extent.height, 1};
-  vkCmdCopyImageToBuffer(commands, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &copy);
-  // Back for presentation (the present waits on the submission's semaphore); the host reads
-  // the buffer after the fence.
-  barrier.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-  barrier.dstAccessMask = 0;
-  barrier.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-  barrier.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  VkBufferMemoryBarrier to_host{};
-  to_host.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
-  to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-  to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  to_host.buffer = buffer;
-  to_host.size = VK_WHOLE_SIZE;
-  vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                       VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 0,
-                       nullptr, 1, &to_host, 1, &barrier);
 }
 
 void check_imgui_vk(VkResult result) {
@@ -698,7 +661,8 @@ int run_window(const CoasterOptions& options, Scene& scene) {
         capture_buffer = gpu::Buffer(context, VkDeviceSize{extent.width} * extent.height * 4,
                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::Readback);
         capture_extent = extent;
-        record_capture(slot.commands, swapchain.image(image), extent, capture_buffer.get());
+        record_presentable_readback(slot.commands, swapchain.image(image), extent,
+                                    capture_buffer.get());
       }
       VKS_CHECK(vkEndCommandBuffer(slot.commands));
 
