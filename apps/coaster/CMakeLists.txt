@@ -46,7 +46,14 @@ add_library(coaster_lib STATIC
   track_mesh.cpp
 )
 if(coaster_window_found AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/window.cpp)
-  target_sources(coaster_lib PRIVATE window.cpp)
+  target_sources(coaster_lib PRIVATE
+    controls.cpp
+    frame_recorder.cpp
+    glfw_window.cpp
+    panel.cpp
+    swapchain.cpp
+    sync.cpp
+    window.cpp)
 else()
   set(coaster_window_found OFF)
   target_sources(coaster_lib PRIVATE window_stub.cpp)

@@ -1,0 +1,87 @@
+// The window's Dear ImGui panel: what the ride is doing and the controls that change it, with
+// Dear ImGui's context and its GLFW and Vulkan backends (Debian's libimgui.a carries both)
+// owned for as long as the panel lives.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <string>
+
+#include "gpu/unique.hpp"
+
+struct GLFWwindow;
+struct ImGuiContext;
+
+namespace vks::gpu {
+class Context;
+}
+
+namespace vks::coaster {
+
+class GlfwWindow;
+class Scene;
+class Swapchain;
+class TrackMesh;
+struct Controls;
+
+// What the panel shows that the scene does not know.
+struct PanelStatus {
+  double fps = 0.0;
+  double frame_ms = 0.0;
+  const char* present_mode = "";
+  std::string rebuild_error;  // the last rebuild's failure; empty when it worked
+};
+
+class Panel {
+ public:
+  // Starts Dear ImGui on `window` for subpass 0 of `swapchain`'s render pass and uploads its
+  // font texture (waiting for it). Install the window's controls first: ImGui's callbacks
+  // chain to them. Throws std::runtime_error when a backend fails to start.
+  Panel(const GlfwWindow& window, gpu::Context& context, const Swapchain& swapchain);
+  Panel(const Panel&) = delete;
+  Panel& operator=(const Panel&) = delete;
+
+  // After Swapchain::recreate: the backend sizes its buffers by the image count.
+  void resize(const Swapchain& swapchain);
+  // This frame's draw data: the panel when controls.show_panel, else nothing; the panel's
+  // widgets write `controls`.
+  void build(Controls& controls, const Scene& scene, const TrackMesh& mesh,
+             const PanelStatus& status);
+  // Records build()'s draw data into the active render pass.
+  void record(VkCommandBuffer commands) const;
+
+ private:
+  // Each part is shut down by its own member, in the reverse order of start-up, also when a
+  // later part fails to start.
+  class ImGuiState {
+   public:
+    ImGuiState();
+    ~ImGuiState();
+    ImGuiState(const ImGuiState&) = delete;
+    ImGuiState& operator=(const ImGuiState&) = delete;
+
+   private:
+    ImGuiContext* context_;
+  };
+  class PlatformBackend {
+   public:
+    explicit PlatformBackend(GLFWwindow* window);
+    ~PlatformBackend();
+    PlatformBackend(const PlatformBackend&) = delete;
+    PlatformBackend& operator=(const PlatformBackend&) = delete;
+  };
+  class RendererBackend {
+   public:
+    RendererBackend(gpu::Context& context, const Swapchain& swapchain, VkDescriptorPool pool);
+    ~RendererBackend();
+    RendererBackend(const RendererBackend&) = delete;
+    RendererBackend& operator=(const RendererBackend&) = delete;
+  };
+
+  gpu::UniqueDescriptorPool pool_;  // the font texture's descriptor set
+  ImGuiState state_;
+  PlatformBackend platform_;
+  RendererBackend renderer_;
+};
+
+}  // namespace vks::coaster
