@@ -51,6 +51,139 @@ double ride_distance(double a, double b, double length, bool closed) {
   return closed ? std::min(d, length - d) : d;
 }
 
+// The curve as `spec` rides it, by arc length. A curve the uniform bases cannot ride (NURBS,
+// non-uniform Catmull-Rom) gets the --basis hint in its error.
+std::unique_ptr<ArcLengthTable> make_path(const Curve& curve, const CurveSpec& spec) {
+  try {
+    const Spline spline = make_spline(curve, spec);
+    std::vector<Segment> bezier;
+    bezier.reserve(spline.segment_count());
+    for (std::size_t k = 0; k < spline.segment_count(); ++k) bezier.push_back(spline.bezier(k));
+    return std::make_unique<ArcLengthTable>(std::move(bezier));
+  } catch (const TrackError& error) {
+    if (curve.nurbs || curve.alpha != 0.0) {
+      throw TrackError(error.file(), error.line(),
+                       error.message() +
+                           "; the coaster rides the uniform cubic bases: pass --basis NAME to "
+                           "ride the control points as one (" +
+                           basis_name_list() + ")");
+    }
+    throw;
+  }
+}
+
+// Rings: as far apart as the tolerance allows where the curve bends (a chord of length c on a
+// circle of radius r strays c^2 / (8 r) from it), checked at both ends of the step.
+std::vector<double> ring_positions(const ArcLengthTable& path, double tolerance) {
+  const double length = path.length();
+  std::vector<double> ring_s{0.0};
+  auto step_at = [&](double s) {
+    const double kappa = vks::curvature(path.at(path.parameter(std::min(s, length))));
+    const double step = kappa > 0.0 ? std::sqrt(8.0 * tolerance / kappa) : kMaxRingSpacing;
+    return std::clamp(step, kMinRingSpacing, kMaxRingSpacing);
+  };
+  while (ring_s.back() < length) {
+    const double s = ring_s.back();
+    double step = step_at(s);
+    step = std::min(step, step_at(s + step));
+    ring_s.push_back(s + step);
+  }
+  // End exactly at the end (on a loop the last ring meets the first), dropping a sliver.
+  ring_s.back() = length;
+  if (ring_s.size() > 2 &&
+      ring_s[ring_s.size() - 1] - ring_s[ring_s.size() - 2] < kMinRingSpacing) {
+    ring_s.erase(ring_s.end() - 2);
+  }
+  return ring_s;
+}
+
+// Ties at even arc-length spacing, a whole number of them, so a loop has no odd gap.
+std::vector<double> tie_positions(double length) {
+  const auto ties = static_cast<std::uint32_t>(std::max(1.0, std::round(length / VKS_TIE_SPACING)));
+  std::vector<double> tie_s;
+  for (std::uint32_t k = 0; k < ties; ++k) tie_s.push_back((k + 0.5) * length / ties);
+  return tie_s;
+}
+
+// Supports where the track is upright and well above the ground, and nothing of the track
+// passes below (a support through the helix's lower turn would look wrong).
+std::vector<double> support_positions(const ArcLengthTable& path, const FrameTable& frames,
+                                      double ground, bool closed) {
+  const double length = path.length();
+  std::vector<double> support_s;
+  const auto candidates = static_cast<std::uint32_t>(std::floor(length / VKS_SUPPORT_SPACING));
+  for (std::uint32_t k = 0; k < candidates; ++k) {
+    const double s = (k + 0.5) * length / candidates;
+    const Frame f = frames.at(path, s);
+    const Vec3 top = f.position - VKS_SPINE_DROP * f.normal;
+    if (f.normal.z < 0.6 || top.z - ground < 1.0) continue;
+    bool clear = true;
+    for (const Frame& other : frames.samples()) {
+      if (ride_distance(other.s, s, length, closed) < 4.0) continue;
+      const double dx = other.position.x - top.x, dy = other.position.y - top.y;
+      if (dx * dx + dy * dy < 1.6 * 1.6 && other.position.z < top.z + 0.5) {
+        clear = false;
+        break;
+      }
+    }
+    if (clear) support_s.push_back(s);
+  }
+  return support_s;
+}
+
+// Where each pass's items stand along the ride (m).
+struct ItemPositions {
+  std::vector<double> rings, ties, supports;
+};
+
+// Chunks by arc length; each item goes to the chunk that holds its s (a ring's quads to the
+// chunk of the ring they start from). Chunks left empty are dropped.
+std::vector<TrackChunk> make_chunks(const ArcLengthTable& path, const ItemPositions& items,
+                                    double ground) {
+  const double length = path.length();
+  const auto chunk_count =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(length / kChunkLength)));
+  std::vector<TrackChunk> chunks(chunk_count);
+  for (TrackChunk& c : chunks) {
+    c.lo = Vec3(INFINITY);
+    c.hi = Vec3(-INFINITY);
+  }
+  auto chunk_of = [&](double s) -> TrackChunk& {
+    return chunks[std::min(
+        chunk_count - 1, static_cast<std::size_t>(s / length * static_cast<double>(chunk_count)))];
+  };
+  auto grow = [](TrackChunk& c, const Vec3& p, double margin) {
+    c.lo = glm::min(c.lo, p - margin);
+    c.hi = glm::max(c.hi, p + margin);
+  };
+  // Items arrive in increasing s, so each chunk's items are one contiguous range.
+  auto add = [](std::uint32_t& first, std::uint32_t& count, std::uint32_t item) {
+    if (count == 0) first = item;
+    ++count;
+  };
+  const std::vector<double>& ring_s = items.rings;
+  for (std::uint32_t i = 0; i + 1 < ring_s.size(); ++i) {
+    TrackChunk& c = chunk_of(ring_s[i]);
+    add(c.quad_first, c.quad_count, i);
+    grow(c, path.at(path.parameter(ring_s[i])).position, kChunkMargin);
+    grow(c, path.at(path.parameter(ring_s[i + 1])).position, kChunkMargin);
+  }
+  for (std::uint32_t k = 0; k < items.ties.size(); ++k) {
+    TrackChunk& c = chunk_of(items.ties[k]);
+    add(c.tie_first, c.tie_count, k);
+  }
+  for (std::uint32_t k = 0; k < items.supports.size(); ++k) {
+    TrackChunk& c = chunk_of(items.supports[k]);
+    add(c.support_first, c.support_count, k);
+    const Vec3 p = path.at(path.parameter(items.supports[k])).position;
+    grow(c, Vec3(p.x, p.y, ground), VKS_SUPPORT_RADIUS + 0.1);
+  }
+  std::erase_if(chunks, [](const TrackChunk& c) {
+    return c.quad_count == 0 && c.tie_count == 0 && c.support_count == 0;
+  });
+  return chunks;
+}
+
 }  // namespace
 
 std::filesystem::path default_track() {
@@ -110,23 +243,7 @@ void Scene::build(const CurveSpec& spec, double tolerance) {
     curve.nurbs.reset();
     curve.alpha = 0.0;
   }
-  std::unique_ptr<ArcLengthTable> path;
-  try {
-    const Spline spline = make_spline(curve, spec);
-    std::vector<Segment> bezier;
-    bezier.reserve(spline.segment_count());
-    for (std::size_t k = 0; k < spline.segment_count(); ++k) bezier.push_back(spline.bezier(k));
-    path = std::make_unique<ArcLengthTable>(std::move(bezier));
-  } catch (const TrackError& error) {
-    if (curve.nurbs || curve.alpha != 0.0) {
-      throw TrackError(error.file(), error.line(),
-                       error.message() +
-                           "; the coaster rides the uniform cubic bases: pass --basis NAME to "
-                           "ride the control points as one (" +
-                           basis_name_list() + ")");
-    }
-    throw;
-  }
+  std::unique_ptr<ArcLengthTable> path = make_path(curve, spec);
   if (!(path->length() > 0.0)) {
     throw TrackError(curve.file, curve.line, "curve '" + curve.name + "' has zero length");
   }
@@ -137,114 +254,25 @@ void Scene::build(const CurveSpec& spec, double tolerance) {
   auto frames = std::make_unique<FrameTable>(*path, spec.closed, frame_options);
   auto ride = std::make_unique<Ride>(*path, spec.closed, options_.ride);
 
-  const double length = path->length();
   const HeightRange heights = height_range(path->bezier());
   const double ground = heights.min - kGroundClearance;
+  ItemPositions items{.rings = ring_positions(*path, tolerance),
+                      .ties = tie_positions(path->length()),
+                      .supports = {}};
+  if (options_.supports) items.supports = support_positions(*path, *frames, ground, spec.closed);
+  // The sample table: each pass's items in ride order, one after the other.
   std::vector<layout::TrackSample> samples;
+  auto append = [&](const std::vector<double>& positions, std::uint32_t& first,
+                    std::uint32_t& count) {
+    first = static_cast<std::uint32_t>(samples.size());
+    for (double s : positions) samples.push_back(sample_of(*path, frames->at(*path, s)));
+    count = static_cast<std::uint32_t>(positions.size());
+  };
   SampleRanges ranges;
-
-  // Rings: as far apart as the tolerance allows where the curve bends (a chord of length c
-  // on a circle of radius r strays c^2 / (8 r) from it), checked at both ends of the step.
-  std::vector<double> ring_s{0.0};
-  auto step_at = [&](double s) {
-    const double kappa = vks::curvature(path->at(path->parameter(std::min(s, length))));
-    const double step = kappa > 0.0 ? std::sqrt(8.0 * tolerance / kappa) : kMaxRingSpacing;
-    return std::clamp(step, kMinRingSpacing, kMaxRingSpacing);
-  };
-  while (ring_s.back() < length) {
-    const double s = ring_s.back();
-    double step = step_at(s);
-    step = std::min(step, step_at(s + step));
-    ring_s.push_back(s + step);
-  }
-  // End exactly at the end (on a loop the last ring meets the first), dropping a sliver.
-  ring_s.back() = length;
-  if (ring_s.size() > 2 &&
-      ring_s[ring_s.size() - 1] - ring_s[ring_s.size() - 2] < kMinRingSpacing) {
-    ring_s.erase(ring_s.end() - 2);
-  }
-  ranges.ring_first = 0;
-  for (double s : ring_s) samples.push_back(sample_of(*path, frames->at(*path, s)));
-  ranges.ring_count = static_cast<std::uint32_t>(ring_s.size());
-
-  // Ties at even arc-length spacing, a whole number of them, so a loop has no odd gap.
-  const auto ties = static_cast<std::uint32_t>(std::max(1.0, std::round(length / VKS_TIE_SPACING)));
-  ranges.tie_first = static_cast<std::uint32_t>(samples.size());
-  std::vector<double> tie_s;
-  for (std::uint32_t k = 0; k < ties; ++k) {
-    tie_s.push_back((k + 0.5) * length / ties);
-    samples.push_back(sample_of(*path, frames->at(*path, tie_s.back())));
-  }
-  ranges.tie_count = ties;
-
-  // Supports where the track is upright and well above the ground, and nothing of the track
-  // passes below (a support through the helix's lower turn would look wrong).
-  ranges.support_first = static_cast<std::uint32_t>(samples.size());
-  std::vector<double> support_s;
-  if (options_.supports) {
-    const auto candidates = static_cast<std::uint32_t>(std::floor(length / VKS_SUPPORT_SPACING));
-    for (std::uint32_t k = 0; k < candidates; ++k) {
-      const double s = (k + 0.5) * length / candidates;
-      const Frame f = frames->at(*path, s);
-      const Vec3 top = f.position - VKS_SPINE_DROP * f.normal;
-      if (f.normal.z < 0.6 || top.z - ground < 1.0) continue;
-      bool clear = true;
-      for (const Frame& other : frames->samples()) {
-        if (ride_distance(other.s, s, length, spec.closed) < 4.0) continue;
-        const double dx = other.position.x - top.x, dy = other.position.y - top.y;
-        if (dx * dx + dy * dy < 1.6 * 1.6 && other.position.z < top.z + 0.5) {
-          clear = false;
-          break;
-        }
-      }
-      if (clear) {
-        samples.push_back(sample_of(*path, f));
-        support_s.push_back(s);
-      }
-    }
-  }
-  ranges.support_count = static_cast<std::uint32_t>(samples.size()) - ranges.support_first;
-
-  // Chunks by arc length; each item goes to the chunk that holds its s (a ring's quads to the
-  // chunk of the ring they start from).
-  const auto chunk_count =
-      static_cast<std::size_t>(std::max(1.0, std::ceil(length / kChunkLength)));
-  std::vector<TrackChunk> chunks(chunk_count);
-  for (TrackChunk& c : chunks) {
-    c.lo = Vec3(INFINITY);
-    c.hi = Vec3(-INFINITY);
-  }
-  auto chunk_of = [&](double s) {
-    return std::min(chunk_count - 1,
-                    static_cast<std::size_t>(s / length * static_cast<double>(chunk_count)));
-  };
-  auto grow = [](TrackChunk& c, const Vec3& p, double margin) {
-    c.lo = glm::min(c.lo, p - margin);
-    c.hi = glm::max(c.hi, p + margin);
-  };
-  // Items arrive in increasing s, so each chunk's items are one contiguous range.
-  auto add = [](std::uint32_t& first, std::uint32_t& count, std::uint32_t item) {
-    if (count == 0) first = item;
-    ++count;
-  };
-  for (std::uint32_t i = 0; i + 1 < ring_s.size(); ++i) {
-    TrackChunk& c = chunks[chunk_of(ring_s[i])];
-    add(c.quad_first, c.quad_count, i);
-    grow(c, path->at(path->parameter(ring_s[i])).position, kChunkMargin);
-    grow(c, path->at(path->parameter(ring_s[i + 1])).position, kChunkMargin);
-  }
-  for (std::uint32_t k = 0; k < tie_s.size(); ++k) {
-    add(chunks[chunk_of(tie_s[k])].tie_first, chunks[chunk_of(tie_s[k])].tie_count, k);
-  }
-  for (std::uint32_t k = 0; k < support_s.size(); ++k) {
-    TrackChunk& c = chunks[chunk_of(support_s[k])];
-    add(c.support_first, c.support_count, k);
-    const Vec3 p = path->at(path->parameter(support_s[k])).position;
-    grow(c, Vec3(p.x, p.y, ground), VKS_SUPPORT_RADIUS + 0.1);
-  }
-  std::erase_if(chunks, [](const TrackChunk& c) {
-    return c.quad_count == 0 && c.tie_count == 0 && c.support_count == 0;
-  });
+  append(items.rings, ranges.ring_first, ranges.ring_count);
+  append(items.ties, ranges.tie_first, ranges.tie_count);
+  append(items.supports, ranges.support_first, ranges.support_count);
+  std::vector<TrackChunk> chunks = make_chunks(*path, items, ground);
 
   Vec3 lo(INFINITY), hi(-INFINITY);
   for (const Frame& f : frames->samples()) {
