@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "coaster_layout.h"
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/resident_curve.hpp"
@@ -18,6 +19,59 @@ namespace {
 
 std::uint32_t groups_for(std::uint32_t items) {
   return (items + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
+}
+
+// How much the three passes write.
+struct MeshSize {
+  std::uint64_t vertices = 0;
+  std::uint64_t indices = 0;
+  std::uint64_t ring_quads = 0;
+};
+
+// Throws std::length_error when the mesh would not fit the device's buffers or 32-bit indices.
+MeshSize mesh_size(const SampleRanges& r, const gpu::Context& context) {
+  MeshSize size;
+  size.vertices = std::uint64_t{r.ring_count} * VKS_TUBE_RING_VERTICES +
+                  std::uint64_t{r.tie_count} * VKS_TIE_VERTICES +
+                  std::uint64_t{r.support_count} * VKS_SUPPORT_VERTICES;
+  size.ring_quads = r.ring_count > 0 ? r.ring_count - 1 : 0;
+  size.indices = size.ring_quads * VKS_TUBE_RING_INDICES +
+                 std::uint64_t{r.tie_count} * VKS_TIE_INDICES +
+                 std::uint64_t{r.support_count} * VKS_SUPPORT_INDICES;
+  if (size.vertices * sizeof(layout::TrackVertex) > context.limits().maxStorageBufferRange ||
+      size.indices >= (std::uint64_t{1} << 32)) {
+    throw std::length_error(
+        "the track mesh would exceed the device's buffer limits; raise "
+        "--tolerance or ride a shorter track");
+  }
+  return size;
+}
+
+// One dispatch per pass (tubes, ties, supports) that has items, each writing its own range of
+// the vertex and index buffers from `tie_index` and `support_index` on.
+void dispatch_passes(VkCommandBuffer commands, const gpu::ComputePipeline& pipeline,
+                     VkDescriptorSet set, layout::TrackPush push, const SampleRanges& r,
+                     std::uint32_t tie_index, std::uint32_t support_index) {
+  struct Pass {
+    std::uint32_t pass, first_sample, count, first_vertex, first_index;
+  };
+  const std::uint32_t tie_vertex = r.ring_count * VKS_TUBE_RING_VERTICES;
+  const std::uint32_t support_vertex = tie_vertex + r.tie_count * VKS_TIE_VERTICES;
+  const std::array<Pass, 3> passes{
+      Pass{VKS_TRACK_PASS_TUBES, r.ring_first, r.ring_count, 0, 0},
+      Pass{VKS_TRACK_PASS_TIES, r.tie_first, r.tie_count, tie_vertex, tie_index},
+      Pass{VKS_TRACK_PASS_SUPPORTS, r.support_first, r.support_count, support_vertex,
+           support_index}};
+  for (const Pass& p : passes) {
+    if (p.count == 0) continue;
+    push.pass = p.pass;
+    push.first_sample = p.first_sample;
+    push.item_count = p.count;
+    push.first_vertex = p.first_vertex;
+    push.first_index = p.first_index;
+    pipeline.bind(commands, set, &push);
+    vkCmdDispatch(commands, groups_for(p.count), 1, 1);
+  }
 }
 
 }  // namespace
@@ -33,33 +87,21 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   }
   const CurveSpec& spec = scene.spec();
   const SampleRanges& r = scene.ranges();
-  const std::uint64_t vertices = std::uint64_t{r.ring_count} * VKS_TUBE_RING_VERTICES +
-                                 std::uint64_t{r.tie_count} * VKS_TIE_VERTICES +
-                                 std::uint64_t{r.support_count} * VKS_SUPPORT_VERTICES;
-  const std::uint64_t ring_quads = r.ring_count > 0 ? r.ring_count - 1 : 0;
-  const std::uint64_t indices = ring_quads * VKS_TUBE_RING_INDICES +
-                                std::uint64_t{r.tie_count} * VKS_TIE_INDICES +
-                                std::uint64_t{r.support_count} * VKS_SUPPORT_INDICES;
-  if (vertices * sizeof(layout::TrackVertex) > context_->limits().maxStorageBufferRange ||
-      indices >= (std::uint64_t{1} << 32)) {
-    throw std::length_error(
-        "the track mesh would exceed the device's buffer limits; raise "
-        "--tolerance or ride a shorter track");
-  }
+  const MeshSize size = mesh_size(r, *context_);
 
   const auto& table = scene.samples();
   const auto bytes = std::as_bytes(std::span(table));
   samples_ = gpu::upload_device_local(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   uploaded_bytes_ = bytes.size();
-  vertices_ = gpu::Buffer(*context_, vertices * sizeof(layout::TrackVertex),
+  vertices_ = gpu::Buffer(*context_, size.vertices * sizeof(layout::TrackVertex),
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                               VK_BUFFER_USAGE_TRANSFER_SRC_BIT,  // tests read it back
                           gpu::MemoryUse::DeviceLocal);
-  indices_ = gpu::Buffer(*context_, indices * sizeof(std::uint32_t),
+  indices_ = gpu::Buffer(*context_, size.indices * sizeof(std::uint32_t),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                          gpu::MemoryUse::DeviceLocal);
-  vertex_count_ = static_cast<std::uint32_t>(vertices);
-  index_count_ = static_cast<std::uint32_t>(indices);
+  vertex_count_ = static_cast<std::uint32_t>(size.vertices);
+  index_count_ = static_cast<std::uint32_t>(size.indices);
 
   // The curve, described exactly as the evaluator describes it (Evaluator::plan): B row by
   // row in float, rounded once from core's double matrix, and the gather rule.
@@ -69,7 +111,7 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   push.ring_count = r.ring_count;
   push.ground_z = static_cast<float>(scene.ground_z());
 
-  tie_index_base_ = static_cast<std::uint32_t>(ring_quads) * VKS_TUBE_RING_INDICES;
+  tie_index_base_ = static_cast<std::uint32_t>(size.ring_quads) * VKS_TUBE_RING_INDICES;
   support_index_base_ = tie_index_base_ + r.tie_count * VKS_TIE_INDICES;
 
   gpu::DescriptorPool descriptors(*context_, 2, 8);
@@ -79,36 +121,11 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
                                     : curve.points_buffer();
     const VkDescriptorSet set =
         descriptors.allocate(pipeline_, {source, samples_.get(), vertices_.get(), indices_.get()});
-    struct Pass {
-      std::uint32_t pass, first_sample, count, first_vertex, first_index;
-    };
-    const std::uint32_t tie_vertex = r.ring_count * VKS_TUBE_RING_VERTICES;
-    const std::uint32_t tie_index = tie_index_base_;
-    const std::uint32_t support_vertex = tie_vertex + r.tie_count * VKS_TIE_VERTICES;
-    const std::uint32_t support_index = support_index_base_;
-    const std::array<Pass, 3> passes{
-        Pass{VKS_TRACK_PASS_TUBES, r.ring_first, r.ring_count, 0, 0},
-        Pass{VKS_TRACK_PASS_TIES, r.tie_first, r.tie_count, tie_vertex, tie_index},
-        Pass{VKS_TRACK_PASS_SUPPORTS, r.support_first, r.support_count, support_vertex,
-             support_index}};
-    for (const Pass& p : passes) {
-      if (p.count == 0) continue;
-      push.pass = p.pass;
-      push.first_sample = p.first_sample;
-      push.item_count = p.count;
-      push.first_vertex = p.first_vertex;
-      push.first_index = p.first_index;
-      pipeline_.bind(commands, set, &push);
-      vkCmdDispatch(commands, groups_for(p.count), 1, 1);
-    }
+    dispatch_passes(commands, pipeline_, set, push, r, tie_index_base_, support_index_base_);
     // The passes write disjoint ranges: no barrier between them; one before the draws read.
-    VkMemoryBarrier barrier{};
-    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT;
-    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0, 1, &barrier, 0, nullptr, 0,
-                         nullptr);
+    gpu::memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                        VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT);
   });
 }
 
