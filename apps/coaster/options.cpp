@@ -22,42 +22,50 @@ std::string controls_text() {
          "                 the panel's sliders and switches work with the mouse\n";
 }
 
-std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_code) {
-  *exit_code = 0;
-  CoasterOptions options;
-  CLI::App app{
-      "vkspline_coaster: ride a spline track in real time (Vulkan).\n"
-      "With a display it opens a window; with none (no DISPLAY or WAYLAND_DISPLAY), or with\n"
-      "--headless, --record, --screenshot or --benchmark, it renders off screen."};
-  app.footer("\n" + controls_text() +
-             "\nExamples:\n"
-             "  vkspline_coaster                                  # the showcase ride\n"
-             "  vkspline_coaster --frames 90 --record out/frames  # 3 s of the ride as PNGs\n"
-             "  vkspline_coaster --benchmark 10                   # fps at 1280x720\n");
+namespace {
+
+// What CLI11 writes before it becomes CoasterOptions: text to check or map, and the options
+// whose presence matters.
+struct CommandLine {
   std::string track;
-  app.add_option("TRACK", track,
-                 "track file: .json, classic .sp, or a track list (default: tracks/showcase.json)");
   std::string basis;
-  app.add_option("--basis", basis, "ride the points as this basis: " + basis_name_list());
   double tension = 0.0;
-  auto* tension_opt =
-      app.add_option("--tension", tension, "Catmull-Rom tension s (default: the file's, else 0.5)");
+  CLI::Option* tension_opt = nullptr;
   bool closed = false, open = false;
-  auto* closed_opt = app.add_flag("--closed", closed, "ride the curve as a closed loop");
-  auto* open_opt = app.add_flag("--open", open, "ride the curve as an open track");
-  closed_opt->excludes(open_opt);
+  CLI::Option* closed_opt = nullptr;
+  CLI::Option* open_opt = nullptr;
+  std::string orientation = "level";
+  std::string speed = "physics";
+  bool no_supports = false;
+  std::uint32_t frames = 0;
+  CLI::Option* frames_opt = nullptr;
+  std::string camera = "ride";
+  std::uint32_t device = 0;
+  CLI::Option* device_opt = nullptr;
+  std::string vsync = "on";
+  std::vector<std::uint32_t> resize;
+};
+
+// The track, the curve and the ride.
+void add_ride_options(CLI::App& app, CoasterOptions& options, CommandLine& line) {
+  app.add_option("TRACK", line.track,
+                 "track file: .json, classic .sp, or a track list (default: tracks/showcase.json)");
+  app.add_option("--basis", line.basis, "ride the points as this basis: " + basis_name_list());
+  line.tension_opt = app.add_option("--tension", line.tension,
+                                    "Catmull-Rom tension s (default: the file's, else 0.5)");
+  line.closed_opt = app.add_flag("--closed", line.closed, "ride the curve as a closed loop");
+  line.open_opt = app.add_flag("--open", line.open, "ride the curve as an open track");
+  line.closed_opt->excludes(line.open_opt);
   app.add_option("--curve", options.scene.curve, "which curve of the track (0-based, default 0)");
   app.add_option("--scale", options.scene.scale,
                  "metres per track unit (default: 1, or larger for tracks under 20 m across)")
       ->check(CLI::NonNegativeNumber);
-  std::string orientation = "level";
-  app.add_option("--orientation", orientation,
+  app.add_option("--orientation", line.orientation,
                  "level (default): rotation-minimizing frame (double reflection) rolled back "
                  "to level on upright track; rmf: the pure rotation-minimizing frame; sloan: "
                  "Sloan's method")
       ->check(CLI::IsMember({"level", "rmf", "sloan"}));
-  std::string speed = "physics";
-  app.add_option("--speed", speed,
+  app.add_option("--speed", line.speed,
                  "physics: v = sqrt(v_min^2 + 2 g (h_max - h)); constant: --cruise-speed")
       ->check(CLI::IsMember({"physics", "constant"}));
   app.add_option("--min-speed", options.scene.ride.min_speed,
@@ -69,18 +77,20 @@ std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_cod
   app.add_option("--tolerance", options.scene.tolerance,
                  "largest gap between the rails' tubes and the curve, m (default 0.004)")
       ->check(CLI::PositiveNumber);
-  bool no_supports = false;
-  app.add_flag("--no-supports", no_supports, "leave out the supports");
+  app.add_flag("--no-supports", line.no_supports, "leave out the supports");
+}
+
+// Where the frames go: window or off screen, their size, the camera, the device.
+void add_output_options(CLI::App& app, CoasterOptions& options, CommandLine& line) {
   auto* headless_opt =
       app.add_flag("--headless", options.headless, "render off screen even with a display");
   app.add_flag("--window", options.window,
                "open a window (needs a display); with --frames N and --screenshot FILE it "
                "writes the window's last frame, panel included")
       ->excludes(headless_opt);
-  std::uint32_t frames = 0;
-  auto* frames_opt = app.add_option("--frames", frames,
-                                    "headless: frames to render (default 1); window: quit after N")
-                         ->check(CLI::PositiveNumber);
+  line.frames_opt = app.add_option("--frames", line.frames,
+                                   "headless: frames to render (default 1); window: quit after N")
+                        ->check(CLI::PositiveNumber);
   app.add_option("--record", options.record, "write the frames as DIR/000.png, 001.png, ...");
   app.add_option("--screenshot", options.screenshot, "write the last frame rendered as a PNG");
   app.add_option("--width", options.width, "frame width (default 1280)")
@@ -93,57 +103,79 @@ std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_cod
   app.add_option("--fps", options.fps, "ride time between recorded frames is 1/FPS s (default 30)")
       ->check(CLI::PositiveNumber);
   app.add_option("--start", options.start, "the car's starting position along the track, m");
-  std::string camera = "ride";
-  app.add_option("--camera", camera, "ride: sit in the car; orbit: look at the ride from outside")
+  app.add_option("--camera", line.camera,
+                 "ride: sit in the car; orbit: look at the ride from outside")
       ->check(CLI::IsMember({"ride", "orbit"}));
-  std::uint32_t device = 0;
-  auto* device_opt =
-      app.add_option("--device", device, "Vulkan device index (see `vkspline info`)");
+  line.device_opt =
+      app.add_option("--device", line.device, "Vulkan device index (see `vkspline info`)");
   app.add_flag("--validation", options.validation,
                "enable the Khronos validation layer with synchronization validation; exit 3 if it "
                "reports anything");
-  std::string vsync = "on";
-  app.add_option("--vsync", vsync, "window: wait for the display's refresh (on) or not (off)")
+  app.add_option("--vsync", line.vsync, "window: wait for the display's refresh (on) or not (off)")
       ->check(CLI::IsMember({"on", "off"}));
-
-  std::vector<std::uint32_t> resize;
-  app.add_option("--test-resize", resize,
+  app.add_option("--test-resize", line.resize,
                  "tests: resize the window to W H halfway through --frames")
       ->expected(2)
       ->group("");  // hidden from --help
+}
+
+// Moves the parsed text into `options`. False, having said why on stderr, for an unknown basis.
+bool apply(const CommandLine& line, CoasterOptions& options) {
+  options.scene.track = line.track.empty() ? default_track() : std::filesystem::path(line.track);
+  if (!line.basis.empty()) {
+    const auto parsed = parse_basis(line.basis);
+    if (!parsed) {
+      std::cerr << "vkspline_coaster: unknown basis '" << line.basis << "' (one of "
+                << basis_name_list() << ")\n";
+      return false;
+    }
+    options.scene.basis = *parsed;
+  }
+  if (*line.tension_opt) options.scene.tension = line.tension;
+  if (*line.closed_opt) options.scene.closed = true;
+  if (*line.open_opt) options.scene.closed = false;
+  options.scene.frame_method =
+      line.orientation == "sloan" ? FrameMethod::Sloan : FrameMethod::DoubleReflection;
+  if (line.orientation != "level") options.scene.level_length = 0.0;
+  options.scene.ride.model = line.speed == "constant" ? SpeedModel::Constant : SpeedModel::Physics;
+  options.scene.supports = !line.no_supports;
+  if (*line.frames_opt) options.frames = line.frames;
+  if (*line.device_opt) options.device = line.device;
+  options.camera = line.camera == "orbit" ? CameraMode::Orbit : CameraMode::Ride;
+  options.vsync = line.vsync == "on";
+  if (line.resize.size() == 2) {
+    options.test_resize_width = line.resize[0];
+    options.test_resize_height = line.resize[1];
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_code) {
+  *exit_code = 0;
+  CoasterOptions options;
+  CLI::App app{
+      "vkspline_coaster: ride a spline track in real time (Vulkan).\n"
+      "With a display it opens a window; with none (no DISPLAY or WAYLAND_DISPLAY), or with\n"
+      "--headless, --record, --screenshot or --benchmark, it renders off screen."};
+  app.footer("\n" + controls_text() +
+             "\nExamples:\n"
+             "  vkspline_coaster                                  # the showcase ride\n"
+             "  vkspline_coaster --frames 90 --record out/frames  # 3 s of the ride as PNGs\n"
+             "  vkspline_coaster --benchmark 10                   # fps at 1280x720\n");
+  CommandLine line;
+  add_ride_options(app, options, line);
+  add_output_options(app, options, line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     *exit_code = app.exit(error);
     return std::nullopt;
   }
-
-  options.scene.track = track.empty() ? default_track() : std::filesystem::path(track);
-  if (!basis.empty()) {
-    const auto parsed = parse_basis(basis);
-    if (!parsed) {
-      std::cerr << "vkspline_coaster: unknown basis '" << basis << "' (one of " << basis_name_list()
-                << ")\n";
-      *exit_code = 2;
-      return std::nullopt;
-    }
-    options.scene.basis = *parsed;
-  }
-  if (*tension_opt) options.scene.tension = tension;
-  if (*closed_opt) options.scene.closed = true;
-  if (*open_opt) options.scene.closed = false;
-  options.scene.frame_method =
-      orientation == "sloan" ? FrameMethod::Sloan : FrameMethod::DoubleReflection;
-  if (orientation != "level") options.scene.level_length = 0.0;
-  options.scene.ride.model = speed == "constant" ? SpeedModel::Constant : SpeedModel::Physics;
-  options.scene.supports = !no_supports;
-  if (*frames_opt) options.frames = frames;
-  if (*device_opt) options.device = device;
-  options.camera = camera == "orbit" ? CameraMode::Orbit : CameraMode::Ride;
-  options.vsync = vsync == "on";
-  if (resize.size() == 2) {
-    options.test_resize_width = resize[0];
-    options.test_resize_height = resize[1];
+  if (!apply(line, options)) {
+    *exit_code = 2;
+    return std::nullopt;
   }
   return options;
 }
