@@ -20,11 +20,8 @@ gpu::Evaluator& gpu_evaluator();
 // True after a successful start_gpu().
 bool gpu_started();
 
-inline double ns_of(const gpu::detail::DispatchTiming& t) {
-  return t.has_timestamps ? t.gpu_ns : t.wall_ns;
-}
-inline double ns_of(const gpu::detail::SubdivisionTiming& t) {
-  return t.has_timestamps ? t.gpu_ns : t.wall_ns;
+inline double ns_of(const gpu::detail::GpuTime& t) {
+  return t.ns();
 }
 
 double median(std::vector<double> values);

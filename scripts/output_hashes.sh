@@ -10,7 +10,8 @@
 #
 # One line per output: its SHA-256, then what produced it. The course tracks are read from
 # ../shared/tracks-usc beside the checkout (or $VKSPLINE_USC_TRACKS) when present. It takes a
-# few minutes on lavapipe; VKSPLINE_HASH_QUICK=1 leaves out the coaster and the closed readings.
+# few minutes on lavapipe; VKSPLINE_HASH_QUICK=1 leaves out the coaster and the closed readings,
+# VKSPLINE_HASH_PARTS="coaster" (or "cli") hashes only that part.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -22,9 +23,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 # Queues a command: NAME then the command. run_queue runs them all, $VKSPLINE_HASH_JOBS at a
-# time (default: the core count), each in its own folder; its standard output, standard error
-# (the folders' paths replaced), exit status and every file it wrote under OUT (its folder's
-# out/, passed as the literal word OUT) are hashed together, one line per command, in order.
+# time (default: the core count), each in its own folder; its standard output and standard
+# error (the folders' and binaries' paths replaced in both), exit status and every file it
+# wrote under OUT (its folder's out/, passed as the literal word OUT) are hashed together, one
+# line per command, in order.
 jobs=0
 record() {
   local name=$1
@@ -36,22 +38,24 @@ record() {
 run_one() {
   local job=$1 dir=$work/run$1
   mkdir -p "$dir/out"
-  local command
+  local command clean
   command=$(sed "s|OUT|$dir/out|g" "$work/job$job.cmd")
+  # The folders and the binaries' paths (help text names argv[0]) are the run's, not the output's.
+  clean="s|$dir|WORK|g; s|$work|WORK|g; s|$coaster|COASTER|g; s|$cli|VKSPLINE|g"
   eval "$command" >"$dir/stdout" 2>"$dir/stderr"
   local status=$?
   {
     echo "status $status"
-    cat "$dir/stdout"
+    sed "$clean" "$dir/stdout"
     echo "--- stderr"
-    sed "s|$dir|WORK|g; s|$work|WORK|g" "$dir/stderr"
+    sed "$clean" "$dir/stderr"
     (cd "$dir/out" && find . -type f | sort | while read -r f; do echo "--- $f"; cat "$f"; done)
   } | sha256sum | cut -c1-64 >"$work/job$job.hash"
   rm -rf "$dir"
 }
 run_queue() {
   export -f run_one
-  export work
+  export work cli coaster
   seq 0 $((jobs - 1)) | xargs -P "${VKSPLINE_HASH_JOBS:-$(nproc)}" -I{} bash -c 'run_one {}'
   for ((j = 0; j < jobs; j++)); do
     echo "$(cat "$work/job$j.hash")  $(cat "$work/job$j.name")"
@@ -80,6 +84,8 @@ done
 readings+=("--open" "--tension 0.3")
 [[ ${VKSPLINE_HASH_QUICK:-0} == 1 ]] || readings+=("--closed")
 
+parts=${VKSPLINE_HASH_PARTS:-cli coaster}
+[[ " $parts " == *" cli "* ]] || tracks=()
 for track in "${tracks[@]}"; do
   name=${track#"$usc"/}
   e=$(extent_of "$track")
@@ -110,6 +116,7 @@ for track in "${tracks[@]}"; do
 done
 
 # Refused inputs: the message and the status.
+if [[ " $parts " == *" cli "* ]]; then
 printf '3\n0 0 0\n1 0 0\n' >"$work/short.sp"
 printf '4\n0 0 0\n1 0 0\n2 x 0\n3 0 0\n' >"$work/token.sp"
 printf '{"format": "vkspline-track", "version": 1, "curves": [{"points": [[0,0,0]], "tensoin": 1}]}' \
@@ -125,8 +132,9 @@ record "refused tess recursive" "$cli" tessellate tracks/showcase.json --recursi
 record "refused too many vertices" "$cli" tessellate tracks/showcase.json --max-length 1e-7 --backend gpu
 record "help" "$cli" --help
 for command in sample tessellate check info; do record "help $command" "$cli" $command --help; done
+fi
 
-if [[ -x $coaster && ${VKSPLINE_HASH_QUICK:-0} != 1 ]]; then
+if [[ -x $coaster && ${VKSPLINE_HASH_QUICK:-0} != 1 && " $parts " == *" coaster "* ]]; then
   frames() { record "coaster $*" "$coaster" --headless --width 320 --height 180 --record OUT "$@"; }
   frames --frames 4
   frames --frames 3 --camera orbit

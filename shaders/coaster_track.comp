@@ -11,7 +11,7 @@
 //   ties      a crossbar between the rails and a post down to the spine, as two boxes;
 //   supports  a vertical cylinder from the spine down to the ground.
 // Runs once per track, basis, tension or tolerance: a few thousand items, so one item per
-// invocation (LAVAPIPE.md's per-invocation overhead does not matter at this size).
+// invocation (docs/LAVAPIPE.md's per-invocation overhead does not matter at this size).
 //
 // Triangles wind counter-clockwise seen from outside (right-handed world, z up).
 #extension GL_GOOGLE_include_directive : require

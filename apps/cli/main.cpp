@@ -9,7 +9,11 @@
 
 namespace {
 
-void add_curve_options(CLI::App& command, vks::cli::CurveOptions& options) {
+// A command that reads a track: its name and description, then the options that say how to
+// read the curves.
+CLI::App* add_curve_command(CLI::App& app, const std::string& name, const std::string& description,
+                            vks::cli::CurveOptions& options) {
+  CLI::App& command = *app.add_subcommand(name, description);
   command
       .add_option("track", options.track,
                   "Track file: a classic .sp spline, a classic track list (e.g. track.txt) "
@@ -27,14 +31,24 @@ void add_curve_options(CLI::App& command, vks::cli::CurveOptions& options) {
       ->excludes(closed);
   command.add_flag("--y-up", options.y_up,
                    "Classic files are y-up (the 2023 course starter); default z-up");
+  return &command;
+}
+
+// --device, --validation and --out of the commands that can run on the GPU.
+void add_device_and_output(CLI::App& command, int& device, const std::string& device_help,
+                           bool& validation, std::string& out) {
+  command.add_option("--device", device, device_help);
+  command.add_flag("--validation", validation,
+                   "GPU backend: enable the Khronos validation layer; any message fails");
+  command.add_option("--out,-o", out, "Output file (default: standard output)");
 }
 
 CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
-  CLI::App* command = app.add_subcommand(
-      "sample",
+  CLI::App* command = add_curve_command(
+      app, "sample",
       "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
-      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)");
-  add_curve_options(*command, sample.curve);
+      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)",
+      sample.curve);
   command
       ->add_option("--per-segment,-n", sample.per_segment,
                    "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
@@ -45,12 +59,10 @@ CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
       ->add_option("--backend", sample.backend,
                    "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
       ->capture_default_str();
-  command->add_option("--device", sample.device,
-                      "GPU backend: the Vulkan device index from 'vkspline info' (default: "
-                      "$VKSPLINE_DEVICE, else the first GPU)");
-  command->add_flag("--validation", sample.validation,
-                    "GPU backend: enable the Khronos validation layer; any message fails");
-  command->add_option("--out,-o", sample.out, "Output file (default: standard output)");
+  add_device_and_output(*command, sample.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info' (default: "
+                        "$VKSPLINE_DEVICE, else the first GPU)",
+                        sample.validation, sample.out);
   command
       ->add_option("--format", sample.format,
                    "csv, or bin: raw little-endian float32 x,y,z,dx,dy,dz per row, in the "
@@ -62,21 +74,21 @@ CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
 }
 
 CLI::App* add_check(CLI::App& app, vks::cli::CheckOptions& check) {
-  CLI::App* command = app.add_subcommand(
-      "check",
+  CLI::App* command = add_curve_command(
+      app, "check",
       "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
-      "joint, and a summary");
-  add_curve_options(*command, check.curve);
+      "joint, and a summary",
+      check.curve);
   command->add_flag("--joints", check.joints, "List every joint, not only notable ones");
   return command;
 }
 
 CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate) {
   CLI::App* command =
-      app.add_subcommand("tessellate",
-                         "Subdivide every curve adaptively into a polyline and write CSV rows "
-                         "curve,segment,u,x,y,z of its vertices in order");
-  add_curve_options(*command, tessellate.curve);
+      add_curve_command(app, "tessellate",
+                        "Subdivide every curve adaptively into a polyline and write CSV rows "
+                        "curve,segment,u,x,y,z of its vertices in order",
+                        tessellate.curve);
   auto* max_length = command->add_option(
       "--max-length", tessellate.max_length,
       "Guaranteed: every line at most L long (curve units), about arc length / L lines");
@@ -96,11 +108,9 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
                    "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
                    "tess (the hardware tessellator, captured)")
       ->capture_default_str();
-  command->add_option("--device", tessellate.device,
-                      "GPU backend: the Vulkan device index from 'vkspline info'");
-  command->add_flag("--validation", tessellate.validation,
-                    "GPU backend: enable the Khronos validation layer; any message fails");
-  command->add_option("--out,-o", tessellate.out, "Output file (default: standard output)");
+  add_device_and_output(*command, tessellate.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info'",
+                        tessellate.validation, tessellate.out);
   return command;
 }
 

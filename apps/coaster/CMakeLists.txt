@@ -52,7 +52,6 @@ if(coaster_window_found AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/window.cpp)
     glfw_window.cpp
     panel.cpp
     swapchain.cpp
-    sync.cpp
     window.cpp)
 else()
   set(coaster_window_found OFF)

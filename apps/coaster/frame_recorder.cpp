@@ -3,6 +3,7 @@
 #include <cstring>
 #include <utility>
 
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 #include "offscreen.hpp"
@@ -10,7 +11,6 @@
 #include "readback.hpp"
 #include "renderer.hpp"
 #include "swapchain.hpp"
-#include "sync.hpp"
 
 namespace vks::coaster {
 namespace {
@@ -19,9 +19,7 @@ gpu::UniqueCommandPool make_command_pool(const gpu::Context& context) {
   VkCommandPoolCreateInfo create{};
   create.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
   create.queueFamilyIndex = context.queue_family();
-  VkCommandPool pool = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateCommandPool(context.device(), &create, nullptr, &pool));
-  return {context.device(), pool};
+  return VKS_CREATE(gpu::UniqueCommandPool, vkCreateCommandPool, context.device(), create);
 }
 
 VkCommandBuffer allocate_commands(VkDevice device, VkCommandPool pool) {
@@ -46,8 +44,8 @@ FrameRecorder::FrameRecorder(gpu::Context& context, std::uint32_t image_count)
   for (Slot& slot : slots_) {
     slot.pool = make_command_pool(context);
     slot.commands = allocate_commands(context.device(), slot.pool.get());
-    slot.done = make_fence(context.device(), true);
-    slot.acquired = make_semaphore(context.device());
+    slot.done = gpu::make_fence(context.device(), true);
+    slot.acquired = gpu::make_semaphore(context.device());
   }
 }
 

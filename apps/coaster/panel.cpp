@@ -26,20 +26,8 @@ void check_imgui_vk(VkResult result) {
     gpu::throw_vulkan_error(result, "ImGui Vulkan backend", __FILE__, __LINE__);
 }
 
-// Room for ImGui's font texture and a few more images.
-gpu::UniqueDescriptorPool make_imgui_pool(VkDevice device) {
-  const std::array<VkDescriptorPoolSize, 1> sizes{
-      VkDescriptorPoolSize{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16}};
-  VkDescriptorPoolCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-  create.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-  create.maxSets = 16;
-  create.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
-  create.pPoolSizes = sizes.data();
-  VkDescriptorPool pool = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorPool(device, &create, nullptr, &pool));
-  return {device, pool};
-}
+// Room for ImGui's font texture and a few more images; ImGui frees its own sets.
+constexpr VkDescriptorPoolSize kImguiPoolSize{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
 
 // The bases a curve of n points can be ridden as.
 std::vector<BasisType> usable_bases(std::size_t n, bool closed) {
@@ -153,7 +141,8 @@ Panel::RendererBackend::~RendererBackend() {
 }
 
 Panel::Panel(const GlfwWindow& window, gpu::Context& context, const Swapchain& swapchain)
-    : pool_(make_imgui_pool(context.device())),
+    : pool_(context, kImguiPoolSize.descriptorCount, std::span(&kImguiPoolSize, 1),
+            VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT),
       platform_(window.get()),
       renderer_(context, swapchain, pool_.get()) {
   context.submit_and_wait(

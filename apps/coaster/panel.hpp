@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "gpu/pipeline.hpp"
 #include "gpu/unique.hpp"
 
 struct GLFWwindow;
@@ -78,7 +79,7 @@ class Panel {
     RendererBackend& operator=(const RendererBackend&) = delete;
   };
 
-  gpu::UniqueDescriptorPool pool_;  // the font texture's descriptor set
+  gpu::DescriptorPool pool_;  // the font texture's descriptor set
   ImGuiState state_;
   PlatformBackend platform_;
   RendererBackend renderer_;

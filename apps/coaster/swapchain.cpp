@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <utility>
 
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/error.hpp"
 #include "renderer.hpp"
-#include "sync.hpp"
 
 namespace vks::coaster {
 namespace {
@@ -120,9 +120,8 @@ void Swapchain::create(VkExtent2D framebuffer) {
   create.presentMode = mode_;
   create.clipped = VK_TRUE;
   create.oldSwapchain = swapchain_.get();
-  VkSwapchainKHR created = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateSwapchainKHR(context_->device(), &create, nullptr, &created));
-  UniqueSwapchain next(context_->device(), created);
+  UniqueSwapchain next =
+      VKS_CREATE(UniqueSwapchain, vkCreateSwapchainKHR, context_->device(), create);
   // What the old swapchain's images needed goes before the old swapchain itself.
   rendered_.clear();
   framebuffers_.clear();
@@ -146,7 +145,7 @@ void Swapchain::create_image_targets() {
         gpu::make_image_view(device, image, format_.format, VK_IMAGE_ASPECT_COLOR_BIT));
     framebuffers_.push_back(gpu::make_framebuffer(device, render_pass_.get(),
                                                   {views_.back().get(), depth_.view()}, extent_));
-    rendered_.push_back(make_semaphore(device));
+    rendered_.push_back(gpu::make_semaphore(device));
   }
 }
 

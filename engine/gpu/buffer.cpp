@@ -16,15 +16,10 @@ Buffer::Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, Me
   create.size = size;
   create.usage = usage;
   create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  VkBuffer buffer = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateBuffer(device_, &create, nullptr, &buffer));
-  buffer_ = UniqueBuffer(device_, buffer);
+  buffer_ = VKS_CREATE(UniqueBuffer, vkCreateBuffer, device_, create);
 
-  VkMemoryRequirements requirements{};
-  vkGetBufferMemoryRequirements(device_, buffer, &requirements);
   VkMemoryPropertyFlags flags = 0;
-  memory_ = allocate_memory(context, requirements, use, &flags);
-  VKS_CHECK(vkBindBufferMemory(device_, buffer, memory_.get(), 0));
+  memory_ = bind_own_memory(context, buffer_.get(), use, &flags);
   coherent_ = (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
   if (use != MemoryUse::DeviceLocal) {
     void* mapped = nullptr;
@@ -68,13 +63,8 @@ Buffer upload_device_local(Context& context, std::span<const std::byte> bytes,
     context.submit_and_wait([&](VkCommandBuffer commands) {
       const VkBufferCopy copy{0, offset, piece};
       vkCmdCopyBuffer(commands, staging.get(), device.get(), 1, &copy);
-      VkMemoryBarrier barrier{};
-      barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-      barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-      barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0,
-                           nullptr);
+      memory_barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
     });
     context.count_upload(piece);
   }

@@ -9,6 +9,19 @@
 
 namespace vks::gpu {
 
+UniqueFence make_fence(VkDevice device, bool signalled) {
+  VkFenceCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+  create.flags = signalled ? VkFenceCreateFlags{VK_FENCE_CREATE_SIGNALED_BIT} : 0;
+  return VKS_CREATE(UniqueFence, vkCreateFence, device, create);
+}
+
+UniqueSemaphore make_semaphore(VkDevice device) {
+  VkSemaphoreCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+  return VKS_CREATE(UniqueSemaphore, vkCreateSemaphore, device, create);
+}
+
 CommandBuffer::CommandBuffer(Context& context) : context_(&context) {
   VkCommandBufferAllocateInfo allocate{};
   allocate.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
@@ -16,15 +29,12 @@ CommandBuffer::CommandBuffer(Context& context) : context_(&context) {
   allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   allocate.commandBufferCount = 1;
   VKS_CHECK(vkAllocateCommandBuffers(context.device(), &allocate, &buffer_));
-  VkFenceCreateInfo fence{};
-  fence.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-  VkFence handle = VK_NULL_HANDLE;
-  const VkResult result = vkCreateFence(context.device(), &fence, nullptr, &handle);
-  if (result != VK_SUCCESS) {
+  try {
+    fence_ = make_fence(context.device());
+  } catch (...) {
     vkFreeCommandBuffers(context.device(), context.command_pool(), 1, &buffer_);
-    throw_vulkan_error(result, "vkCreateFence", __FILE__, __LINE__);
+    throw;
   }
-  fence_ = UniqueFence(context.device(), handle);
 }
 
 CommandBuffer::CommandBuffer(CommandBuffer&& other) noexcept

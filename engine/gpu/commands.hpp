@@ -35,6 +35,11 @@ class CommandBuffer {
   bool pending_ = false;
 };
 
+// A fence (`signalled`: created signalled, so that the first wait for it returns at once) and
+// a binary semaphore. Throw VulkanError when the device cannot create them.
+UniqueFence make_fence(VkDevice device, bool signalled = false);
+UniqueSemaphore make_semaphore(VkDevice device);
+
 // One global memory barrier: `src_access` writes of `src_stage` before `dst_access` of
 // `dst_stage`.
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,

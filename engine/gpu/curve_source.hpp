@@ -19,6 +19,9 @@ namespace vks::gpu {
 class Context;
 class ResidentCurve;
 class ResidentPieces;
+namespace detail {
+struct TimingAccess;  // the benchmarks' timing hooks (gpu/detail/timing.hpp): passes befriend it
+}  // namespace detail
 
 class CurveSource {
  public:

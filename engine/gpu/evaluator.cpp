@@ -216,9 +216,10 @@ DispatchTiming TimingAccess::time_sampling(Evaluator& evaluator, const CurveSour
       descriptors.allocate(pipeline, {{VKS_EVALUATE_BINDING_SOURCE, gather.buffer()},
                                       {VKS_EVALUATE_BINDING_SAMPLES, output.get()}});
   const Timestamps timestamps(context, 2);
-  DispatchTiming best{.samples = p.grid.row_count(),
-                      .dispatches = static_cast<std::uint32_t>(p.chunk_count()),
-                      .has_timestamps = timestamps.enabled()};
+  DispatchTiming best;
+  best.samples = p.grid.row_count();
+  best.dispatches = static_cast<std::uint32_t>(p.chunk_count());
+  best.has_timestamps = timestamps.enabled();
   CommandBuffer commands(context);
   for (int rep = 0; rep < std::max(repetitions, 1); ++rep) {
     commands.begin();

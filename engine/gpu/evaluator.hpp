@@ -17,9 +17,6 @@ namespace vks::gpu {
 
 class ComputePipeline;
 class Context;
-namespace detail {
-struct TimingAccess;  // the benchmarks' timing hooks (gpu/detail/timing.hpp)
-}  // namespace detail
 
 // One output row: position p(u) and first derivative dp/du, float32 (24 bytes).
 using GpuSample = layout::GpuSample;

@@ -27,15 +27,10 @@ Image::Image(Context& context, VkExtent2D extent, VkFormat format, VkImageUsageF
   create.usage = usage;
   create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   create.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage image = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateImage(device, &create, nullptr, &image));
-  image_ = UniqueImage(device, image);
+  image_ = VKS_CREATE(UniqueImage, vkCreateImage, device, create);
 
-  VkMemoryRequirements requirements{};
-  vkGetImageMemoryRequirements(device, image, &requirements);
-  memory_ = allocate_memory(context, requirements, MemoryUse::DeviceLocal, nullptr);
-  VKS_CHECK(vkBindImageMemory(device, image, memory_.get(), 0));
-  view_ = make_image_view(device, image, format, aspect);
+  memory_ = bind_own_memory(context, image_.get(), MemoryUse::DeviceLocal);
+  view_ = make_image_view(device, image_.get(), format, aspect);
 }
 
 UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,
@@ -46,34 +41,38 @@ UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,
   create.viewType = VK_IMAGE_VIEW_TYPE_2D;
   create.format = format;
   create.subresourceRange = {aspect, 0, 1, 0, 1};
-  VkImageView view = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateImageView(device, &create, nullptr, &view));
-  return UniqueImageView(device, view);
+  return VKS_CREATE(UniqueImageView, vkCreateImageView, device, create);
 }
+
+namespace {
+
+VkAttachmentDescription cleared_attachment(VkFormat format, VkAttachmentStoreOp store,
+                                           VkImageLayout final_layout) {
+  VkAttachmentDescription out{};
+  out.format = format;
+  out.samples = VK_SAMPLE_COUNT_1_BIT;
+  out.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  out.storeOp = store;
+  out.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  out.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  out.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  out.finalLayout = final_layout;
+  return out;
+}
+
+}  // namespace
 
 UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format, VkFormat depth_format,
                                   ColorDestination destination) {
   const bool readback = destination == ColorDestination::Readback;
-  std::array<VkAttachmentDescription, 2> attachments{};
-  VkAttachmentDescription& color = attachments[0];
-  color.format = color_format;
-  color.samples = VK_SAMPLE_COUNT_1_BIT;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  color.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  color.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;  // every pixel is redrawn: no need to keep
-  color.finalLayout =
-      readback ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  VkAttachmentDescription& depth = attachments[1];
-  depth.format = depth_format;
-  depth.samples = VK_SAMPLE_COUNT_1_BIT;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  depth.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  depth.finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  // Both cleared from an undefined layout (every pixel is redrawn: no need to keep); colour
+  // stored for the copy or the presentation, depth discarded.
+  const std::array<VkAttachmentDescription, 2> attachments{
+      cleared_attachment(
+          color_format, VK_ATTACHMENT_STORE_OP_STORE,
+          readback ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : VK_IMAGE_LAYOUT_PRESENT_SRC_KHR),
+      cleared_attachment(depth_format, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                         VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL)};
 
   const VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
@@ -121,9 +120,7 @@ UniqueRenderPass make_render_pass(VkDevice device, VkFormat color_format, VkForm
   create.pSubpasses = &subpass;
   create.dependencyCount = static_cast<std::uint32_t>(dependencies.size());
   create.pDependencies = dependencies.data();
-  VkRenderPass pass = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
-  return UniqueRenderPass(device, pass);
+  return VKS_CREATE(UniqueRenderPass, vkCreateRenderPass, device, create);
 }
 
 UniqueRenderPass make_attachmentless_render_pass(VkDevice device) {
@@ -133,9 +130,7 @@ UniqueRenderPass make_attachmentless_render_pass(VkDevice device) {
   create.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
   create.subpassCount = 1;
   create.pSubpasses = &subpass;
-  VkRenderPass pass = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateRenderPass(device, &create, nullptr, &pass));
-  return UniqueRenderPass(device, pass);
+  return VKS_CREATE(UniqueRenderPass, vkCreateRenderPass, device, create);
 }
 
 UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass,
@@ -149,9 +144,7 @@ UniqueFramebuffer make_framebuffer(VkDevice device, VkRenderPass render_pass,
   create.width = extent.width;
   create.height = extent.height;
   create.layers = 1;
-  VkFramebuffer framebuffer = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateFramebuffer(device, &create, nullptr, &framebuffer));
-  return UniqueFramebuffer(device, framebuffer);
+  return VKS_CREATE(UniqueFramebuffer, vkCreateFramebuffer, device, create);
 }
 
 void begin_render_pass(VkCommandBuffer commands, VkRenderPass render_pass,
@@ -173,44 +166,6 @@ void set_viewport(VkCommandBuffer commands, VkExtent2D extent) {
   const VkRect2D scissor{{0, 0}, extent};
   vkCmdSetViewport(commands, 0, 1, &viewport);
   vkCmdSetScissor(commands, 0, 1, &scissor);
-}
-
-UniqueShaderModule make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv) {
-  VkShaderModuleCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  create.codeSize = spirv.size_bytes();
-  create.pCode = spirv.data();
-  VkShaderModule module = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateShaderModule(device, &create, nullptr, &module));
-  return UniqueShaderModule(device, module);
-}
-
-UniqueDescriptorSetLayout make_set_layout(VkDevice device, VkDescriptorType type,
-                                          std::uint32_t count, VkShaderStageFlags stages) {
-  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
-  for (std::uint32_t b = 0; b < count; ++b) {
-    bindings[b].binding = b;
-    bindings[b].descriptorType = type;
-    bindings[b].descriptorCount = 1;
-    bindings[b].stageFlags = stages;
-  }
-  VkDescriptorSetLayoutCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  create.bindingCount = count;
-  create.pBindings = bindings.data();
-  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorSetLayout(device, &create, nullptr, &layout));
-  return UniqueDescriptorSetLayout(device, layout);
-}
-
-UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout set_layout) {
-  VkPipelineLayoutCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  create.setLayoutCount = 1;
-  create.pSetLayouts = &set_layout;
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreatePipelineLayout(device, &create, nullptr, &layout));
-  return UniquePipelineLayout(device, layout);
 }
 
 namespace {

@@ -1,7 +1,7 @@
-// The graphics side of the backend, beside pipeline.hpp's compute pipelines: images with
-// their memory and view, single-subpass render passes and their framebuffers, shader
-// modules, layouts, and graphics pipelines (vertex input or tessellated patches), with the
-// move-only handles for them (unique.hpp's template, more kinds).
+// The graphics side of the backend, beside pipeline.hpp's compute pipelines (and the shader
+// modules and layouts both use): images with their memory and view, single-subpass render
+// passes and their framebuffers, and graphics pipelines (vertex input or tessellated patches), with
+// the move-only handles for them (unique.hpp's template, more kinds).
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <span>
 
+#include "gpu/pipeline.hpp"
 #include "gpu/unique.hpp"
 
 namespace vks::gpu {
@@ -20,7 +21,6 @@ using UniqueImage = UniqueHandle<VkImage, vkDestroyImage>;
 using UniqueImageView = UniqueHandle<VkImageView, vkDestroyImageView>;
 using UniqueRenderPass = UniqueHandle<VkRenderPass, vkDestroyRenderPass>;
 using UniqueFramebuffer = UniqueHandle<VkFramebuffer, vkDestroyFramebuffer>;
-using UniqueSemaphore = UniqueHandle<VkSemaphore, vkDestroySemaphore>;
 
 // A 2-D image (one mip level, one layer, optimal tiling) with its own device-local memory
 // and one view of all of it.
@@ -80,16 +80,6 @@ void begin_render_pass(VkCommandBuffer commands, VkRenderPass render_pass,
 
 // Sets the dynamic viewport (depth 0..1) and scissor to the whole of `extent`.
 void set_viewport(VkCommandBuffer commands, VkExtent2D extent);
-
-UniqueShaderModule make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv);
-
-// A descriptor set layout of `count` descriptors of `type`, one at each binding 0..count-1,
-// that `stages` see.
-UniqueDescriptorSetLayout make_set_layout(VkDevice device, VkDescriptorType type,
-                                          std::uint32_t count, VkShaderStageFlags stages);
-
-// A pipeline layout of the one set `set_layout` and no push constants.
-UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout set_layout);
 
 struct GraphicsPipelineSpec {
   std::span<const std::uint32_t> vertex_spirv;

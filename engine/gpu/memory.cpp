@@ -83,4 +83,22 @@ UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requi
   return UniqueMemory(context.device(), memory);
 }
 
+UniqueMemory bind_own_memory(Context& context, VkBuffer buffer, MemoryUse use,
+                             VkMemoryPropertyFlags* flags_out) {
+  VkMemoryRequirements requirements{};
+  vkGetBufferMemoryRequirements(context.device(), buffer, &requirements);
+  UniqueMemory memory = allocate_memory(context, requirements, use, flags_out);
+  VKS_CHECK(vkBindBufferMemory(context.device(), buffer, memory.get(), 0));
+  return memory;
+}
+
+UniqueMemory bind_own_memory(Context& context, VkImage image, MemoryUse use,
+                             VkMemoryPropertyFlags* flags_out) {
+  VkMemoryRequirements requirements{};
+  vkGetImageMemoryRequirements(context.device(), image, &requirements);
+  UniqueMemory memory = allocate_memory(context, requirements, use, flags_out);
+  VKS_CHECK(vkBindImageMemory(context.device(), image, memory.get(), 0));
+  return memory;
+}
+
 }  // namespace vks::gpu

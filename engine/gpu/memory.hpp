@@ -31,4 +31,11 @@ MemoryTypeChoice choose_memory_type(const VkPhysicalDeviceMemoryProperties& memo
 UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requirements,
                              MemoryUse use, VkMemoryPropertyFlags* flags_out);
 
+// Memory of its own for `buffer` or `image`, bound at offset 0; `flags_out` (optional) gets
+// the chosen type's property flags.
+UniqueMemory bind_own_memory(Context& context, VkBuffer buffer, MemoryUse use,
+                             VkMemoryPropertyFlags* flags_out = nullptr);
+UniqueMemory bind_own_memory(Context& context, VkImage image, MemoryUse use,
+                             VkMemoryPropertyFlags* flags_out = nullptr);
+
 }  // namespace vks::gpu

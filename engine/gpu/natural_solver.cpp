@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/resident_curve.hpp"
 #include "gpu/shader_binaries.hpp"
@@ -84,13 +85,8 @@ VkBuffer NaturalSolver::prepare(VkCommandBuffer commands, const ResidentCurve& c
   vkCmdDispatch(commands, groups, 1, 1);
 
   // The evaluate dispatches read the tangents: make the solve's writes visible to them.
-  VkMemoryBarrier barrier{};
-  barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
-  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-  vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &barrier, 0, nullptr, 0,
-                       nullptr);
+  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   cache.closed = closed;  // the caller submits and waits before anyone reads the cache
   return cache.source.get();
 }

@@ -11,45 +11,53 @@
 
 namespace vks::gpu {
 
+UniqueShaderModule make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv) {
+  VkShaderModuleCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  create.codeSize = spirv.size_bytes();
+  create.pCode = spirv.data();
+  return VKS_CREATE(UniqueShaderModule, vkCreateShaderModule, device, create);
+}
+
+UniqueDescriptorSetLayout make_set_layout(VkDevice device, VkDescriptorType type,
+                                          std::uint32_t count, VkShaderStageFlags stages) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(count);
+  for (std::uint32_t b = 0; b < count; ++b) {
+    bindings[b].binding = b;
+    bindings[b].descriptorType = type;
+    bindings[b].descriptorCount = 1;
+    bindings[b].stageFlags = stages;
+  }
+  VkDescriptorSetLayoutCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  create.bindingCount = count;
+  create.pBindings = bindings.data();
+  return VKS_CREATE(UniqueDescriptorSetLayout, vkCreateDescriptorSetLayout, device, create);
+}
+
+UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout set_layout,
+                                          VkShaderStageFlags push_stages,
+                                          std::uint32_t push_bytes) {
+  const VkPushConstantRange range{push_stages, 0, push_bytes};
+  VkPipelineLayoutCreateInfo create{};
+  create.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  create.setLayoutCount = 1;
+  create.pSetLayouts = &set_layout;
+  create.pushConstantRangeCount = push_bytes > 0 ? 1 : 0;
+  create.pPushConstantRanges = &range;
+  return VKS_CREATE(UniquePipelineLayout, vkCreatePipelineLayout, device, create);
+}
+
 ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t> spirv,
                                  std::uint32_t binding_count, std::uint32_t push_constant_bytes,
                                  std::span<const std::uint32_t> specialization)
     : binding_count_(binding_count), push_bytes_(push_constant_bytes) {
   const VkDevice device = context.device();
-
-  std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
-  for (std::uint32_t i = 0; i < binding_count; ++i) {
-    bindings[i].binding = i;
-    bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    bindings[i].descriptorCount = 1;
-    bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-  }
-  VkDescriptorSetLayoutCreateInfo set{};
-  set.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-  set.bindingCount = binding_count;
-  set.pBindings = bindings.data();
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorSetLayout(device, &set, nullptr, &set_layout));
-  set_layout_ = UniqueDescriptorSetLayout(device, set_layout);
-
-  const VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_constant_bytes};
-  VkPipelineLayoutCreateInfo layout{};
-  layout.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  layout.setLayoutCount = 1;
-  layout.pSetLayouts = &set_layout;
-  layout.pushConstantRangeCount = push_constant_bytes > 0 ? 1 : 0;
-  layout.pPushConstantRanges = &range;
-  VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreatePipelineLayout(device, &layout, nullptr, &pipeline_layout));
-  layout_ = UniquePipelineLayout(device, pipeline_layout);
-
-  VkShaderModuleCreateInfo module{};
-  module.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-  module.codeSize = spirv.size_bytes();
-  module.pCode = spirv.data();
-  VkShaderModule shader = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateShaderModule(device, &module, nullptr, &shader));
-  const UniqueShaderModule shader_owner(device, shader);  // only needed until the pipeline exists
+  set_layout_ = make_set_layout(device, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count,
+                                VK_SHADER_STAGE_COMPUTE_BIT);
+  layout_ = make_pipeline_layout(device, set_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT,
+                                 push_constant_bytes);
+  const UniqueShaderModule shader = make_shader_module(device, spirv);  // until the pipeline exists
 
   std::vector<VkSpecializationMapEntry> entries(specialization.size());
   for (std::uint32_t i = 0; i < entries.size(); ++i) {
@@ -65,10 +73,10 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const std::uint32_t
   create.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
   create.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   create.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  create.stage.module = shader;
+  create.stage.module = shader.get();
   create.stage.pName = "main";
   create.stage.pSpecializationInfo = specialization.empty() ? nullptr : &spec;
-  create.layout = pipeline_layout;
+  create.layout = layout_.get();
   VkPipeline pipeline = VK_NULL_HANDLE;
   VKS_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &create, nullptr, &pipeline));
   pipeline_ = UniquePipeline(device, pipeline);
@@ -98,9 +106,7 @@ DescriptorPool::DescriptorPool(Context& context, std::uint32_t max_sets,
   create.maxSets = max_sets;
   create.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
   create.pPoolSizes = sizes.data();
-  VkDescriptorPool pool = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateDescriptorPool(device_, &create, nullptr, &pool));
-  pool_ = UniqueDescriptorPool(device_, pool);
+  pool_ = VKS_CREATE(UniqueDescriptorPool, vkCreateDescriptorPool, device_, create);
 }
 
 namespace {

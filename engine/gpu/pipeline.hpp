@@ -15,6 +15,19 @@ namespace vks::gpu {
 
 class Context;
 
+UniqueShaderModule make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv);
+
+// A descriptor set layout of `count` descriptors of `type`, one at each binding 0..count-1,
+// that `stages` see.
+UniqueDescriptorSetLayout make_set_layout(VkDevice device, VkDescriptorType type,
+                                          std::uint32_t count, VkShaderStageFlags stages);
+
+// A pipeline layout of the one set `set_layout` and, with push_bytes > 0, one push-constant
+// block of that size that `push_stages` see.
+UniquePipelineLayout make_pipeline_layout(VkDevice device, VkDescriptorSetLayout set_layout,
+                                          VkShaderStageFlags push_stages = 0,
+                                          std::uint32_t push_bytes = 0);
+
 class ComputePipeline {
  public:
   // `specialization` gives the values of constant_id 0, 1, ... (32-bit each).

@@ -274,11 +274,11 @@ SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const C
     const double wall =
         std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
     if (rep == 0 || (submitter.timed() ? submitter.gpu_ns() < best.gpu_ns : wall < best.wall_ns)) {
-      best = {.gpu_ns = submitter.gpu_ns(),
-              .wall_ns = wall,
-              .vertices = total,
-              .submissions = submitter.submissions(),
-              .has_timestamps = submitter.timed()};
+      best.gpu_ns = submitter.gpu_ns();
+      best.wall_ns = wall;
+      best.has_timestamps = submitter.timed();
+      best.vertices = total;
+      best.submissions = submitter.submissions();
     }
   }
   return best;

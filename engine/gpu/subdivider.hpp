@@ -22,9 +22,6 @@ namespace vks::gpu {
 
 class Context;
 class SubdivisionPipelines;
-namespace detail {
-struct TimingAccess;  // the benchmarks' timing hooks (gpu/detail/timing.hpp)
-}  // namespace detail
 
 // One output vertex: segment, u (float32) and p(u) (float32), 20 bytes.
 using GpuVertex = layout::GpuVertex;

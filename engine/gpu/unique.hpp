@@ -5,6 +5,8 @@
 
 #include <utility>
 
+#include "gpu/error.hpp"
+
 namespace vks::gpu {
 
 // A handle created from a VkDevice and destroyed by Destroy(device, handle, nullptr): buffers,
@@ -50,5 +52,25 @@ using UniquePipeline = UniqueHandle<VkPipeline, vkDestroyPipeline>;
 using UniqueCommandPool = UniqueHandle<VkCommandPool, vkDestroyCommandPool>;
 using UniqueFence = UniqueHandle<VkFence, vkDestroyFence>;
 using UniqueQueryPool = UniqueHandle<VkQueryPool, vkDestroyQueryPool>;
+using UniqueSemaphore = UniqueHandle<VkSemaphore, vkDestroySemaphore>;
+
+// Creates a device object with `create` (vkCreateBuffer, vkCreateFence, ...) from `info` and
+// owns it; a failure throws VulkanError naming `call` and where the creation was asked for.
+// VKS_CREATE fills those in.
+template <typename Unique, typename Info, typename Handle>
+Unique create_owned(VkDevice device,
+                    VkResult (*create)(VkDevice, const Info*, const VkAllocationCallbacks*,
+                                       Handle*),
+                    const Info& info, const char* call, const char* file, int line) {
+  Handle handle = VK_NULL_HANDLE;
+  const VkResult result = create(device, &info, nullptr, &handle);
+  if (result != VK_SUCCESS) throw_vulkan_error(result, call, file, line);
+  return Unique(device, handle);
+}
 
 }  // namespace vks::gpu
+
+// VKS_CREATE(UniqueFence, vkCreateFence, device, create_info): the owned object, or a
+// VulkanError naming the create call, this file and line.
+#define VKS_CREATE(Unique, create, device, info) \
+  ::vks::gpu::create_owned<Unique>(device, create, info, #create, __FILE__, __LINE__)

@@ -17,15 +17,10 @@
 #ifndef VKSPLINE_COASTER_LAYOUT_H
 #define VKSPLINE_COASTER_LAYOUT_H
 
+#include "glsl_types.h"
 #ifdef __cplusplus
-#include <cstdint>
-#include <glm/mat4x4.hpp>
-#include <glm/vec4.hpp>
 namespace vks::coaster::layout {
-using uint = std::uint32_t;
-using uvec4 = glm::uvec4;
-using vec4 = glm::vec4;
-using mat4 = glm::mat4;
+using namespace vks::glsl;  // uint, uvec4, vec4, mat4 as GLSL names them
 #endif
 
 // ---- The track's shape, in metres, in the rider's frame (B to the right, N up) ----

@@ -16,19 +16,16 @@
 //                    Rows are segment-major: sample j of segment k is row k*N + j at
 //                    u = j/N; an open curve adds one last row, segment S-1 at u = 1.
 //
-// C++ sees the structs with GLM types; GLSL sees them as written. Sizes and offsets are
-// checked by static_asserts in engine/gpu/shader_binaries.cpp.
+// C++ sees the structs with GLM types (glsl_types.h); GLSL sees them as written. Sizes and
+// offsets are checked by static_asserts beside the code that fills each struct
+// (engine/gpu/shader_binaries.cpp, subdivider.cpp, tessellator.cpp).
 #ifndef VKSPLINE_SPLINE_LAYOUT_H
 #define VKSPLINE_SPLINE_LAYOUT_H
 
+#include "glsl_types.h"
 #ifdef __cplusplus
-#include <cstdint>
-#include <glm/mat4x4.hpp>
-#include <glm/vec4.hpp>
 namespace vks::gpu::layout {
-using uint = std::uint32_t;
-using uvec4 = glm::uvec4;
-using vec4 = glm::vec4;
+using namespace vks::glsl;  // uint, uvec4, vec4, mat4 as GLSL names them
 #endif
 
 // Invocations per workgroup of every spline pass (a multiple of lavapipe's 8 lanes and of
@@ -37,11 +34,8 @@ using vec4 = glm::vec4;
 
 // evaluate.comp / write_only.comp: each invocation produces a run of this many consecutive
 // samples of one segment (specialization constant VKS_SPEC_SAMPLES_PER_INVOCATION; set by
-// EvaluatorOptions::samples_per_invocation). On lavapipe the per-invocation overhead
-// dominates a one-sample invocation: catmull-rom, 1e5 segments x 128 samples, measured
-// 28 / 61 / 77 / 84 / 93 / 97 M points/s for runs of 1 / 4 / 8 / 16 / 32 / 64 (the
-// write-only ceiling ~150 from 4 up). 32 keeps most of the gain while a 64-sample segment
-// still spreads over two invocations.
+// EvaluatorOptions::samples_per_invocation): on lavapipe the per-invocation overhead
+// dominates a one-sample invocation (docs/LAVAPIPE.md has the figures that chose 32).
 #define VKS_SAMPLES_PER_INVOCATION 32
 #define VKS_SPEC_SAMPLES_PER_INVOCATION 0
 
@@ -170,7 +164,7 @@ struct ScanPush {
 
 // Items (segments, intervals, vertices) each invocation of a subdivide_*.comp handles in a
 // row (specialization constant VKS_SPEC_ITEMS_PER_INVOCATION): lavapipe's per-invocation
-// overhead dominates one-item invocations (LAVAPIPE.md).
+// overhead dominates one-item invocations (docs/LAVAPIPE.md).
 #define VKS_ITEMS_PER_INVOCATION 16
 #define VKS_SPEC_ITEMS_PER_INVOCATION 0
 // Further specialization constants of the bounded count / emit pipelines (ids 1..3: the
@@ -350,9 +344,9 @@ struct PiecesPush {
 //                tubes (R + 1) records per slot (around index j = 0..R).
 
 // Segments per draw, and invocations of tess_count.comp's workgroup (one workgroup per
-// batch). lavapipe's tessellation cost grows with the square of the patches in one draw
-// (20-100 a draw is its sweet spot, shared/LAVAPIPE.md) and, more steeply, with the vertices
-// of one patch (TessellatorOptions::max_patch_vertices, docs/TESSELLATION.md).
+// batch). lavapipe's tessellation cost grows with the square of the patches in one draw and,
+// more steeply, with the vertices of one patch (TessellatorOptions::max_patch_vertices;
+// docs/LAVAPIPE.md, docs/TESSELLATION.md).
 #define VKS_TESS_BATCH_SEGMENTS 64
 
 // The most lines the tessellator gives one segment (2^24: i / n stays exact in float). A
@@ -373,10 +367,6 @@ struct PiecesPush {
 #define VKS_TESS_BINDING_PROFILE 5   // vec4[R]: cross-section (xy point, zw normal)
 #define VKS_TESS_BINDING_FRAMES 6    // vec4[]: knot normals (VKS_TESS_FRAME_KNOT_NORMALS)
 #define VKS_TESS_BINDING_COUNT 7
-
-#ifdef __cplusplus
-using mat4 = glm::mat4;
-#endif
 
 // Everything the tessellation passes read besides the points (std430, 384 bytes).
 struct TessParams {

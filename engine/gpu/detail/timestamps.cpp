@@ -24,9 +24,7 @@ Timestamps::Timestamps(Context& context, std::uint32_t count)
   create.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
   create.queryType = VK_QUERY_TYPE_TIMESTAMP;
   create.queryCount = count;
-  VkQueryPool pool = VK_NULL_HANDLE;
-  VKS_CHECK(vkCreateQueryPool(device_, &create, nullptr, &pool));
-  pool_ = UniqueQueryPool(device_, pool);
+  pool_ = VKS_CREATE(UniqueQueryPool, vkCreateQueryPool, device_, create);
 }
 
 void Timestamps::reset(VkCommandBuffer commands) const {

@@ -19,28 +19,29 @@ enum class Kernel {
   WriteOnly,  // write_only.comp: same dispatch shape and stores, no arithmetic (the ceiling)
 };
 
-struct DispatchTiming {
-  double gpu_ns = 0.0;   // from timestamps around the dispatches (0 without timestamps)
+// The time of a pass's GPU work: from timestamps around it where the queue writes them, else
+// the host's wall time of the same work.
+struct GpuTime {
+  double gpu_ns = 0.0;   // from timestamps (0 without them)
   double wall_ns = 0.0;  // host time from submit to fence, same work
-  std::uint64_t samples = 0;
-  std::uint32_t dispatches = 0;
   bool has_timestamps = false;
-  double samples_per_second() const {
-    const double ns = has_timestamps ? gpu_ns : wall_ns;
-    return ns > 0.0 ? static_cast<double>(samples) * 1e9 / ns : 0.0;
+  double ns() const { return has_timestamps ? gpu_ns : wall_ns; }
+  double per_second(std::uint64_t items) const {
+    const double t = ns();
+    return t > 0.0 ? static_cast<double>(items) * 1e9 / t : 0.0;
   }
 };
 
-struct SubdivisionTiming {
-  double gpu_ns = 0.0;   // sum over the submissions of the timestamps around their work
-  double wall_ns = 0.0;  // host time of the whole subdivision, readbacks of counts included
+struct DispatchTiming : GpuTime {
+  std::uint64_t samples = 0;
+  std::uint32_t dispatches = 0;
+  double samples_per_second() const { return per_second(samples); }
+};
+
+struct SubdivisionTiming : GpuTime {
   std::uint64_t vertices = 0;
-  std::uint32_t submissions = 0;
-  bool has_timestamps = false;
-  double vertices_per_second() const {
-    const double ns = has_timestamps ? gpu_ns : wall_ns;
-    return ns > 0.0 ? static_cast<double>(vertices) * 1e9 / ns : 0.0;
-  }
+  std::uint32_t submissions = 0;  // one a level and one for the tree in Recursive mode
+  double vertices_per_second() const { return per_second(vertices); }
 };
 
 // The passes befriend this; its functions are defined beside each pass.

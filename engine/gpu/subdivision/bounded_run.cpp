@@ -10,42 +10,13 @@
 #include "gpu/subdivision/pipelines.hpp"
 
 namespace vks::gpu {
-namespace {
-
-// The header (and the scan's total, which it holds) to the indirect dispatch, later compute
-// passes and the host.
-void header_barrier(VkCommandBuffer commands) {
-  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
-                     VK_PIPELINE_STAGE_HOST_BIT,
-                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT);
-}
-
-Buffer uint_buffer(Context& context, std::uint64_t count) {
-  return Buffer(context, std::max<VkDeviceSize>(count * sizeof(std::uint32_t), 16),
-                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
-}
-
-Buffer params_buffer(Context& context, const SubdivisionPlan& plan, std::uint64_t capacity) {
-  Buffer buffer(context, sizeof(layout::SubdivideParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                MemoryUse::Upload);
-  layout::SubdivideParams params = plan.params;
-  params.capacity = static_cast<std::uint32_t>(capacity);
-  std::memcpy(buffer.mapped(), &params, sizeof(params));
-  buffer.flush_host_writes();
-  return buffer;
-}
-
-}  // namespace
-
 BoundedRun::BoundedRun(Context& context, const SubdivisionPlan& plan,
                        SubdivisionPipelines& pipelines, std::uint64_t capacity)
     : plan_(&plan),
       pipelines_(&pipelines),
-      params_(params_buffer(context, plan, capacity)),
-      counts_(uint_buffer(context, plan.entries)),
-      blocks_(uint_buffer(context, block_count())),
+      params_(make_params(context, plan, capacity)),
+      counts_(make_uint_buffer(context, plan.entries)),
+      blocks_(make_uint_buffer(context, block_count())),
       header_(make_header(context)),
       tables_(pipelines.tables_for(plan)),
       // natural, count, finish, and emit sets for up to three outputs (two stream slots or
@@ -73,14 +44,8 @@ void BoundedRun::record_counts(VkCommandBuffer commands, GatherSource& gather) {
   compute_barrier(commands);
   // The count pass scanned each block of `run` entries; the blocks' totals remain.
   scan_ = pipelines_->scan().record(commands, blocks_.get(), block_count());
-  const ComputePipeline& finish = pipelines_->finish();
-  const VkDescriptorSet finish_set =
-      descriptors_.allocate(finish, {{VKS_SUBDIVIDE_BINDING_PARAMS, params_.get()},
-                                     {VKS_FINISH_BINDING_TOTAL, scan_->total_buffer()},
-                                     {VKS_FINISH_BINDING_HEADER, header_.get()}});
-  finish.bind(commands, finish_set, nullptr);
-  vkCmdDispatch(commands, 1, 1, 1);
-  header_barrier(commands);
+  pipelines_->record_finish(commands, descriptors_, params_.get(), scan_->total_buffer(),
+                            header_.get());
 }
 
 VkDescriptorSet BoundedRun::emit_set(VkBuffer output) {

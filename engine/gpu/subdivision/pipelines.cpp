@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/resident_pieces.hpp"
 
@@ -114,6 +115,20 @@ VkBuffer SubdivisionPipelines::tables_for(const SubdivisionPlan& plan) {
                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
   }
   return tables_.get();
+}
+
+void SubdivisionPipelines::record_finish(VkCommandBuffer commands, DescriptorPool& pool,
+                                         VkBuffer params, VkBuffer total, VkBuffer header) const {
+  const VkDescriptorSet set = pool.allocate(finish_, {{VKS_SUBDIVIDE_BINDING_PARAMS, params},
+                                                      {VKS_FINISH_BINDING_TOTAL, total},
+                                                      {VKS_FINISH_BINDING_HEADER, header}});
+  finish_.bind(commands, set, nullptr);
+  vkCmdDispatch(commands, 1, 1, 1);
+  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
+                     VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT);
 }
 
 void SubdivisionPipelines::dispatch(VkCommandBuffer commands, const ComputePipeline& pipeline,

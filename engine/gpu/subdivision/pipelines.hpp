@@ -30,7 +30,6 @@ class SubdivisionPipelines {
   std::uint32_t items_per_invocation() const { return run_; }
   NaturalSolver& natural() { return natural_; }
   const ExclusiveScan& scan() const { return scan_; }
-  const ComputePipeline& finish() const { return finish_; }
 
   // The plan's bounded count or emit pipeline.
   const ComputePipeline& count(const SubdivisionPlan& plan) { return bounded(plan, false); }
@@ -51,6 +50,12 @@ class SubdivisionPipelines {
   // the count pass on lavapipe (docs/BENCHMARKS.md). Calls do not overlap and each waits for
   // its GPU work, so one buffer serves them all.
   VkBuffer tables_for(const SubdivisionPlan& plan);
+
+  // subdivide_finish.comp: the header from the scan's `total` (the draw and the emit pass's
+  // indirect dispatch), then a barrier that makes the header visible to the indirect
+  // dispatch, later compute passes and the host.
+  void record_finish(VkCommandBuffer commands, DescriptorPool& pool, VkBuffer params,
+                     VkBuffer total, VkBuffer header) const;
 
   // Dispatches `pipeline` over `items` in runs of items_per_invocation, split at the device's
   // workgroup-count limit (push.first says where each dispatch starts).

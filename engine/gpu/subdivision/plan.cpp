@@ -107,6 +107,21 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
   return p;
 }
 
+Buffer make_params(Context& context, const SubdivisionPlan& plan, std::uint64_t capacity) {
+  Buffer buffer(context, sizeof(layout::SubdivideParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                MemoryUse::Upload);
+  layout::SubdivideParams params = plan.params;
+  params.capacity = static_cast<std::uint32_t>(capacity);
+  std::memcpy(buffer.mapped(), &params, sizeof(params));
+  buffer.flush_host_writes();
+  return buffer;
+}
+
+Buffer make_uint_buffer(Context& context, std::uint64_t count, VkBufferUsageFlags extra) {
+  return Buffer(context, std::max<VkDeviceSize>(count * sizeof(std::uint32_t), 16),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | extra, MemoryUse::DeviceLocal);
+}
+
 Buffer make_header(Context& context) {
   Buffer header(context, sizeof(layout::SubdivideHeader),
                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,

@@ -47,6 +47,11 @@ inline std::uint64_t padded_vertices(std::uint64_t vertices) {
   return (vertices + kQuadVertices - 1) / kQuadVertices * kQuadVertices;
 }
 
+// The plan's parameter block with `capacity`, in host-visible memory the passes read.
+Buffer make_params(Context& context, const SubdivisionPlan& plan, std::uint64_t capacity);
+// A device-local uint[count] (16 bytes at least), for counts, flags and offsets.
+Buffer make_uint_buffer(Context& context, std::uint64_t count, VkBufferUsageFlags extra = 0);
+
 // A zeroed SubdivideHeader in host-visible memory: the host reads the totals after the fence
 // without a copy; 48 bytes that indirect commands read from host-visible memory cost nothing
 // worth a staging copy.

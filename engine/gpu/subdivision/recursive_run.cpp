@@ -13,39 +13,15 @@
 #include "gpu/subdivision/submitter.hpp"
 
 namespace vks::gpu {
-namespace {
-
-Buffer uint_buffer(Context& context, std::uint64_t count, VkBufferUsageFlags extra = 0) {
-  return Buffer(context, std::max<VkDeviceSize>(count * sizeof(std::uint32_t), 16),
-                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | extra, MemoryUse::DeviceLocal);
-}
-
-// The header (and the scan's total, which it holds) to later compute passes and the host.
-void header_barrier(VkCommandBuffer commands) {
-  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
-                     VK_PIPELINE_STAGE_HOST_BIT,
-                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT);
-}
-
-}  // namespace
-
 RecursiveRun::RecursiveRun(Context& context, const SubdivisionPlan& plan,
                            SubdivisionPipelines& pipelines, std::uint64_t capacity)
     : context_(&context),
       plan_(&plan),
       pipelines_(&pipelines),
-      params_(context, sizeof(layout::SubdivideParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-              MemoryUse::Upload),
+      params_(make_params(context, plan, capacity)),
       header_(make_header(context)),
-      limit_(uint_buffer(context, plan.segments, VK_BUFFER_USAGE_TRANSFER_DST_BIT)),
-      dummy_(context, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal) {
-  layout::SubdivideParams params = plan.params;
-  params.capacity = static_cast<std::uint32_t>(capacity);
-  std::memcpy(params_.mapped(), &params, sizeof(params));
-  params_.flush_host_writes();
-}
+      limit_(make_uint_buffer(context, plan.segments, VK_BUFFER_USAGE_TRANSFER_DST_BIT)),
+      dummy_(context, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal) {}
 
 DescriptorPool& RecursiveRun::pool(std::size_t sets) {
   const auto n = static_cast<std::uint32_t>(sets);
@@ -92,8 +68,8 @@ void RecursiveRun::record_first_level(VkCommandBuffer commands, GatherSource& ga
                                       DescriptorPool& pool) {
   Level level0;
   level0.count = plan_->segments;
-  level0.flags = uint_buffer(*context_, plan_->segments);
-  level0.leaves = uint_buffer(*context_, plan_->entries);
+  level0.flags = make_uint_buffer(*context_, plan_->segments);
+  level0.leaves = make_uint_buffer(*context_, plan_->entries);
   levels_.push_back(std::move(level0));
   source_ = gather.record(commands, pool);
   vkCmdFillBuffer(commands, limit_.get(), 0, VK_WHOLE_SIZE, 0);
@@ -120,8 +96,8 @@ bool RecursiveRun::add_level(std::size_t d, std::uint64_t finished) {
   level.count = count;
   level.intervals = Buffer(*context_, count * sizeof(glm::uvec2),
                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
-  level.flags = uint_buffer(*context_, count);
-  level.leaves = uint_buffer(*context_, count);
+  level.flags = make_uint_buffer(*context_, count);
+  level.leaves = make_uint_buffer(*context_, count);
   levels_.push_back(std::move(level));
   return true;
 }
@@ -178,14 +154,8 @@ void RecursiveRun::record_tree(VkCommandBuffer commands, DescriptorPool& pool) {
     pipelines_->dispatch(commands, rp.offsets, set, push_for(d), level.count);
     compute_barrier(commands);
   }
-  const ComputePipeline& finish = pipelines_->finish();
-  const VkDescriptorSet finish_set =
-      pool.allocate(finish, {{VKS_SUBDIVIDE_BINDING_PARAMS, params_.get()},
-                             {VKS_FINISH_BINDING_TOTAL, leaves_scan_->total_buffer()},
-                             {VKS_FINISH_BINDING_HEADER, header_.get()}});
-  finish.bind(commands, finish_set, nullptr);
-  vkCmdDispatch(commands, 1, 1, 1);
-  header_barrier(commands);
+  pipelines_->record_finish(commands, pool, params_.get(), leaves_scan_->total_buffer(),
+                            header_.get());
 }
 
 void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::uint64_t first,
