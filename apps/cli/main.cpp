@@ -9,6 +9,16 @@
 
 namespace {
 
+constexpr const char* kSampleHelp =
+    "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
+    "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)";
+constexpr const char* kCheckHelp =
+    "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
+    "joint, and a summary";
+constexpr const char* kTessellateHelp =
+    "Subdivide every curve adaptively into a polyline and write CSV rows "
+    "curve,segment,u,x,y,z of its vertices in order";
+
 // A command that reads a track: its name and description, then the options that say how to
 // read the curves.
 CLI::App* add_curve_command(CLI::App& app, const std::string& name, const std::string& description,
@@ -44,11 +54,7 @@ void add_device_and_output(CLI::App& command, int& device, const std::string& de
 }
 
 CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
-  CLI::App* command = add_curve_command(
-      app, "sample",
-      "Evaluate every curve at N uniform steps of u per segment and write CSV rows "
-      "curve,segment,u,x,y,z,dx,dy,dz (dx.. is dp/du)",
-      sample.curve);
+  CLI::App* command = add_curve_command(app, "sample", kSampleHelp, sample.curve);
   command
       ->add_option("--per-segment,-n", sample.per_segment,
                    "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
@@ -74,11 +80,7 @@ CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
 }
 
 CLI::App* add_check(CLI::App& app, vks::cli::CheckOptions& check) {
-  CLI::App* command = add_curve_command(
-      app, "check",
-      "Report the continuity of every curve: C0/C1/C2 jumps and tangent angle at each "
-      "joint, and a summary",
-      check.curve);
+  CLI::App* command = add_curve_command(app, "check", kCheckHelp, check.curve);
   command->add_flag("--joints", check.joints, "List every joint, not only notable ones");
   return command;
 }

@@ -87,25 +87,33 @@ template <std::uintptr_t kAlign>
   return j;
 }
 
+// Whole blocks of rows from j while they fit, each evaluated into v and written by
+// store(dst as floats, v); returns the first row left. For the baseline instruction set only:
+// GCC does not inline a store of a wider target into it.
+template <typename Store>
+std::uint32_t write_blocks(const Lanes& l, std::uint32_t j, std::uint32_t j_end, float inv,
+                           FastSample*& dst, Store store) {
+  for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
+    alignas(32) float v[kLanes];
+    eval_block(l, j, inv, v);
+    store(reinterpret_cast<float*>(dst), v);
+  }
+  return j;
+}
+
 // The baseline kernel (SSE2 on x86-64: 4-wide, 16-byte stores).
 void eval_segment_baseline(const Lanes& l, std::uint32_t j, std::uint32_t j_end, float inv,
                            FastSample* dst, bool stream) {
 #if defined(__SSE2__)
   if (stream) {
     j = align_rows<16>(l, j, j_end, inv, dst);
-    for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
-      alignas(32) float v[kLanes];
-      eval_block(l, j, inv, v);
-      auto* f = reinterpret_cast<float*>(dst);
+    j = write_blocks(l, j, j_end, inv, dst, [](float* f, const float* v) {
       for (int q = 0; q < kLanes; q += 4) _mm_stream_ps(f + q, _mm_load_ps(v + q));
-    }
+    });
   }
 #endif
-  for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
-    alignas(32) float v[kLanes];
-    eval_block(l, j, inv, v);
-    std::memcpy(dst, v, sizeof(v));
-  }
+  j = write_blocks(l, j, j_end, inv, dst,
+                   [](float* f, const float* v) { std::memcpy(f, v, kLanes * sizeof(float)); });
   for (; j < j_end; ++j, ++dst) eval_row(l, static_cast<float>(j) * inv, *dst);
 }
 
@@ -117,20 +125,18 @@ void eval_segment_baseline(const Lanes& l, std::uint32_t j, std::uint32_t j_end,
 [[gnu::target("avx2,fma")]] void eval_segment_avx2(const Lanes& l, std::uint32_t j,
                                                    std::uint32_t j_end, float inv, FastSample* dst,
                                                    bool stream) {
-  if (stream) {
-    j = align_rows<32>(l, j, j_end, inv, dst);
-    for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
-      alignas(32) float v[kLanes];
-      eval_block(l, j, inv, v);
-      auto* f = reinterpret_cast<float*>(dst);
-      for (int q = 0; q < kLanes; q += 8) _mm256_stream_ps(f + q, _mm256_load_ps(v + q));
-    }
-  } else {
-    for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
-      alignas(32) float v[kLanes];
-      eval_block(l, j, inv, v);
-      auto* f = reinterpret_cast<float*>(dst);
-      for (int q = 0; q < kLanes; q += 8) _mm256_storeu_ps(f + q, _mm256_load_ps(v + q));
+  if (stream) j = align_rows<32>(l, j, j_end, inv, dst);
+  for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
+    alignas(32) float v[kLanes];
+    eval_block(l, j, inv, v);
+    auto* f = reinterpret_cast<float*>(dst);
+    for (int q = 0; q < kLanes; q += 8) {
+      const __m256 x = _mm256_load_ps(v + q);
+      if (stream) {
+        _mm256_stream_ps(f + q, x);  // the branch is the same for every block: predicted
+      } else {
+        _mm256_storeu_ps(f + q, x);
+      }
     }
   }
   for (; j < j_end; ++j, ++dst) eval_row(l, static_cast<float>(j) * inv, *dst);

@@ -35,12 +35,11 @@ Image::Image(Context& context, VkExtent2D extent, VkFormat format, VkImageUsageF
 
 UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,
                                 VkImageAspectFlags aspect) {
-  VkImageViewCreateInfo create{};
-  create.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  create.image = image;
-  create.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  create.format = format;
-  create.subresourceRange = {aspect, 0, 1, 0, 1};
+  const VkImageViewCreateInfo create{.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO,
+                                     .image = image,
+                                     .viewType = VK_IMAGE_VIEW_TYPE_2D,
+                                     .format = format,
+                                     .subresourceRange = {aspect, 0, 1, 0, 1}};
   return VKS_CREATE(UniqueImageView, vkCreateImageView, device, create);
 }
 

@@ -83,22 +83,32 @@ UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requi
   return UniqueMemory(context.device(), memory);
 }
 
+namespace {
+
+// For a buffer or an image: its requirements by `requirements_of`, bound by `bind`.
+template <typename Handle>
+UniqueMemory bind_own(Context& context, Handle handle, MemoryUse use,
+                      VkMemoryPropertyFlags* flags_out,
+                      void (*requirements_of)(VkDevice, Handle, VkMemoryRequirements*),
+                      VkResult (*bind)(VkDevice, Handle, VkDeviceMemory, VkDeviceSize)) {
+  VkMemoryRequirements requirements{};
+  requirements_of(context.device(), handle, &requirements);
+  UniqueMemory memory = allocate_memory(context, requirements, use, flags_out);
+  VKS_CHECK(bind(context.device(), handle, memory.get(), 0));
+  return memory;
+}
+
+}  // namespace
+
 UniqueMemory bind_own_memory(Context& context, VkBuffer buffer, MemoryUse use,
                              VkMemoryPropertyFlags* flags_out) {
-  VkMemoryRequirements requirements{};
-  vkGetBufferMemoryRequirements(context.device(), buffer, &requirements);
-  UniqueMemory memory = allocate_memory(context, requirements, use, flags_out);
-  VKS_CHECK(vkBindBufferMemory(context.device(), buffer, memory.get(), 0));
-  return memory;
+  return bind_own(context, buffer, use, flags_out, vkGetBufferMemoryRequirements,
+                  vkBindBufferMemory);
 }
 
 UniqueMemory bind_own_memory(Context& context, VkImage image, MemoryUse use,
                              VkMemoryPropertyFlags* flags_out) {
-  VkMemoryRequirements requirements{};
-  vkGetImageMemoryRequirements(context.device(), image, &requirements);
-  UniqueMemory memory = allocate_memory(context, requirements, use, flags_out);
-  VKS_CHECK(vkBindImageMemory(context.device(), image, memory.get(), 0));
-  return memory;
+  return bind_own(context, image, use, flags_out, vkGetImageMemoryRequirements, vkBindImageMemory);
 }
 
 }  // namespace vks::gpu
