@@ -372,7 +372,7 @@ def adaptive_markdown(runs):
     lines = []
     lines.append("### Adaptive subdivision on the long track (catmull-rom goodRide repeated; pairs in one run)")
     lines.append("")
-    lines.append("Each GPU row is a pair: `Subdivider::time_dispatch` then `Evaluator::time_dispatch` of the same "
+    lines.append("Each GPU row is a pair: `gpu::detail::time_subdivision` then `gpu::detail::time_sampling` of the same "
                  "curve at the uniform N with as many points, back to back; ratio = median of the pairs' "
                  "(adaptive vertices/s) / (uniform points/s). L / T calibrated to S N + 1 vertices (T in pixels "
                  "for screen flatness); recursive takes max length's L.")
@@ -440,7 +440,7 @@ def adaptive_markdown(runs):
         lines.append("### Tessellation against the compute subdivider (same curve, mode and L / T; pairs in one run)")
         lines.append("")
         lines.append("`Tessellator::render`: the count pass and every batch's draw into a 1280 x 720 target (the "
-                     "ScreenFlatness camera), best of two frames; then `Subdivider::time_dispatch` with the same options.")
+                     "ScreenFlatness camera), best of two frames; then `gpu::detail::time_subdivision` with the same options.")
         lines.append("")
         lines.append("| mode | S x N | vertices | frame ms (count + draw) | draws | tess vert/s | subdivider ms | subdivider vert/s | "
                      "tess / subdivider (pairs) | device MiB |")

@@ -1,7 +1,7 @@
 #version 460
 // The ceiling of evaluate.comp: the same dispatch shape, run length, push constants, u and
 // output layout, but no gather and no cubic, only the stores. Timing both in one process
-// (Evaluator::time_dispatch) shows how far the evaluation is from the cost of writing.
+// (gpu::detail::time_sampling) shows how far the evaluation is from the cost of writing.
 //
 // Each row holds six distinct values (u plus six different constants), as an evaluated row
 // holds six distinct coordinates: on lavapipe every 4-byte store is a per-lane scalar loop,
