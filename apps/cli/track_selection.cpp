@@ -8,7 +8,7 @@
 namespace vks::cli {
 
 CurveSpec resolve_spec(const Curve& curve, const CurveOptions& options) {
-  CurveSpec spec = curve.spec;
+  CurveSpec spec = curve.uniform_spec();
   if (!options.basis.empty()) {
     const auto basis = parse_basis(options.basis);
     if (!basis) {
@@ -51,32 +51,33 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
   ReferenceCurve out;
   out.name = curve.name;
   out.control_points = curve.points;
-  if (curve.nurbs && options.basis.empty()) {
+  if (curve.as<NurbsParams>() && options.basis.empty()) {
     NurbsCurve nurbs = make_nurbs(curve);
     out.kind = Kind::Nurbs;
-    out.closed = curve.spec.closed;
+    out.closed = curve.closed();
     out.description =
         "nurbs degree " + std::to_string(nurbs.degree()) + (out.closed ? ", periodic" : ", open");
     out.rational_ = bezier_pieces(nurbs);
     out.nurbs = std::move(nurbs);
     return out;
   }
-  if (curve.alpha > 0.0 && options.basis.empty() && !options.tension) {
+  const CatmullRomAlpha* parameterized = curve.as<CatmullRomAlpha>();
+  if (parameterized && options.basis.empty() && !options.tension) {
     Curve adjusted = curve;
-    adjusted.spec.closed = resolve_spec(curve, options).closed;
-    out.closed = adjusted.spec.closed;
-    out.description =
-        "catmull-rom alpha " + std::to_string(curve.alpha) + (out.closed ? ", closed" : ", open");
+    adjusted.set_closed(resolve_spec(curve, options).closed);
+    out.closed = adjusted.closed();
+    out.description = "catmull-rom alpha " + std::to_string(parameterized->alpha) +
+                      (out.closed ? ", closed" : ", open");
     out.polynomial_ = make_catmull_rom(adjusted);
     out.kind = Kind::CatmullRomAlpha;
-    out.alpha = curve.alpha;
+    out.alpha = parameterized->alpha;
     return out;
   }
   // A uniform cubic; options naming a basis read any curve's points as that basis.
+  const CurveSpec spec = resolve_spec(curve, options);
   Curve uniform = curve;
-  uniform.nurbs.reset();
-  uniform.alpha = 0.0;
-  const Spline spline = make_spline(uniform, resolve_spec(curve, options));
+  uniform.kind = UniformCubic{.spec = spec};
+  const Spline spline = make_spline(uniform, spec);
   out.closed = spline.spec().closed;
   out.description =
       std::string(basis_name(spline.spec().basis)) + (out.closed ? ", closed" : ", open");

@@ -44,11 +44,9 @@ LoadedTrack load_curves(const CurveOptions& options);
 // Bezier segments; a NURBS is its rational Bezier pieces (one per non-empty knot span).
 class ReferenceCurve {
  public:
-  enum class Kind {
-    Uniform,          // a uniform cubic: `spline`
-    Nurbs,            // `nurbs`
-    CatmullRomAlpha,  // Catmull-Rom over control_points with knot exponent `alpha` > 0
-  };
+  // The curve's kind as read (the core's): Uniform (`spline`; also any curve read with a
+  // --basis), Nurbs (`nurbs`) or CatmullRomAlpha (control_points with knot exponent `alpha`).
+  using Kind = CurveTag;
   std::string name;
   std::string description;  // "catmull-rom, open" / "nurbs degree 2, periodic"
   bool closed = false;

@@ -61,7 +61,7 @@ std::unique_ptr<ArcLengthTable> make_path(const Curve& curve, const CurveSpec& s
     for (std::size_t k = 0; k < spline.segment_count(); ++k) bezier.push_back(spline.bezier(k));
     return std::make_unique<ArcLengthTable>(std::move(bezier));
   } catch (const TrackError& error) {
-    if (curve.nurbs || curve.alpha != 0.0) {
+    if (curve.tag() != CurveTag::Uniform) {
       throw TrackError(error.file(), error.line(),
                        error.message() +
                            "; the coaster rides the uniform cubic bases: pass --basis NAME to "
@@ -202,7 +202,7 @@ Scene::Scene(const SceneOptions& options) : options_(options), tolerance_(option
   const Curve& curve = track_.curves[options.curve];
   track_name_ = track_.name;
   curve_name_ = curve.name;
-  CurveSpec spec = curve.spec;
+  CurveSpec spec = curve.uniform_spec();
   if (options.basis) spec.basis = *options.basis;
   if (options.tension) spec.tension = *options.tension;
   if (options.closed) spec.closed = *options.closed;
@@ -240,8 +240,7 @@ void Scene::build(const CurveSpec& spec, double tolerance) {
   if (options_.basis) {
     // Asked for a uniform basis explicitly: ride the control points as that basis, even if
     // the file describes a NURBS or a non-uniform Catmull-Rom curve.
-    curve.nurbs.reset();
-    curve.alpha = 0.0;
+    curve.kind = UniformCubic{.spec = spec};
   }
   std::unique_ptr<ArcLengthTable> path = make_path(curve, spec);
   if (!(path->length() > 0.0)) {

@@ -7,14 +7,21 @@ add_library(engine_core STATIC
   conversion.cpp
   error.cpp
   fast_eval.cpp
+  json_lines.cpp
   lagrange.cpp
   nurbs.cpp
   rational_subdivision.cpp
   reference.cpp
+  repeated_points.cpp
   ride.cpp
   spline.cpp
   subdivision.cpp
-  track_io.cpp
+  track.cpp
+  track_classic.cpp
+  track_json_reader.cpp
+  track_json_writer.cpp
+  track_schema.cpp
+  track_text.cpp
   tridiagonal.cpp
 )
 target_include_directories(engine_core PUBLIC ${PROJECT_SOURCE_DIR}/engine)

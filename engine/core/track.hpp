@@ -17,11 +17,15 @@
 //
 //    "format", "version" and "curves" (a non-empty array) and each curve's "points" are
 //    required; everything else is optional ("up" defaults to "z", a curve without "basis"
-//    gets the default CurveSpec). Unknown keys are errors naming the key, so a typo such as
-//    "tensoin" cannot be silently ignored.
+//    is a UniformCubic with the default CurveSpec). Unknown keys are errors naming the key, so
+//    a typo such as "tensoin" cannot be silently ignored. Each key's rules are written once,
+//    in core/track_schema.hpp, for the reader and the writer.
+//
+//    A curve is one of three kinds (Curve::kind): a UniformCubic of one of the five bases, a
+//    NURBS or a Catmull-Rom curve with alpha > 0.
 //
 //    "basis": "nurbs" (case-insensitive, like every basis name) makes the curve a NURBS
-//    (Curve::nurbs, built by make_nurbs; see core/nurbs.hpp), with
+//    (NurbsParams, built by make_nurbs; see core/nurbs.hpp), with
 //      - "degree": a whole number from 1 to 7 (default 3), at most the point count - 1;
 //      - "knots": for an open curve n + p + 1 numbers (n points, degree p), or "clamped"
 //        (the default: the curve starts and ends at its end points) or "uniform" (u_i = i - p:
@@ -32,38 +36,33 @@
 //        (around a closed curve's loop, where tau_0 and tau_n are the same knot);
 //      - "weights": one positive number per point (default all 1);
 //      - no "tension" (a NURBS has none).
-//    For the uniform bases "degree" must be 3 (they are cubic), and "knots" (an array of
+//    For the other kinds "degree" must be 3 (they are cubic), and "knots" (an array of
 //    non-decreasing numbers) and "weights" (positive, one per point) are kept in the Curve
-//    but unused, so their presence adds a TrackWarning.
+//    (FileKeys) but unused, so their presence adds a TrackWarning.
 //
 //    "alpha" (Catmull-Rom only, a number from 0 to 1, default 0) selects the parameterization
-//    of Yuksel et al.: 0 uniform, 0.5 centripetal, 1 chordal (core/catmull_rom_param.hpp,
-//    built by make_catmull_rom). A curve with alpha > 0 has no tension: "tension" must then
-//    be absent or 0.5.
+//    of Yuksel et al.: 0 uniform, 0.5 centripetal, 1 chordal (core/catmull_rom_param.hpp).
+//    Above 0 the curve is a CatmullRomAlpha, built by make_catmull_rom, which has no tension:
+//    "tension" must then be absent or 0.5.
 // Every loaded point is in the engine's convention: z is up.
 #pragma once
 
 #include <cstddef>
 #include <filesystem>
-#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "core/nurbs.hpp"
 #include "core/spline.hpp"
+#include "core/track_schema.hpp"
 #include "core/vec.hpp"
 
 namespace vks {
-
-// The native format's identification: "format" and the newest "version" this loader reads.
-inline constexpr std::string_view kTrackFormat = "vkspline-track";
-inline constexpr int kTrackFormatVersion = 1;
-
-// The axis a file calls "up". Loaders convert y-up data to z-up:
-// (x, y, z)_zup = (x, -z, y)_yup, the inverse of the 2023 starter's (x, z, -y) remap.
-enum class UpAxis { Z, Y };
 
 // A point of a file whose up axis is `up`, in the engine's z-up convention.
 Vec3 to_z_up(const Vec3& point, UpAxis up);
@@ -83,19 +82,48 @@ class TrackError : public std::runtime_error {
   std::string message_;
 };
 
-// How a NURBS curve's file gives its knots: listed, or by name.
-enum class KnotForm {
-  Explicit,  // Curve::knots lists them
-  Clamped,   // clamped_knots(): open curves' default
-  Uniform,   // uniform_knots()
-  Periodic,  // closed curves' default: tau_i = i around the loop
+// What a file says about a polynomial curve (UniformCubic, CatmullRomAlpha) that does not shape
+// it, kept so that to_json writes back what load_track read.
+struct FileKeys {
+  bool spec_from_file = false;    // the file named the basis (JSON does, .sp cannot)
+  std::vector<double> knots{};    // JSON "knots": unused (loading warns), written back
+  std::vector<double> weights{};  // JSON "weights": likewise
 };
 
-// What a "basis": "nurbs" curve adds to its points, weights and knots.
-struct NurbsParams {
-  int degree = 3;
-  KnotForm knots = KnotForm::Clamped;
+// A uniform cubic of one basis (core/basis.hpp), built by make_spline: what a .sp file holds.
+struct UniformCubic {
+  CurveSpec spec{};  // from the file where it says; defaults otherwise
+  FileKeys file_keys{};
 };
+
+// "basis": "nurbs", built by make_nurbs (see core/nurbs.hpp). It has no tension.
+struct NurbsParams {
+  int degree = track_schema::kDefaultDegree;
+  KnotForm knot_form = track_schema::default_knot_form(false);
+  std::vector<double> knots{};    // KnotForm::Explicit: n + p + 1 values, or n + 1 when closed
+  std::vector<double> weights{};  // one per point; empty: all 1
+  bool closed = track_schema::kDefaultClosed;  // periodic (make_periodic_nurbs)
+};
+
+// A Catmull-Rom curve with the parameterization alpha of Yuksel et al.
+// (core/catmull_rom_param.hpp), built by make_catmull_rom. It has no tension: alpha 0 would be
+// the UniformCubic Catmull-Rom curve with tension 0.5, which is how the loader reads it.
+struct CatmullRomAlpha {
+  double alpha = kCentripetalAlpha;  // in (0, 1]: 0.5 centripetal, 1 chordal
+  bool closed = track_schema::kDefaultClosed;
+  FileKeys file_keys{};
+};
+
+// What a curve's points make: one of the three kinds, named by CurveTag (track_schema.hpp).
+using CurveKind = std::variant<UniformCubic, NurbsParams, CatmullRomAlpha>;
+template <CurveTag tag>
+using KindOf = std::variant_alternative_t<static_cast<std::size_t>(tag), CurveKind>;
+static_assert(std::is_same_v<KindOf<CurveTag::Uniform>, UniformCubic> &&
+              std::is_same_v<KindOf<CurveTag::Nurbs>, NurbsParams> &&
+              std::is_same_v<KindOf<CurveTag::CatmullRomAlpha>, CatmullRomAlpha>);
+
+// The "basis" a file gives the kind: the basis name, "nurbs" or "catmull-rom".
+std::string_view basis_name(const CurveKind& kind);
 
 // Legal but worth telling: consecutive duplicate points (they make zero tangents), knots
 // or weights the uniform bases ignore.
@@ -108,21 +136,30 @@ struct TrackWarning {
 struct Curve {
   std::string name;  // .sp: the file's stem; JSON: "name", else "curve K" (1-based)
   std::vector<Vec3> points;
-  CurveSpec spec;               // from the file where it says; defaults otherwise
-  bool spec_from_file = false;  // true when the file named the basis (JSON does, .sp cannot)
-  std::string file;             // where the curve came from, for error messages
-  std::size_t line = 0;         // the line of its header (or of its JSON object)
-  // JSON "knots": for a NURBS with KnotForm::Explicit its knots (n + p + 1 values, or n + 1
-  // for a closed curve), otherwise kept but unused.
-  std::vector<double> knots;
-  // JSON "weights", one per point: a NURBS's weights (empty: all 1), otherwise unused.
-  std::vector<double> weights;
-  // Set for "basis": "nurbs": the curve is make_nurbs(curve), not a Spline (spec.basis and
-  // spec.tension are then unused; spec.closed says whether it is periodic).
-  std::optional<NurbsParams> nurbs;
-  // JSON "alpha": the Catmull-Rom parameterization (0 uniform, 0.5 centripetal, 1 chordal).
-  // Above 0 the curve is make_catmull_rom(curve), not a Spline.
-  double alpha = 0.0;
+  CurveKind kind;        // .sp: the default UniformCubic
+  std::string file;      // where the curve came from, for error messages
+  std::size_t line = 0;  // the line of its header (or of its JSON object)
+
+  // The kind's parameters when it is a `Kind`, else nullptr.
+  template <typename Kind>
+  const Kind* as() const {
+    return std::get_if<Kind>(&kind);
+  }
+  template <typename Kind>
+  Kind* as() {
+    return std::get_if<Kind>(&kind);
+  }
+  CurveTag tag() const { return static_cast<CurveTag>(kind.index()); }
+  bool closed() const;
+  void set_closed(bool closed);
+  // Whether the file named the basis: a NURBS's always does.
+  bool spec_from_file() const;
+  // A polynomial curve's FileKeys; nullptr for a NURBS, which uses its knots and weights.
+  const FileKeys* file_keys() const;
+  FileKeys* file_keys();
+  // How the points read as a uniform cubic: a UniformCubic's spec; for the other kinds the
+  // default basis and tension with the curve's closed flag (what a caller's basis overrides).
+  CurveSpec uniform_spec() const;
 };
 
 struct Track {
@@ -160,31 +197,35 @@ Track parse_json_track(std::string_view text, const std::string& file,
 Track parse_track_list(std::string_view text, const std::string& file,
                        const LoadOptions& options = {});
 
-// Builds the curve as a spline with the given spec. Throws TrackError naming the curve's
-// file and header line when the point count does not suit the basis (saying the minimum
-// or the required form), and for a NURBS or a Catmull-Rom curve with alpha > 0 (when spec
-// asks for Catmull-Rom), which a uniform Spline cannot represent: rather than draw another
-// curve, it says which builder to use.
+// Builds the curve's points as a spline with the given spec. Throws TrackError naming the
+// curve's file and header line when the point count does not suit the basis (saying the
+// minimum or the required form), and for a NURBS or a CatmullRomAlpha (when spec asks for
+// Catmull-Rom), which a uniform Spline cannot represent: rather than draw another curve, it
+// says which builder to use. To read any curve's points as a uniform cubic, give it that kind.
 Spline make_spline(const Curve& curve, const CurveSpec& spec);
 
-// Builds a "basis": "nurbs" curve: its points, weights (empty: all 1), degree and knots
-// (by KnotForm), periodic (make_periodic_nurbs) when spec.closed. Throws TrackError naming
-// the curve's file and line when it is not a NURBS or its data cannot form one.
+// Builds a NURBS curve: its points, weights (empty: all 1), degree and knots (by KnotForm),
+// periodic (make_periodic_nurbs) when closed. Throws TrackError naming the curve's file and
+// line when it is not a NURBS or its data cannot form one.
 NurbsCurve make_nurbs(const Curve& curve);
+// The same without a Curve around it: throws SplineError saying why the data cannot form one.
+NurbsCurve nurbs_curve(const NurbsParams& nurbs, std::span<const Vec3> points);
 
 // The Bezier segments of a Catmull-Rom curve with the curve's alpha and closed flag
-// (catmull_rom_segments); alpha 0 gives the uniform curve with tension 0.5. Throws
-// TrackError naming the curve's file and line for a curve of another basis or too few points.
+// (catmull_rom_segments); a UniformCubic of the Catmull-Rom basis gives the uniform curve
+// with tension 0.5 (alpha 0), whatever its tension. Throws TrackError naming the curve's file
+// and line for a curve of another basis or too few points.
 std::vector<Segment> make_catmull_rom(const Curve& curve);
 
 // Writes the native JSON format (z up), loadable by load_track, one point per line. Doubles
 // are written in a form that parses back to the same bits (nlohmann's), so loading the
-// output gives back identical points. "basis" is written only when spec_from_file is set,
+// output gives back identical points. "basis" is written only when spec_from_file() is set,
 // "closed" and "tension" also when they differ from the defaults, so that the spec and
-// spec_from_file round-trip too; "alpha" when it is not 0; a NURBS's "degree" always and its
-// "knots" as the list or the form's name ("clamped", ...), never a "tension". Throws TrackError for
-// what load_track would refuse: a non-finite value (JSON cannot hold one), a curve without points,
-// a track without curves.
+// spec_from_file round-trip too; a CatmullRomAlpha's "alpha" when it is not 0; a NURBS's
+// "degree" always and its "knots" as the list or the form's name ("clamped", ...); FileKeys'
+// unused knots and weights as they were read. Throws TrackError for what load_track would
+// refuse: a non-finite value (JSON cannot hold one), an alpha out of range, a NURBS that cannot
+// be built, a curve without points, a track without curves.
 std::string to_json(const Track& track);
 
 }  // namespace vks

@@ -825,8 +825,8 @@ TEST(Nurbs, circle_tracks_load_as_the_exact_circles) {
     EXPECT_TRUE(track.warnings.empty());
     ASSERT_EQ(track.curves.size(), 1u);
     const vks::Curve& curve = track.curves[0];
-    ASSERT_TRUE(curve.nurbs.has_value());
-    EXPECT_EQ(curve.nurbs->degree, 2);
+    ASSERT_NE(curve.as<vks::NurbsParams>(), nullptr);
+    EXPECT_EQ(curve.as<vks::NurbsParams>()->degree, 2);
     const NurbsCurve loaded = vks::make_nurbs(curve);
     const NurbsCurve expected = std::string(name) == "nurbs_circle.json" ? circle9() : circle7();
     ASSERT_EQ(loaded.point_count(), expected.point_count());

@@ -63,10 +63,10 @@ std::vector<RideCase> cases_of(const fs::path& file, bool also_closed) {
   std::vector<RideCase> out;
   const vks::Track track = vks::load_track(file);
   const vks::Curve& curve = track.curves.front();
-  out.push_back({file.filename().string(), bezier_of(vks::make_spline(curve, curve.spec)),
-                 curve.spec.closed});
-  if (also_closed && !curve.spec.closed) {
-    vks::CurveSpec loop = curve.spec;
+  const vks::CurveSpec spec = curve.uniform_spec();
+  out.push_back({file.filename().string(), bezier_of(vks::make_spline(curve, spec)), spec.closed});
+  if (also_closed && !spec.closed) {
+    vks::CurveSpec loop = spec;
     loop.closed = true;
     try {
       out.push_back(

@@ -158,11 +158,11 @@ TEST(TrackIo, every_course_sp_file_loads_with_its_inventory_count) {
     EXPECT_EQ(curve.file, path.string());
     EXPECT_EQ(curve.line, 1u);
     EXPECT_EQ(curve.name, fs::path(row.file).stem().string());
-    EXPECT_FALSE(curve.spec_from_file);
+    EXPECT_FALSE(curve.spec_from_file());
     // No course file repeats a point consecutively.
     EXPECT_TRUE(track.warnings.empty()) << track.warnings.front().message;
     // Every one has at least 4 points, so each builds as the default Catmull-Rom spline.
-    EXPECT_NO_THROW(vks::make_spline(curve, curve.spec));
+    EXPECT_NO_THROW(vks::make_spline(curve, curve.uniform_spec()));
   }
 }
 
@@ -457,19 +457,20 @@ TEST(TrackIo, json_reads_every_field_of_the_schema) {
   ASSERT_EQ(track.curves.size(), 2u);
   const vks::Curve& a = track.curves[0];
   EXPECT_EQ(a.name, "first");
-  EXPECT_EQ(a.spec.basis, vks::BasisType::BSpline);
-  EXPECT_EQ(a.spec.tension, 0.25);
-  EXPECT_TRUE(a.spec.closed);
-  EXPECT_TRUE(a.spec_from_file);
+  EXPECT_EQ(a.uniform_spec().basis, vks::BasisType::BSpline);
+  EXPECT_EQ(a.uniform_spec().tension, 0.25);
+  EXPECT_TRUE(a.uniform_spec().closed);
+  EXPECT_TRUE(a.spec_from_file());
   EXPECT_EQ(a.file, "t.json");
   EXPECT_EQ(a.line, 7u);
   EXPECT_EQ(a.points[3], vks::Vec3(0, 1, 0.001));
-  EXPECT_EQ(a.knots.size(), 8u);
-  EXPECT_EQ(a.weights, (std::vector<double>{1, 2, 0.5, 1}));
+  ASSERT_NE(a.file_keys(), nullptr);
+  EXPECT_EQ(a.file_keys()->knots.size(), 8u);
+  EXPECT_EQ(a.file_keys()->weights, (std::vector<double>{1, 2, 0.5, 1}));
   const vks::Curve& b = track.curves[1];
   EXPECT_EQ(b.name, "curve 2");
-  EXPECT_FALSE(b.spec_from_file);
-  EXPECT_EQ(b.spec.basis, vks::CurveSpec{}.basis);
+  EXPECT_FALSE(b.spec_from_file());
+  EXPECT_EQ(b.uniform_spec().basis, vks::CurveSpec{}.basis);
   EXPECT_EQ(b.line, 10u);
   // Knots and weights are kept but unused: each says so once.
   ASSERT_EQ(track.warnings.size(), 2u);
@@ -495,8 +496,8 @@ TEST(TrackIo, json_round_trip_gives_identical_doubles) {
   track.name = "round \"trip\" \xC3\xA9";
   vks::Curve curve;
   curve.name = "bits";
-  curve.spec = {vks::BasisType::Natural, 0.3, true};
-  curve.spec_from_file = true;
+  curve.kind = vks::UniformCubic{.spec = {vks::BasisType::Natural, 0.3, true},
+                                 .file_keys = {.spec_from_file = true}};
   const double specials[] = {0.1,
                              -0.0,
                              1.0 / 3.0,
@@ -521,8 +522,8 @@ TEST(TrackIo, json_round_trip_gives_identical_doubles) {
     }
     curve.points.push_back(p);
   }
-  curve.knots = {0.0, 0.1, 0.1, 0.7};
-  curve.weights.assign(curve.points.size(), 0.3);
+  curve.file_keys()->knots = {0.0, 0.1, 0.1, 0.7};
+  curve.file_keys()->weights.assign(curve.points.size(), 0.3);
   track.curves.push_back(curve);
   vks::Curve plain;  // a .sp-like curve: no spec in the file
   plain.name = "plain";
@@ -538,17 +539,21 @@ TEST(TrackIo, json_round_trip_gives_identical_doubles) {
     const vks::Curve& a = track.curves[c];
     const vks::Curve& b = back.curves[c];
     EXPECT_EQ(b.name, a.name);
-    EXPECT_EQ(b.spec.basis, a.spec.basis);
-    EXPECT_TRUE(same_bits(b.spec.tension, a.spec.tension));
-    EXPECT_EQ(b.spec.closed, a.spec.closed);
-    EXPECT_EQ(b.spec_from_file, a.spec_from_file);
+    EXPECT_EQ(b.uniform_spec().basis, a.uniform_spec().basis);
+    EXPECT_TRUE(same_bits(b.uniform_spec().tension, a.uniform_spec().tension));
+    EXPECT_EQ(b.uniform_spec().closed, a.uniform_spec().closed);
+    EXPECT_EQ(b.spec_from_file(), a.spec_from_file());
     ASSERT_EQ(b.points.size(), a.points.size());
     for (std::size_t k = 0; k < a.points.size(); ++k) {
       ASSERT_TRUE(same_bits(b.points[k], a.points[k])) << "point " << k;
     }
-    ASSERT_EQ(b.knots.size(), a.knots.size());
-    for (std::size_t k = 0; k < a.knots.size(); ++k) EXPECT_TRUE(same_bits(b.knots[k], a.knots[k]));
-    EXPECT_EQ(b.weights, a.weights);
+    ASSERT_NE(a.file_keys(), nullptr);
+    ASSERT_NE(b.file_keys(), nullptr);
+    const std::vector<double>& a_knots = a.file_keys()->knots;
+    const std::vector<double>& b_knots = b.file_keys()->knots;
+    ASSERT_EQ(b_knots.size(), a_knots.size());
+    for (std::size_t k = 0; k < a_knots.size(); ++k) EXPECT_TRUE(same_bits(b_knots[k], a_knots[k]));
+    EXPECT_EQ(b.file_keys()->weights, a.file_keys()->weights);
   }
   // Writing again gives the same text: the format is a fixed point.
   EXPECT_EQ(vks::to_json(back), vks::to_json(track));
@@ -645,7 +650,7 @@ TEST(TrackIo, json_rejects_unknown_basis_listing_the_valid_names) {
   // Basis names are case-insensitive.
   const vks::Track track =
       json_of(track_with_curve("{\"basis\": \"Catmull-Rom\", \"points\": [[0,0,0]]}"));
-  EXPECT_EQ(track.curves[0].spec.basis, vks::BasisType::CatmullRom);
+  EXPECT_EQ(track.curves[0].uniform_spec().basis, vks::BasisType::CatmullRom);
 }
 
 TEST(TrackIo, json_rejects_bad_degree_knots_and_weights) {
@@ -674,26 +679,29 @@ TEST(TrackIo, json_reads_nurbs_degree_knots_weights_and_their_defaults) {
   EXPECT_TRUE(track.warnings.empty()) << track.warnings.front().message;  // knots, weights used
   ASSERT_EQ(track.curves.size(), 5u);
   const vks::Curve& arc = track.curves[0];
-  ASSERT_TRUE(arc.nurbs.has_value());
-  EXPECT_TRUE(arc.spec_from_file);
-  EXPECT_EQ(arc.nurbs->degree, 2);
-  EXPECT_EQ(arc.nurbs->knots, vks::KnotForm::Explicit);
-  EXPECT_EQ(arc.knots, (std::vector<double>{0, 0, 0, 1, 2, 2, 2}));
-  EXPECT_EQ(arc.weights, (std::vector<double>{1, 0.5, 2, 1}));
+  const vks::NurbsParams* arc_nurbs = arc.as<vks::NurbsParams>();
+  ASSERT_NE(arc_nurbs, nullptr);
+  EXPECT_TRUE(arc.spec_from_file());
+  EXPECT_EQ(arc_nurbs->degree, 2);
+  EXPECT_EQ(arc_nurbs->knot_form, vks::KnotForm::Explicit);
+  EXPECT_EQ(arc_nurbs->knots, (std::vector<double>{0, 0, 0, 1, 2, 2, 2}));
+  EXPECT_EQ(arc_nurbs->weights, (std::vector<double>{1, 0.5, 2, 1}));
   const vks::NurbsCurve a = vks::make_nurbs(arc);
   EXPECT_TRUE(a.rational());
   EXPECT_EQ(a.span_count(), 2u);
   // Defaults: degree 3, clamped knots, unit weights.
   const vks::Curve& plain = track.curves[1];
-  EXPECT_EQ(plain.nurbs->degree, 3);
-  EXPECT_EQ(plain.nurbs->knots, vks::KnotForm::Clamped);
+  ASSERT_NE(plain.as<vks::NurbsParams>(), nullptr);
+  EXPECT_EQ(plain.as<vks::NurbsParams>()->degree, 3);
+  EXPECT_EQ(plain.as<vks::NurbsParams>()->knot_form, vks::KnotForm::Clamped);
   const vks::NurbsCurve b = vks::make_nurbs(plain);
   EXPECT_EQ(std::vector<double>(b.knots().begin(), b.knots().end()), vks::clamped_knots(3, 5));
   EXPECT_FALSE(b.rational());
   EXPECT_EQ(vks::make_nurbs(track.curves[2]).t_min(), 0.0);
   EXPECT_EQ(vks::make_nurbs(track.curves[2]).knots().front(), -4.0);  // u_i = i - p
   // Closed: periodic knots by default, or the n + 1 given around the loop.
-  EXPECT_EQ(track.curves[3].nurbs->knots, vks::KnotForm::Periodic);
+  ASSERT_NE(track.curves[3].as<vks::NurbsParams>(), nullptr);
+  EXPECT_EQ(track.curves[3].as<vks::NurbsParams>()->knot_form, vks::KnotForm::Periodic);
   const vks::NurbsCurve ring = vks::make_nurbs(track.curves[3]);
   EXPECT_EQ(ring.point_count(), 6u);  // 3 points, 3 wrapped
   EXPECT_EQ(ring.t_max(), 3.0);
@@ -703,33 +711,45 @@ TEST(TrackIo, json_reads_nurbs_degree_knots_weights_and_their_defaults) {
   EXPECT_EQ(triangle.position(3.5), vks::Vec3(0.5, 0.5, 0));
 }
 
+namespace {
+// Where each kind keeps its knots, weights and alpha.
+std::vector<double> knots_of(const vks::Curve& curve) {
+  if (const vks::NurbsParams* nurbs = curve.as<vks::NurbsParams>()) return nurbs->knots;
+  return curve.file_keys()->knots;
+}
+std::vector<double> weights_of(const vks::Curve& curve) {
+  if (const vks::NurbsParams* nurbs = curve.as<vks::NurbsParams>()) return nurbs->weights;
+  return curve.file_keys()->weights;
+}
+double alpha_of(const vks::Curve& curve) {
+  const vks::CatmullRomAlpha* parameterized = curve.as<vks::CatmullRomAlpha>();
+  return parameterized != nullptr ? parameterized->alpha : 0.0;
+}
+}  // namespace
+
 TEST(TrackIo, json_nurbs_and_alpha_round_trip_through_to_json) {
   vks::Track track;
   track.name = "non-uniform";
   vks::Curve open;
   open.name = "quartic";
-  open.nurbs = vks::NurbsParams{4, vks::KnotForm::Explicit};
-  open.spec_from_file = true;
+  open.kind = vks::NurbsParams{.degree = 4,
+                               .knot_form = vks::KnotForm::Explicit,
+                               .knots = {0, 0, 0, 0, 0, 0.1, 0.7, 0.7, 0.7, 0.7, 0.7},
+                               .weights = {1, 1e-3, 2.5, 1e3, 0.1, 1}};
   open.points = {{0, 0, 0}, {1, 0, 0.1}, {1, 1, 0.2}, {0, 1, 0.3}, {0, 2, 1.0 / 3.0}, {1, 3, 0}};
-  open.knots = {0, 0, 0, 0, 0, 0.1, 0.7, 0.7, 0.7, 0.7, 0.7};
-  open.weights = {1, 1e-3, 2.5, 1e3, 0.1, 1};
   track.curves.push_back(open);
   vks::Curve closed;
   closed.name = "loop";
-  closed.nurbs = vks::NurbsParams{2, vks::KnotForm::Periodic};
-  closed.spec_from_file = true;
-  closed.spec.closed = true;
+  closed.kind = vks::NurbsParams{.degree = 2, .knot_form = vks::KnotForm::Periodic, .closed = true};
   closed.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   track.curves.push_back(closed);
   vks::Curve uniform = closed;
   uniform.name = "uniform";
-  uniform.spec.closed = false;
-  uniform.nurbs = vks::NurbsParams{3, vks::KnotForm::Uniform};
+  uniform.kind = vks::NurbsParams{.degree = 3, .knot_form = vks::KnotForm::Uniform};
   track.curves.push_back(uniform);
   vks::Curve centripetal;
   centripetal.name = "centripetal";
-  centripetal.spec_from_file = true;
-  centripetal.alpha = 0.5;
+  centripetal.kind = vks::CatmullRomAlpha{.alpha = 0.5, .file_keys = {.spec_from_file = true}};
   centripetal.points = {{0, 0, 0}, {1, 1, 0}, {1.1, 1, 0}, {2, 0, 0}};
   track.curves.push_back(centripetal);
 
@@ -742,14 +762,14 @@ TEST(TrackIo, json_nurbs_and_alpha_round_trip_through_to_json) {
     const vks::Curve& b = back.curves[c];
     SCOPED_TRACE(a.name);
     EXPECT_EQ(b.points, a.points);
-    EXPECT_EQ(b.knots, a.knots);
-    EXPECT_EQ(b.weights, a.weights);
-    EXPECT_EQ(b.spec.closed, a.spec.closed);
-    EXPECT_EQ(b.alpha, a.alpha);
-    ASSERT_EQ(b.nurbs.has_value(), a.nurbs.has_value());
-    if (a.nurbs) {
-      EXPECT_EQ(b.nurbs->degree, a.nurbs->degree);
-      EXPECT_EQ(b.nurbs->knots, a.nurbs->knots);
+    EXPECT_EQ(knots_of(b), knots_of(a));
+    EXPECT_EQ(weights_of(b), weights_of(a));
+    EXPECT_EQ(b.closed(), a.closed());
+    EXPECT_EQ(alpha_of(b), alpha_of(a));
+    ASSERT_EQ(b.tag(), a.tag());
+    if (const vks::NurbsParams* a_nurbs = a.as<vks::NurbsParams>()) {
+      EXPECT_EQ(b.as<vks::NurbsParams>()->degree, a_nurbs->degree);
+      EXPECT_EQ(b.as<vks::NurbsParams>()->knot_form, a_nurbs->knot_form);
       const vks::NurbsCurve x = vks::make_nurbs(a);
       const vks::NurbsCurve y = vks::make_nurbs(b);
       for (int i = 0; i <= 20; ++i) {
@@ -762,7 +782,7 @@ TEST(TrackIo, json_nurbs_and_alpha_round_trip_through_to_json) {
   EXPECT_NE(text.find("\"alpha\": 0.5"), std::string::npos);
   EXPECT_EQ(vks::to_json(back), text);  // a fixed point
   // to_json refuses a NURBS that load_track would refuse.
-  track.curves[0].knots.pop_back();
+  track.curves[0].as<vks::NurbsParams>()->knots.pop_back();
   EXPECT_TRACK_ERROR(vks::to_json(track), "", 0, "cannot write curve 'quartic'", "needs 11 knots");
 }
 
@@ -823,8 +843,11 @@ TEST(TrackIo, json_catmull_rom_alpha_is_read_and_checked) {
   const std::string four = "\"points\": [[0,0,0], [1,1,0], [1.1,1,0], [2,0,0]]";
   const vks::Track track = json_of(track_with_curve(
       "{\"basis\": \"catmull-rom\", \"alpha\": 0.5, " + four + "},\n{\"alpha\": 1, " + four + "}"));
-  EXPECT_EQ(track.curves[0].alpha, 0.5);
-  EXPECT_EQ(track.curves[1].alpha, 1.0);  // the default basis is Catmull-Rom
+  ASSERT_NE(track.curves[0].as<vks::CatmullRomAlpha>(), nullptr);
+  ASSERT_NE(track.curves[1].as<vks::CatmullRomAlpha>(), nullptr);
+  EXPECT_EQ(track.curves[0].as<vks::CatmullRomAlpha>()->alpha, 0.5);
+  // The default basis is Catmull-Rom.
+  EXPECT_EQ(track.curves[1].as<vks::CatmullRomAlpha>()->alpha, 1.0);
   const std::vector<vks::Segment> segments = vks::make_catmull_rom(track.curves[0]);
   ASSERT_EQ(segments.size(), 1u);
   EXPECT_EQ(segments[0][0], vks::Vec3(1, 1, 0));
@@ -919,13 +942,13 @@ TEST(TrackIo, make_spline_rejects_non_finite_tension) {
 
 TEST(TrackIo, make_spline_refuses_nurbs_and_parameterized_catmull_rom) {
   vks::Curve c = curve_of(5);
-  c.nurbs = vks::NurbsParams{2, vks::KnotForm::Clamped};
-  EXPECT_TRACK_ERROR(vks::make_spline(c, c.spec), "tracks/x.json", 12,
+  c.kind = vks::NurbsParams{.degree = 2, .knot_form = vks::KnotForm::Clamped};
+  EXPECT_TRACK_ERROR(vks::make_spline(c, c.uniform_spec()), "tracks/x.json", 12,
                      "curve 'short' is a NURBS of degree 2", "make_nurbs");
   EXPECT_EQ(vks::make_nurbs(c).span_count(), 3u);
   vks::Curve d = curve_of(5);
-  d.alpha = 0.5;
-  EXPECT_TRACK_ERROR(vks::make_spline(d, d.spec), "tracks/x.json", 12, "alpha 0.5",
+  d.kind = vks::CatmullRomAlpha{.alpha = 0.5};
+  EXPECT_TRACK_ERROR(vks::make_spline(d, d.uniform_spec()), "tracks/x.json", 12, "alpha 0.5",
                      "make_catmull_rom");
   EXPECT_EQ(vks::make_catmull_rom(d).size(), 2u);
   // Read as another basis, the alpha does not matter.
@@ -934,7 +957,7 @@ TEST(TrackIo, make_spline_refuses_nurbs_and_parameterized_catmull_rom) {
   vks::Curve e = curve_of(3);
   EXPECT_TRACK_ERROR(vks::make_catmull_rom(e), "tracks/x.json", 12, "at least 4 control points");
   vks::Curve f = curve_of(3);
-  f.nurbs = vks::NurbsParams{3, vks::KnotForm::Clamped};
+  f.kind = vks::NurbsParams{.degree = 3, .knot_form = vks::KnotForm::Clamped};
   EXPECT_TRACK_ERROR(vks::make_nurbs(f), "tracks/x.json", 12,
                      "degree 3 needs at least 4 control points");
 }
@@ -951,13 +974,13 @@ TEST(TrackIo, bundled_tracks_load_and_build_with_their_own_spec) {
     EXPECT_TRUE(track.warnings.empty());
     ASSERT_FALSE(track.curves.empty());
     for (const vks::Curve& curve : track.curves) {
-      EXPECT_TRUE(curve.spec_from_file);
-      if (curve.nurbs) {
+      EXPECT_TRUE(curve.spec_from_file());
+      if (curve.as<vks::NurbsParams>()) {
         EXPECT_GT(vks::make_nurbs(curve).span_count(), 0u);
-      } else if (curve.alpha > 0.0) {
+      } else if (curve.as<vks::CatmullRomAlpha>()) {
         EXPECT_GT(vks::make_catmull_rom(curve).size(), 0u);
       } else {
-        EXPECT_GT(vks::make_spline(curve, curve.spec).segment_count(), 0u);
+        EXPECT_GT(vks::make_spline(curve, curve.uniform_spec()).segment_count(), 0u);
       }
     }
   }
@@ -986,8 +1009,8 @@ TEST(TrackIo, showcase_is_a_closed_catmull_rom_circuit_of_coaster_size) {
   const vks::Track track = vks::load_track(kBundled / "showcase.json");
   ASSERT_EQ(track.curves.size(), 1u);
   const vks::Curve& ride = track.curves[0];
-  EXPECT_EQ(ride.spec.basis, vks::BasisType::CatmullRom);
-  EXPECT_TRUE(ride.spec.closed);
+  EXPECT_EQ(ride.uniform_spec().basis, vks::BasisType::CatmullRom);
+  EXPECT_TRUE(ride.uniform_spec().closed);
   EXPECT_GE(ride.points.size(), 60u);
   EXPECT_LE(ride.points.size(), 150u);
   vks::Vec3 lo(1e300), hi(-1e300);
@@ -1009,7 +1032,7 @@ TEST(TrackIo, showcase_is_a_closed_catmull_rom_circuit_of_coaster_size) {
 
 TEST(TrackIo, showcase_never_comes_within_3m_of_itself_and_goes_vertical_in_its_loop) {
   const vks::Curve ride = vks::load_track(kBundled / "showcase.json").curves.at(0);
-  const vks::ReferenceEvaluator ref(vks::make_spline(ride, ride.spec));
+  const vks::ReferenceEvaluator ref(vks::make_spline(ride, ride.uniform_spec()));
   constexpr int kPerSegment = 8;
   std::vector<vks::Vec3> samples;
   std::vector<double> along;  // arc length at each sample

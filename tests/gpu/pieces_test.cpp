@@ -251,10 +251,10 @@ TEST_F(PiecesTest, nurbs_circle_samples_lie_on_the_circle) {
     const Track track = load_track(std::string(VKS_SOURCE_DIR) + "/tracks/" + name);
     ASSERT_EQ(track.curves.size(), 1u);
     const Curve& curve = track.curves[0];
-    ASSERT_TRUE(curve.nurbs.has_value()) << name;
+    ASSERT_NE(curve.as<NurbsParams>(), nullptr) << name;
     const NurbsCurve nurbs = make_nurbs(curve);
     const gpu::ResidentPieces resident =
-        gpu::ResidentPieces::nurbs(context(), nurbs, curve.spec.closed);
+        gpu::ResidentPieces::nurbs(context(), nurbs, curve.closed());
     const PiecesBound bound = PiecesBound::nurbs(nurbs);
     const Worst w = check(evaluator(), resident, bound, 1000, name);
     EXPECT_EQ(w.violations, 0u) << w.first_violation;

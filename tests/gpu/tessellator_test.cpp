@@ -840,7 +840,7 @@ TEST_F(TessellatorTest, DISABLED_reports_time_per_frame_against_the_compute_eval
     if (!fs::exists(run.file)) continue;
     const Track track = load_track(run.file);
     const Curve& data = track.curves.front();
-    const CurveSpec spec = data.spec_from_file ? data.spec : CurveSpec{};
+    const CurveSpec spec = data.spec_from_file() ? data.uniform_spec() : CurveSpec{};
     const gpu::ResidentCurve curve(context(), data.points);
     const SubdivisionOptions options = max_length(run.length);
     const gpu::CurveCapture capture = tessellator().capture_curve({curve, spec}, options);
