@@ -283,10 +283,11 @@ class JsonTrackReader {
     const Json* tension = find(c.object, schema::kTension.name);
     if (tension == nullptr) return;
     const std::string at = c.at(schema::kTension);
-    if (schema::kTension.use(curve.tag()) == schema::Use::Refuses) {
+    UniformCubic* uniform = curve.as<UniformCubic>();
+    if (schema::kTension.use(curve.tag()) == schema::Use::Refuses || uniform == nullptr) {
       fail(at, c.prefix + "\"tension\" " + std::string(schema::kTension.why));
     }
-    curve.as<UniformCubic>()->spec.tension = number_at(*tension, at, c.prefix + "\"tension\"");
+    uniform->spec.tension = number_at(*tension, at, c.prefix + "\"tension\"");
   }
 
   void read_degree(const CurveAt& c, Curve& curve) const {
