@@ -100,7 +100,7 @@ class JsonTrackReader {
     Track track;
     track.name = fs::path(file_).stem().string();
     if (const Json* name = find(root, schema::kName)) {
-      track.name = string_at(*name, "/name", quoted(schema::kName));
+      track.name = string_at(*name, "/name", "\"name\"");
     }
     UpAxis up = schema::kDefaultUp;
     if (const Json* axis = find(root, schema::kUp)) {
@@ -197,7 +197,8 @@ class JsonTrackReader {
     return value;
   }
 
-  // An array of numbers, each checked by `check(number, where)`, at "/curves/K/key/i".
+  // The array's numbers, at "/curves/K/KEY/i" and named "ELEMENT i+1" in messages, each first
+  // given to check(number, i, pointer, name, the numbers before it).
   template <typename Check>
   std::vector<double> numbers_at(const CurveAt& c, const schema::CurveKey& key, const Json& array,
                                  std::string_view element, Check check) const {
