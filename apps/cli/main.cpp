@@ -116,18 +116,6 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
   return command;
 }
 
-// The documented exit statuses: 2 for what the user can fix in the input (a bad track file
-// or option, a result past a limit), 1 for the device and anything unexpected.
-int exit_status(vks::ErrorCode code) {
-  switch (code) {
-    case vks::ErrorCode::BadInput:
-    case vks::ErrorCode::LimitExceeded:
-      return 2;
-    default:
-      return 1;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,12 +144,9 @@ int main(int argc, char** argv) {
     if (*check_cmd) return vks::cli::run_check(check);
     if (*tessellate_cmd) return vks::cli::run_tessellate(tessellate);
     if (*info_cmd) return vks::cli::run_info(info);
-  } catch (const vks::TrackError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
   } catch (const vks::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_status(e.code());
+    return vks::exit_status(e.code());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -36,15 +36,12 @@ int main(int argc, char** argv) {
     scene.ride().set_position(options->start);
     std::cout << describe(scene) << "\n";
     return headless ? run_headless(*options, scene) : run_window(*options, scene);
-  } catch (const vks::TrackError& error) {
-    std::cerr << "vkspline_coaster: " << error.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "vkspline_coaster: " << error.what() << "\n";
-    return 2;
   } catch (const vks::gpu::NoDeviceError& error) {
     std::cerr << "vkspline_coaster: no usable Vulkan device: " << error.what() << "\n";
     return 1;
+  } catch (const vks::Error& error) {
+    std::cerr << "vkspline_coaster: " << error.what() << "\n";
+    return vks::exit_status(error.code());
   } catch (const std::exception& error) {
     std::cerr << "vkspline_coaster: " << error.what() << "\n";
     return 1;

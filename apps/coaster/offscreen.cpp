@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "readback.hpp"
 #include "renderer.hpp"
@@ -19,10 +20,10 @@ OffscreenTarget::OffscreenTarget(gpu::Context& context, VkExtent2D extent)
   const std::uint32_t limit = context.limits().maxFramebufferWidth;
   if (extent.width == 0 || extent.height == 0 || extent.width > limit ||
       extent.height > context.limits().maxFramebufferHeight) {
-    throw std::invalid_argument("the frame size " + std::to_string(extent.width) + "x" +
-                                std::to_string(extent.height) +
-                                " is not between 1x1 and the device's " + std::to_string(limit) +
-                                "x" + std::to_string(context.limits().maxFramebufferHeight));
+    throw_bad_input("the frame size " + std::to_string(extent.width) + "x" +
+                    std::to_string(extent.height) + " is not between 1x1 and the device's " +
+                    std::to_string(limit) + "x" +
+                    std::to_string(context.limits().maxFramebufferHeight));
   }
   color_ = gpu::Image(context, extent, kOffscreenColorFormat,
                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,

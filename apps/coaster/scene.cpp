@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.hpp"
 #include "core/reference.hpp"
 
 #ifndef VKS_COASTER_SOURCE_DIR
@@ -195,9 +196,9 @@ std::filesystem::path default_track() {
 Scene::Scene(const SceneOptions& options) : options_(options), tolerance_(options.tolerance) {
   track_ = load_track(options.track);
   if (options.curve >= track_.curves.size()) {
-    throw std::invalid_argument(options.track.string() + " has " +
-                                std::to_string(track_.curves.size()) + " curve(s); --curve " +
-                                std::to_string(options.curve) + " does not exist (0-based)");
+    throw_bad_input(options.track.string() + " has " + std::to_string(track_.curves.size()) +
+                    " curve(s); --curve " + std::to_string(options.curve) +
+                    " does not exist (0-based)");
   }
   const Curve& curve = track_.curves[options.curve];
   track_name_ = track_.name;
@@ -216,7 +217,7 @@ Scene::Scene(const SceneOptions& options) : options_(options), tolerance_(option
   if (options.scale > 0.0) {
     scale_ = options.scale;
   } else if (!(options.scale == 0.0)) {
-    throw std::invalid_argument("the scale must be a positive number (or 0: automatic)");
+    throw_bad_input("the scale must be a positive number (or 0: automatic)");
   } else {
     scale_ = diagonal > 0.0 && diagonal < kAutoScaleBelow ? kAutoScaleTarget / diagonal : 1.0;
   }
@@ -233,7 +234,7 @@ void Scene::rebuild(const CurveSpec& spec, double tolerance) {
 
 void Scene::build(const CurveSpec& spec, double tolerance) {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    throw std::invalid_argument("the tolerance must be a positive number of metres");
+    throw_bad_input("the tolerance must be a positive number of metres");
   }
   Curve curve = track_.curves[options_.curve];
   curve.points = points_;

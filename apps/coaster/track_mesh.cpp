@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "coaster_layout.h"
+#include "core/error.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
@@ -40,7 +41,7 @@ MeshSize mesh_size(const SampleRanges& r, const gpu::Context& context) {
                  std::uint64_t{r.support_count} * VKS_SUPPORT_INDICES;
   if (size.vertices * sizeof(layout::TrackVertex) > context.limits().maxStorageBufferRange ||
       size.indices >= (std::uint64_t{1} << 32)) {
-    throw std::length_error(
+    throw_limit(
         "the track mesh would exceed the device's buffer limits; raise "
         "--tolerance or ride a shorter track");
   }
@@ -83,7 +84,7 @@ TrackMesh::TrackMesh(gpu::Context& context)
 
 void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   if (&curve.context() != context_) {
-    throw std::invalid_argument("TrackMesh: the resident curve belongs to another context");
+    throw_bad_input("TrackMesh: the resident curve belongs to another context");
   }
   const CurveSpec& spec = scene.spec();
   const SampleRanges& r = scene.ranges();

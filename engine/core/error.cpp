@@ -22,4 +22,8 @@ const char* error_code_name(ErrorCode code) {
   return "unknown error code";
 }
 
+int exit_status(ErrorCode code) {
+  return code == ErrorCode::BadInput || code == ErrorCode::LimitExceeded ? 2 : 1;
+}
+
 }  // namespace vks

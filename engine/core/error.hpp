@@ -21,6 +21,10 @@ enum class ErrorCode {
 // "bad input", "limit exceeded", ...
 const char* error_code_name(ErrorCode code);
 
+// The exit status the engine's tools (vkspline, vkspline_coaster) give an error: 2 for what
+// the user can fix in the input (BadInput, LimitExceeded), 1 for the device and the rest.
+int exit_status(ErrorCode code);
+
 class Error : public std::runtime_error {
  public:
   Error(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}

@@ -13,7 +13,7 @@ namespace vks {
 using track_text::quote;
 
 TrackError::TrackError(std::string file, std::size_t line, std::string message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
+    : Error(ErrorCode::BadInput, file + ":" + std::to_string(line) + ": " + message),
       file_(std::move(file)),
       line_(line),
       message_(std::move(message)) {}

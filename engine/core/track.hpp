@@ -57,6 +57,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/nurbs.hpp"
 #include "core/spline.hpp"
 #include "core/track_schema.hpp"
@@ -68,8 +69,8 @@ namespace vks {
 Vec3 to_z_up(const Vec3& point, UpAxis up);
 
 // A bad track file: which file, which line (1-based; 0 when not tied to a line) and what
-// was expected. what() is "FILE:LINE: MESSAGE".
-class TrackError : public std::runtime_error {
+// was expected. what() is "FILE:LINE: MESSAGE"; code() is always ErrorCode::BadInput.
+class TrackError : public Error {
  public:
   TrackError(std::string file, std::size_t line, std::string message);
   const std::string& file() const { return file_; }
