@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/mat4x4.hpp>
 
 #include "core/subdivision.hpp"
 #include "spline_layout.h"
@@ -36,5 +37,24 @@ static_assert(codes_are_indices());
 
 // The table's entry for `mode`; throws Error(BadInput) for a value that is none of the modes.
 const ModeInfo& mode_info(SubdivisionMode mode);
+
+// A mode's parameters in the float32 the passes compute in, for the subdivider's and the
+// tessellator's parameter blocks alike (so both count alike); the ones the mode does not use
+// keep these defaults, which no pass of that mode reads.
+struct ModeParams {
+  std::uint32_t code = 0;           // VKS_SUBDIVIDE_*
+  float line_length = 1.0f;         // Recursive, MaxLength: L (curve units)
+  float tolerance = 1.0f;           // Flatness: T (curve units); ScreenFlatness: T (pixels)
+  float fallback_tolerance = 1.0f;  // ScreenFlatness: object-space T where not in front
+  float half_width = 1.0f;          // ScreenFlatness: half the viewport (pixels)
+  float half_height = 1.0f;
+  float min_w = 0.0f;               // ScreenFlatness: in front means every clip w > min_w
+  glm::mat4 view_projection{1.0f};  // ScreenFlatness: the camera
+};
+
+// Throws Error(BadInput) for an unknown mode or a value float32 cannot hold (a length or
+// tolerance that rounds to 0 or infinity, a non-finite camera). Call vks::validate first: it
+// refuses what the CPU reference refuses, with the same messages.
+ModeParams mode_params(const SubdivisionOptions& options);
 
 }  // namespace vks::gpu

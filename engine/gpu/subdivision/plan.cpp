@@ -8,7 +8,6 @@
 #include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
-#include "gpu/detail/float_params.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
 
 namespace vks::gpu {
@@ -28,21 +27,6 @@ void check_gather_permutation(const layout::SubdivideParams& params, BasisType b
   }
 }
 
-void fill_screen(layout::SubdivideParams& q, const SubdivisionOptions& options) {
-  const ScreenSpace& s = options.screen;
-  q.tolerance = positive_float32(options.tolerance, "the screen tolerance");
-  q.fallback_tolerance = positive_float32(s.fallback_tolerance, "the fallback tolerance");
-  q.min_w = finite_float32(s.min_w, "min_w");
-  q.half_width = positive_float32(0.5 * s.viewport_width, "half the viewport width");
-  q.half_height = positive_float32(0.5 * s.viewport_height, "half the viewport height");
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      q.view_projection[col][row] =
-          finite_float32(s.view_projection[col][row], "the view-projection matrix");
-    }
-  }
-}
-
 void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context) {
   p.stored_tables =
       options.mode == SubdivisionMode::MaxLength &&
@@ -50,21 +34,17 @@ void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Cont
   layout::SubdivideParams& q = p.params;
   q.segment_count = static_cast<std::uint32_t>(p.segments);
   q.final_vertex = p.closed ? 0u : 1u;
-  q.mode = mode_info(options.mode).code;
   q.max_depth = options.max_depth;
   q.capacity = VKS_SCAN_SATURATED;
-  switch (options.mode) {
-    case SubdivisionMode::Recursive:
-    case SubdivisionMode::MaxLength:
-      q.line_length = positive_float32(options.length, "the maximum line length");
-      break;
-    case SubdivisionMode::Flatness:
-      q.tolerance = positive_float32(options.tolerance, "the tolerance");
-      break;
-    case SubdivisionMode::ScreenFlatness:
-      fill_screen(q, options);
-      break;
-  }
+  const ModeParams m = mode_params(options);
+  q.mode = m.code;
+  q.line_length = m.line_length;
+  q.tolerance = m.tolerance;
+  q.fallback_tolerance = m.fallback_tolerance;
+  q.min_w = m.min_w;
+  q.half_width = m.half_width;
+  q.half_height = m.half_height;
+  for (int col = 0; col < 4; ++col) q.view_projection[col] = m.view_projection[col];
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include "core/error.hpp"
 #include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
-#include "gpu/detail/float_params.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
 
 namespace vks::gpu {
@@ -30,35 +29,18 @@ void check_source(const Context& context, const CurveSource& source,
   validate(options);
 }
 
-// The mode and its parameters, rounded as gpu::Subdivider rounds them so both paths count
-// alike.
+// The mode and its parameters, as gpu::Subdivider's (mode_params), so both paths count alike.
 void fill_mode(layout::TessParams& t, const SubdivisionOptions& options) {
-  t.screen_view_projection = glm::mat4(1.0f);
+  const ModeParams m = mode_params(options);
+  t.mode = m.code;
+  t.max_length = m.line_length;
+  t.tolerance = m.tolerance;
+  t.fallback_tolerance = m.fallback_tolerance;
+  t.screen_view_projection = m.view_projection;
+  t.screen_half_width = m.half_width;
+  t.screen_half_height = m.half_height;
+  t.min_w = m.min_w;
   t.view_projection = glm::mat4(1.0f);
-  t.screen_half_width = t.screen_half_height = 1.0f;
-  t.max_length = t.tolerance = t.fallback_tolerance = 1.0f;
-  t.mode = mode_info(options.mode).code;
-  switch (options.mode) {
-    case SubdivisionMode::MaxLength:
-      t.max_length = positive_float32(options.length, "the maximum line length");
-      break;
-    case SubdivisionMode::Flatness:
-      t.tolerance = positive_float32(options.tolerance, "the tolerance");
-      break;
-    case SubdivisionMode::ScreenFlatness:
-      t.tolerance = positive_float32(options.tolerance, "the screen tolerance (pixels)");
-      t.fallback_tolerance =
-          positive_float32(options.screen.fallback_tolerance, "the fallback tolerance");
-      t.screen_view_projection = glm::mat4(options.screen.view_projection);
-      t.screen_half_width =
-          positive_float32(0.5 * options.screen.viewport_width, "half the viewport width");
-      t.screen_half_height =
-          positive_float32(0.5 * options.screen.viewport_height, "half the viewport height");
-      t.min_w = static_cast<float>(options.screen.min_w);
-      break;
-    case SubdivisionMode::Recursive:
-      break;  // refused by check_source
-  }
 }
 
 std::vector<glm::vec4> checked_knot_normals(const TubeOptions& tube, std::size_t knots,
