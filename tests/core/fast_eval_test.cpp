@@ -10,19 +10,13 @@
 #include "core/conversion.hpp"
 #include "core/reference.hpp"
 #include "expect_error.hpp"
+#include "random_points.hpp"
 
 namespace {
 
 using vks::BasisType;
 using vks::Vec3;
-
-std::vector<Vec3> random_points(std::size_t n, double extent, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-extent, extent);
-  std::vector<Vec3> points(n);
-  for (Vec3& p : points) p = Vec3(d(rng), d(rng), d(rng));
-  return points;
-}
+using vks::testing::random_points;
 
 // Per coordinate, with c_i the power coefficients (|u| <= 1): rounding the four coefficients
 // to float (4 u), u = j * (1/N) in float (2 u, times |p'| <= 3 sum|c_i|: 6 u) and Horner's

@@ -30,6 +30,7 @@
 #include "core/spline.hpp"
 #include "expect_error.hpp"
 #include "property_support.hpp"
+#include "screen_geometry.hpp"
 
 namespace {
 
@@ -39,6 +40,9 @@ using vks::SubdivisionMode;
 using vks::SubdivisionOptions;
 using vks::Vec3;
 using vks::Vec4;
+using vks::testing::distance_to_chord;
+using vks::testing::perspective_camera;
+using vks::testing::to_pixels;
 
 // ---- Random curves -----------------------------------------------------------------------
 
@@ -131,14 +135,6 @@ Vec3 euclidean(const Vec4& q) {
   return Vec3(q) / q.w;
 }
 
-template <typename V>
-double distance_to_chord(const V& q, const V& a, const V& b) {
-  const V ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(q - (a + t * ab));
-}
-
 // Visits each emitted line: (piece of its start, u0, u1 on that piece, start, end), the end
 // evaluated on the start's piece (the same point as the next piece's u = 0, up to rounding).
 template <typename F>
@@ -180,25 +176,6 @@ SubdivisionOptions options_for(SubdivisionMode mode, double length_or_tolerance)
   options.length = length_or_tolerance;
   options.tolerance = length_or_tolerance;
   return options;
-}
-
-// Pixel coordinates of x under `screen` (w > 0 assumed).
-glm::dvec2 to_pixels(const vks::ScreenSpace& screen, const Vec3& x) {
-  const glm::dvec4 c = screen.view_projection * glm::dvec4(x, 1.0);
-  return {(c.x / c.w + 1.0) * 0.5 * screen.viewport_width,
-          (c.y / c.w + 1.0) * 0.5 * screen.viewport_height};
-}
-
-// A camera at (0, -d, 0.3 d) looking at the origin, 60 degree vertical field of view.
-vks::ScreenSpace perspective_camera(double distance, double width, double height) {
-  vks::ScreenSpace screen;
-  const glm::dmat4 view =
-      glm::lookAt(glm::dvec3(0.0, -distance, 0.3 * distance), glm::dvec3(0.0), glm::dvec3(0, 0, 1));
-  const glm::dmat4 projection = glm::perspective(glm::radians(60.0), width / height, 0.1, 1e4);
-  screen.view_projection = projection * view;
-  screen.viewport_width = width;
-  screen.viewport_height = height;
-  return screen;
 }
 
 // In front, decided here from the definition: every control point's clip w > 0 and its own

@@ -13,6 +13,8 @@
 #include <random>
 
 #include "expect_error.hpp"
+#include "random_points.hpp"
+#include "screen_geometry.hpp"
 
 namespace {
 
@@ -22,22 +24,10 @@ using vks::Spline;
 using vks::SubdivisionMode;
 using vks::SubdivisionOptions;
 using vks::Vec3;
-
-std::vector<Vec3> random_points(std::size_t n, double extent, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-extent, extent);
-  std::vector<Vec3> points(n);
-  for (Vec3& p : points) p = Vec3(d(rng), d(rng), d(rng));
-  return points;
-}
-
-// Distance from q to the segment [a, b].
-double distance_to_chord(const Vec3& q, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(q - (a + t * ab));
-}
+using vks::testing::distance_to_chord;
+using vks::testing::perspective_camera;
+using vks::testing::random_points;
+using vks::testing::to_pixels;
 
 // Arc length of one segment between u0 and u1, by a dense polyline (a lower bound that
 // converges quickly for a cubic).
@@ -260,32 +250,6 @@ TEST(Subdivision, vertices_are_ordered_and_open_curves_end_at_u_one) {
 
 // --- Screen-space flatness ---
 
-// Pixel coordinates of x under `screen` (w > 0 assumed).
-glm::dvec2 to_pixels(const vks::ScreenSpace& screen, const Vec3& x) {
-  const glm::dvec4 c = screen.view_projection * glm::dvec4(x, 1.0);
-  return {(c.x / c.w + 1.0) * 0.5 * screen.viewport_width,
-          (c.y / c.w + 1.0) * 0.5 * screen.viewport_height};
-}
-
-double distance_to_chord_2d(const glm::dvec2& q, const glm::dvec2& a, const glm::dvec2& b) {
-  const glm::dvec2 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double t = len2 > 0.0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(q - (a + t * ab));
-}
-
-// A camera at (0, -d, h) looking at the origin, 60 degree vertical field of view.
-vks::ScreenSpace perspective_camera(double distance, double width, double height) {
-  vks::ScreenSpace screen;
-  const glm::dmat4 view =
-      glm::lookAt(glm::dvec3(0.0, -distance, 0.3 * distance), glm::dvec3(0.0), glm::dvec3(0, 0, 1));
-  const glm::dmat4 projection = glm::perspective(glm::radians(60.0), width / height, 0.1, 1e4);
-  screen.view_projection = projection * view;
-  screen.viewport_width = width;
-  screen.viewport_height = height;
-  return screen;
-}
-
 // The worst screen distance (in units of the tolerance) between the curve, sampled densely,
 // and the projected chords, over segments in front of the camera.
 double worst_screen_deviation(const vks::Subdivision& s, const ReferenceEvaluator& ref, bool closed,
@@ -297,7 +261,7 @@ double worst_screen_deviation(const vks::Subdivision& s, const ReferenceEvaluato
         const glm::dvec2 pa = to_pixels(screen, a), pb = to_pixels(screen, b);
         for (int i = 1; i < 32; ++i) {
           const glm::dvec2 q = to_pixels(screen, ref.at(k, u0 + (u1 - u0) * i / 32.0).position);
-          worst = std::max(worst, distance_to_chord_2d(q, pa, pb) / tolerance);
+          worst = std::max(worst, distance_to_chord(q, pa, pb) / tolerance);
         }
       });
   return worst;
