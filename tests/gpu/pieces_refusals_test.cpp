@@ -1,0 +1,42 @@
+// What the GPU pieces refuse with a clear error: Catmull-Rom alpha outside (0, 1], too few
+// points, weights whose products leave float32, no samples, and the recursive subdivision.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/nurbs.hpp"
+#include "expect_error.hpp"
+#include "gpu/resident_curve.hpp"
+#include "gpu/resident_pieces.hpp"
+#include "gpu/subdivider.hpp"
+#include "nurbs_cases.hpp"
+#include "pieces_fixture.hpp"
+
+namespace vks::gpu_test {
+namespace {
+
+TEST_F(PiecesTest, bad_input_is_refused_with_a_clear_error) {
+  const NurbsCase c = make_case(3, Knots::Clamped, Weights::One, 8, 7);
+  const gpu::ResidentCurve curve(context(), c.curve.points());
+  EXPECT_THROW(gpu::ResidentPieces::catmull_rom(curve, 0.0, false), SplineError);
+  EXPECT_THROW(gpu::ResidentPieces::catmull_rom(curve, 1.5, false), SplineError);
+  const std::vector<Vec3> three(c.curve.points().begin(), c.curve.points().begin() + 3);
+  const gpu::ResidentCurve short_curve(context(), three);
+  EXPECT_THROW(gpu::ResidentPieces::catmull_rom(short_curve, 0.5, false), SplineError);
+  // Weights whose products leave float32.
+  std::vector<double> w(c.curve.point_count(), 1.0);
+  w[2] = 1e-300;
+  const NurbsCurve tiny(3, std::vector<Vec3>(c.curve.points().begin(), c.curve.points().end()), w,
+                        clamped_knots(3, c.curve.point_count()));
+  EXPECT_THROW(gpu::ResidentPieces::nurbs(context(), tiny, false), SplineError);
+  const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, false);
+  EXPECT_ERROR(gpu::sample_all(evaluator(), resident, 0), vks::ErrorCode::BadInput);
+  gpu::Subdivider subdivider(context());
+  SubdivisionOptions recursive;
+  recursive.mode = SubdivisionMode::Recursive;
+  EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, recursive), vks::ErrorCode::BadInput);
+}
+
+}  // namespace
+}  // namespace vks::gpu_test
