@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "core/rational_subdivision.hpp"
 #include "expect_error.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
@@ -217,6 +218,29 @@ TEST(Subdivision, rejects_zero_negative_and_nan_lengths) {
       options.mode = mode;
       EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::BadInput);
     }
+  }
+}
+
+// A SubdivisionMode value outside the enum (a cast, a corrupt file) fails loudly, never
+// falls through to one of the modes: the check the GPU passes share (vks::validate) and both
+// CPU references.
+TEST(Subdivision, a_mode_outside_the_enum_is_refused_as_bad_input) {
+  const Spline spline(random_points(5, 1.0, 1), {});
+  const ReferenceEvaluator ref(spline);
+  const std::vector<vks::BezierPiece> pieces = {
+      {.t0 = 0.0, .t1 = 1.0, .points = {{0, 0, 0, 1}, {1, 1, 0, 1}, {2, 0, 0, 1}, {3, 1, 0, 1}}}};
+  SubdivisionOptions options;  // valid lengths and tolerances: only the mode is wrong
+  for (SubdivisionMode known : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
+                                SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+    options.mode = known;
+    EXPECT_NO_THROW(vks::validate(options)) << "mode " << static_cast<int>(known);
+  }
+  for (int unknown : {4, 9, 255, -1}) {
+    options.mode = static_cast<SubdivisionMode>(unknown);
+    EXPECT_ERROR(vks::validate(options), vks::ErrorCode::BadInput) << "mode " << unknown;
+    EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::BadInput) << unknown;
+    EXPECT_ERROR(vks::subdivide_pieces(pieces, false, options), vks::ErrorCode::BadInput)
+        << unknown;
   }
 }
 

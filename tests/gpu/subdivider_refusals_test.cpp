@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "expect_error.hpp"
+#include "gpu/resident_pieces.hpp"
 #include "random_points.hpp"
 #include "subdivider_fixture.hpp"
 
@@ -58,6 +59,29 @@ TEST_F(SubdividerTest, huge_outputs_are_refused_without_allocating_them) {
   EXPECT_ERROR(run_gpu(subdivider(), curve, spec, options), vks::ErrorCode::LimitExceeded);
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10))
       << "the recursion must stop at the budget, level by level";
+}
+
+// A SubdivisionMode value outside the enum fails loudly on the host, before any dispatch, for
+// every entry point and either kind of source; the same options in a known mode run.
+TEST_F(SubdividerTest, a_mode_outside_the_enum_is_refused_as_bad_input) {
+  const gpu::ResidentCurve curve(context(), random_points(8, 1.0, 2));
+  const gpu::ResidentPieces pieces = gpu::ResidentPieces::catmull_rom(curve, 0.5, false);
+  const gpu::CurveSource cubic(curve, {BasisType::CatmullRom, 0.5, false});
+  for (const gpu::CurveSource& source : {cubic, gpu::CurveSource(pieces)}) {
+    const char* kind = source.is_pieces() ? "pieces" : "cubic";
+    SubdivisionOptions options;
+    EXPECT_GT(gpu::subdivide_all(subdivider(), source, options).size(), 1u) << kind;
+    for (int unknown : {4, 9, -1}) {
+      options.mode = static_cast<SubdivisionMode>(unknown);
+      EXPECT_ERROR(gpu::subdivide_all(subdivider(), source, options), vks::ErrorCode::BadInput)
+          << kind << " mode " << unknown;
+      EXPECT_ERROR(subdivider().subdivide(source, options, [](auto, auto) {}),
+                   vks::ErrorCode::BadInput)
+          << kind << " mode " << unknown;
+      EXPECT_ERROR(subdivider().subdivide_resident(source, options, 1000), vks::ErrorCode::BadInput)
+          << kind << " mode " << unknown;
+    }
+  }
 }
 
 }  // namespace

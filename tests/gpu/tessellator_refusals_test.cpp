@@ -41,5 +41,26 @@ TEST_F(TessellatorTest, refuses_what_it_cannot_tessellate) {
                vks::ErrorCode::BadInput);
 }
 
+// A SubdivisionMode value outside the enum fails loudly on the host, before any dispatch, for
+// curves, tubes and frames; the same options in a known mode run.
+TEST_F(TessellatorTest, a_mode_outside_the_enum_is_refused_as_bad_input) {
+  const gpu::ResidentCurve curve(context(), random_points_mt64(6, 1.0, 62));
+  const gpu::CurveSource source(curve, {BasisType::CatmullRom, 0.5, false});
+  SubdivisionOptions options = max_length(0.5);
+  EXPECT_GT(tessellator().capture_curve(source, options).vertices.size(), 1u);
+  gpu::RenderOptions view;
+  view.width = view.height = 16;
+  for (int unknown : {4, 9, -1}) {
+    options.mode = static_cast<SubdivisionMode>(unknown);
+    EXPECT_ERROR((void)tessellator().capture_curve(source, options), vks::ErrorCode::BadInput)
+        << "mode " << unknown;
+    EXPECT_ERROR((void)tessellator().capture_tube(source, options, gpu::TubeOptions{}),
+                 vks::ErrorCode::BadInput)
+        << "mode " << unknown;
+    EXPECT_ERROR((void)tessellator().render(source, options, view), vks::ErrorCode::BadInput)
+        << "mode " << unknown;
+  }
+}
+
 }  // namespace
 }  // namespace vks::gpu_test
