@@ -37,7 +37,7 @@ struct LongTrack {
 
 // The track's points repeated along x (each copy shifted by the track's x extent + 2) and
 // perturbed by +-0.05 (std::mt19937, seed 5): exactly `segments` catmull-rom segments. The
-// curve of docs/SUBDIVISION.md's throughput figures (tests/gpu/subdivider_test.cpp's
+// curve of docs/SUBDIVISION.md's throughput figures (tests/gpu/subdivider_figures_test.cpp's
 // long_good_ride). Cached, one length at a time. Throws TrackError naming the file (and
 // VKS_BENCH_TRACK as the fix) when it cannot be read.
 const LongTrack& long_track(std::uint64_t segments);

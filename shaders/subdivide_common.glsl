@@ -5,7 +5,7 @@
 //
 // Every quantity that decides a count, a split or a break point is `precise`: no fused
 // multiply-add, no reassociation, each + - * rounded once as written. That is what the
-// running error analysis of tests/gpu/subdivider_test.cpp (the ambiguity policy of
+// running error analysis of tests/gpu/subdivision_mirror.hpp (the ambiguity policy of
 // docs/SUBDIVISION.md) assumes. Positions are not: they follow evaluate.comp, whose bound
 // (docs/GPU_ERROR_BOUND.md) holds with or without contraction.
 //

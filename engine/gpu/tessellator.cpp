@@ -408,15 +408,12 @@ struct CaptureLayout {
 
 CaptureLayout layout_capture(const Context& context, const layout::TessBatch* batches,
                              const TessPlan& plan, VkDeviceSize slot_bytes) {
+  check_batches(std::span(batches, plan.batches), plan);
   CaptureLayout out;
   const VkDeviceSize alignment =
       std::max<VkDeviceSize>(context.limits().minStorageBufferOffsetAlignment, 4);
   const VkDeviceSize max_range = context.limits().maxStorageBufferRange;
   for (std::uint32_t b = 0; b < plan.batches; ++b) {
-    if (batches[b].errors & VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE) {
-      throw Error(ErrorCode::Internal, "the tessellator's count pass does not know mode " +
-                                           std::to_string(plan.params.mode));
-    }
     out.offsets.push_back(align_up(out.bytes, alignment));
     const VkDeviceSize range = batches[b].slot_count * slot_bytes;
     if (range > max_range) {

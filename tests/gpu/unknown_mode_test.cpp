@@ -362,5 +362,14 @@ TEST(UnknownModeHost, check_total_refuses_a_flagged_header_as_internal) {
   }
 }
 
+TEST(UnknownModeHost, a_flagged_tessellation_batch_is_refused_as_internal) {
+  gpu::TessPlan plan;
+  plan.params.mode = kUnknownMode;
+  std::vector<layout::TessBatch> batches(3);
+  EXPECT_NO_THROW(gpu::check_batches(batches, plan));
+  batches[2].errors = VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE;
+  EXPECT_ERROR(gpu::check_batches(batches, plan), vks::ErrorCode::Internal);
+}
+
 }  // namespace
 }  // namespace vks::gpu_test

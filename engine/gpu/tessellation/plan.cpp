@@ -92,6 +92,19 @@ void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const Tess
 
 }  // namespace
 
+void check_batches(std::span<const layout::TessBatch> batches, const TessPlan& plan) {
+  for (const layout::TessBatch& batch : batches) {
+    if (batch.errors & VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE) {
+      throw Error(ErrorCode::Internal, "the tessellator's count pass does not know mode " +
+                                           std::to_string(plan.params.mode));
+    }
+    if (batch.errors != 0) {
+      throw Error(ErrorCode::Internal,
+                  "the tessellator's count pass reported errors " + std::to_string(batch.errors));
+    }
+  }
+}
+
 TessPlan plan_tessellation(const Context& context, const CurveSource& source,
                            const SubdivisionOptions& options, const TubeOptions* tube,
                            const TessLimits& limits) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <glm/vec4.hpp>
+#include <span>
 #include <vector>
 
 #include "core/subdivision.hpp"
@@ -36,6 +37,10 @@ struct TessLimits {
 // Throws Error(BadInput) for pieces (the tessellation path draws uniform cubics), Recursive,
 // what vks::validate refuses, a length or tolerance float32 cannot hold, a bad tube;
 // Error(LimitExceeded) for more segments than one draw list or the count pass takes.
+// Throws Error(Internal) when the count pass flagged an error in any of `batches` (a mode it
+// does not know: VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE).
+void check_batches(std::span<const layout::TessBatch> batches, const TessPlan& plan);
+
 TessPlan plan_tessellation(const Context& context, const CurveSource& source,
                            const SubdivisionOptions& options, const TubeOptions* tube,
                            const TessLimits& limits);
