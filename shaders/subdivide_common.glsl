@@ -242,8 +242,7 @@ float table_break(BreakTable t, uint n, uint i) {
 }
 
 bool screen_measure(Bezier b, out float x) {
-  const mat4 vp = mat4(params.view_projection[0], params.view_projection[1],
-                       params.view_projection[2], params.view_projection[3]);
+  const mat4 vp = params.screen_view_projection;
   return screen_measure(b, vp, vec2(params.half_width, params.half_height), params.min_w,
                         params.tolerance, x);
 }

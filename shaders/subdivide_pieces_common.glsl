@@ -26,8 +26,7 @@ struct FlatnessPlan {
 // x for `piece` in the plan's space; false where the screen measure does not exist.
 bool plan_measure(Piece piece, bool screen, float tolerance, out float x) {
   if (screen) {
-    const mat4 vp = mat4(params.view_projection[0], params.view_projection[1],
-                         params.view_projection[2], params.view_projection[3]);
+    const mat4 vp = params.screen_view_projection;
     return piece_screen_measure(piece, vp, vec2(params.half_width, params.half_height),
                                 params.min_w, tolerance, params.rational != 0u, x);
   }

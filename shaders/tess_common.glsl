@@ -57,12 +57,12 @@ uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
   for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) speed[m] = 0.0;
   if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
     speed_bounds(b, speed);
-    return count_from(max_length_measure(speed, params.max_length));
+    return count_from(max_length_measure(speed, params.line_length));
   }
   if (params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     float x;
     if (screen_measure(b, params.screen_view_projection,
-                       vec2(params.screen_half_width, params.screen_half_height), params.min_w,
+                       vec2(params.half_width, params.half_height), params.min_w,
                        params.tolerance, x)) {
       return count_from(x);
     }

@@ -122,22 +122,35 @@ void eval_segment_baseline(const Lanes& l, std::uint32_t j, std::uint32_t j_end,
 // stores far better than 16-byte ones (measured 32 against 17 GB/s on one core here).
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VKS_FAST_EVAL_AVX2 1
-[[gnu::target("avx2,fma")]] void eval_segment_avx2(const Lanes& l, std::uint32_t j,
-                                                   std::uint32_t j_end, float inv, FastSample* dst,
-                                                   bool stream) {
-  if (stream) j = align_rows<32>(l, j, j_end, inv, dst);
+// The whole blocks of the AVX2 kernel, written with non-temporal (kStream) or cached stores:
+// one loop, the store chosen at compile time.
+template <bool kStream>
+[[gnu::target("avx2,fma")]] std::uint32_t write_blocks_avx2(const Lanes& l, std::uint32_t j,
+                                                            std::uint32_t j_end, float inv,
+                                                            FastSample*& dst) {
   for (; j + kRowsPerBlock <= j_end; j += kRowsPerBlock, dst += kRowsPerBlock) {
     alignas(32) float v[kLanes];
     eval_block(l, j, inv, v);
     auto* f = reinterpret_cast<float*>(dst);
     for (int q = 0; q < kLanes; q += 8) {
-      const __m256 x = _mm256_load_ps(v + q);
-      if (stream) {
-        _mm256_stream_ps(f + q, x);  // the branch is the same for every block: predicted
+      if constexpr (kStream) {
+        _mm256_stream_ps(f + q, _mm256_load_ps(v + q));
       } else {
-        _mm256_storeu_ps(f + q, x);
+        _mm256_storeu_ps(f + q, _mm256_load_ps(v + q));
       }
     }
+  }
+  return j;
+}
+
+[[gnu::target("avx2,fma")]] void eval_segment_avx2(const Lanes& l, std::uint32_t j,
+                                                   std::uint32_t j_end, float inv, FastSample* dst,
+                                                   bool stream) {
+  if (stream) {
+    j = align_rows<32>(l, j, j_end, inv, dst);
+    j = write_blocks_avx2<true>(l, j, j_end, inv, dst);
+  } else {
+    j = write_blocks_avx2<false>(l, j, j_end, inv, dst);
   }
   for (; j < j_end; ++j, ++dst) eval_row(l, static_cast<float>(j) * inv, *dst);
 }

@@ -35,7 +35,7 @@ using layout::SubdividePush;
 static_assert(sizeof(GpuVertex) == 20 && offsetof(GpuVertex, u) == 4 &&
               offsetof(GpuVertex, position) == 8);
 static_assert(offsetof(SubdivideParams, bezier_rows) == 64);
-static_assert(offsetof(SubdivideParams, view_projection) == 128);
+static_assert(offsetof(SubdivideParams, screen_view_projection) == 128);
 static_assert(offsetof(SubdivideParams, gather_offsets) == 192);
 static_assert(offsetof(SubdivideParams, gather_stride) == 208);
 static_assert(offsetof(SubdivideParams, final_vertex) == 220);

@@ -56,7 +56,7 @@ static_assert(offsetof(TessParams, up) == 272);
 static_assert(offsetof(TessParams, color) == 288);
 static_assert(offsetof(TessParams, gather_stride) == 304);
 static_assert(offsetof(TessParams, mode) == 320);
-static_assert(offsetof(TessParams, screen_half_width) == 336);
+static_assert(offsetof(TessParams, half_width) == 336);
 static_assert(offsetof(TessParams, max_level) == 348);
 static_assert(offsetof(TessParams, tube) == 364);
 static_assert(offsetof(TessParams, piece_lines) == 368);

@@ -229,10 +229,10 @@ struct GpuVertex {
 // The parameters of one subdivision (a storage buffer the host writes through mapped
 // memory: they exceed the 128 bytes of push constants every device has).
 struct SubdivideParams {
-  vec4 basis_rows[4];       // B row by row, as EvaluatePush: positions in the weights form
-  vec4 bezier_rows[4];      // C = Mbez^-1 B row by row: Bezier point i = sum_r C[i][r] G_r
-  vec4 view_projection[4];  // ScreenFlatness: the columns of the view-projection matrix
-  uvec4 gather_offsets;     // gather rule: G row r = source[(stride*k + offsets[r]) mod n]
+  vec4 basis_rows[4];           // B row by row, as EvaluatePush: positions in the weights form
+  vec4 bezier_rows[4];          // C = Mbez^-1 B row by row: Bezier point i = sum_r C[i][r] G_r
+  mat4 screen_view_projection;  // ScreenFlatness: the camera whose pixels the tolerance is in
+  uvec4 gather_offsets;         // gather rule: G row r = source[(stride*k + offsets[r]) mod n]
   uint gather_stride;
   uint source_count;
   uint segment_count;        // S
@@ -382,11 +382,11 @@ struct TessParams {
   uint segment_count;
   uint closed;               // 1: segment S-1 ends where segment 0 starts
   uint mode;                 // VKS_SUBDIVIDE_MAX_LENGTH, _FLATNESS or _SCREEN_FLATNESS
-  float max_length;          // MaxLength: curve units
+  float line_length;         // MaxLength: curve units
   float tolerance;           // Flatness: curve units; ScreenFlatness: pixels
   float fallback_tolerance;  // ScreenFlatness, segments not in front: Flatness in curve units
-  float screen_half_width;   // ScreenFlatness: half the viewport, pixels
-  float screen_half_height;
+  float half_width;          // ScreenFlatness: half the viewport, pixels
+  float half_height;
   float min_w;              // ScreenFlatness: in front means every control point's clip w > min_w
   uint max_level;           // maxTessellationGenerationLevel
   uint profile_count;       // tubes: R, the cross-section's vertices (3..max_level)

@@ -57,4 +57,18 @@ struct ModeParams {
 // refuses what the CPU reference refuses, with the same messages.
 ModeParams mode_params(const SubdivisionOptions& options);
 
+// Copies `m` into a parameter block (layout::SubdivideParams or layout::TessParams: the same
+// field names).
+template <typename Params>
+void write_mode_params(Params& out, const ModeParams& m) {
+  out.mode = m.code;
+  out.line_length = m.line_length;
+  out.tolerance = m.tolerance;
+  out.fallback_tolerance = m.fallback_tolerance;
+  out.half_width = m.half_width;
+  out.half_height = m.half_height;
+  out.min_w = m.min_w;
+  out.screen_view_projection = m.view_projection;
+}
+
 }  // namespace vks::gpu

@@ -36,15 +36,7 @@ void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Cont
   q.final_vertex = p.closed ? 0u : 1u;
   q.max_depth = options.max_depth;
   q.capacity = VKS_SCAN_SATURATED;
-  const ModeParams m = mode_params(options);
-  q.mode = m.code;
-  q.line_length = m.line_length;
-  q.tolerance = m.tolerance;
-  q.fallback_tolerance = m.fallback_tolerance;
-  q.min_w = m.min_w;
-  q.half_width = m.half_width;
-  q.half_height = m.half_height;
-  for (int col = 0; col < 4; ++col) q.view_projection[col] = m.view_projection[col];
+  write_mode_params(q, mode_params(options));
 }
 
 }  // namespace

@@ -31,15 +31,7 @@ void check_source(const Context& context, const CurveSource& source,
 
 // The mode and its parameters, as gpu::Subdivider's (mode_params), so both paths count alike.
 void fill_mode(layout::TessParams& t, const SubdivisionOptions& options) {
-  const ModeParams m = mode_params(options);
-  t.mode = m.code;
-  t.max_length = m.line_length;
-  t.tolerance = m.tolerance;
-  t.fallback_tolerance = m.fallback_tolerance;
-  t.screen_view_projection = m.view_projection;
-  t.screen_half_width = m.half_width;
-  t.screen_half_height = m.half_height;
-  t.min_w = m.min_w;
+  write_mode_params(t, mode_params(options));
   t.view_projection = glm::mat4(1.0f);
 }
 
