@@ -1,15 +1,26 @@
 cmake_minimum_required(VERSION 3.25)
-project(vkspline VERSION 0.1.0 LANGUAGES CXX)
+project(vkspline VERSION 0.2.0 LANGUAGES CXX
+        DESCRIPTION "Vulkan GPU spline engine: evaluation, adaptive subdivision and tessellation of cubic splines and NURBS"
+        HOMEPAGE_URL "https://github.com/vkspline/vkspline")
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The standard for our own sources; consumers get C++20 from the targets'
+# target_compile_features (PUBLIC cxx_std_20), whatever their own default is.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
 
-option(VKSPLINE_BUILD_GPU "Build the Vulkan backend (engine_gpu)" ON)
-option(VKSPLINE_BUILD_TESTS "Build the test suite" ON)
-option(VKSPLINE_BUILD_BENCH "Build the benchmarks" ON)
-option(VKSPLINE_WERROR "Treat warnings in our own code as errors" ON)
+# What is built besides the libraries: everything when vkspline is the top-level project,
+# only the libraries when another project adds it with add_subdirectory.
+option(VKSPLINE_BUILD_GPU "Build the Vulkan backend (vkspline::gpu)" ON)
+option(VKSPLINE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(VKSPLINE_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(VKSPLINE_BUILD_APPS "Build the vkspline tool and the vkspline_coaster demo" ${PROJECT_IS_TOP_LEVEL})
+option(VKSPLINE_BUILD_EXAMPLES "Build examples/ against the in-tree targets" ${PROJECT_IS_TOP_LEVEL})
+option(VKSPLINE_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
+option(VKSPLINE_WERROR "Treat warnings in our own code as errors" ${PROJECT_IS_TOP_LEVEL})
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM).
 add_library(vkspline_warnings INTERFACE)
@@ -26,22 +37,42 @@ target_compile_options(vkspline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-enable_testing()
+if(VKSPLINE_BUILD_TESTS)
+  enable_testing()
+endif()
+
+# The version, as macros in the generated public header vkspline/version.hpp.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/vkspline/version.hpp @ONLY)
+
+# In-tree only (never installed): the internal headers of engine/ and the headers shared with
+# GLSL, for the apps, tests and benchmarks that reach past the public API.
+add_library(vkspline_internal INTERFACE)
+target_include_directories(vkspline_internal INTERFACE ${PROJECT_SOURCE_DIR}/engine
+                           ${PROJECT_SOURCE_DIR}/include/vkspline/shaders
+                           ${PROJECT_SOURCE_DIR}/shaders/shared)
 
 add_subdirectory(engine/core)
-if(VKSPLINE_BUILD_GPU AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engine/gpu/CMakeLists.txt)
+if(VKSPLINE_BUILD_GPU)
+  # Headers for the engine; the apps, tests and benchmarks also link the loader itself.
+  find_package(Vulkan REQUIRED)
   add_subdirectory(shaders)
   add_subdirectory(engine/gpu)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli/CMakeLists.txt)
+if(VKSPLINE_BUILD_APPS)
   add_subdirectory(apps/cli)
-endif()
-if(TARGET engine_gpu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/coaster/CMakeLists.txt)
-  add_subdirectory(apps/coaster)
+  if(TARGET vkspline_gpu)
+    add_subdirectory(apps/coaster)
+  endif()
 endif()
 if(VKSPLINE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
-if(VKSPLINE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(VKSPLINE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VKSPLINE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(VKSPLINE_INSTALL)
+  include(cmake/VksInstall.cmake)
 endif()

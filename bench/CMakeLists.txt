@@ -5,17 +5,17 @@ find_package(Threads REQUIRED)
 
 set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp cpu_subdivision.cpp
     long_track.cpp)
-if(TARGET engine_gpu)
-  # device_memory.cpp wraps vkAllocateMemory/vkFreeMemory (dlsym RTLD_NEXT: CMAKE_DL_LIBS).
+if(TARGET vkspline_gpu)
+  # device_memory.cpp counts the engine's vkAllocateMemory/vkFreeMemory calls.
   list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp gpu_pieces.cpp device_memory.cpp)
 else()
   list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
 endif()
 add_executable(vkspline_bench ${VKSPLINE_BENCH_SOURCES})
-target_link_libraries(vkspline_bench PRIVATE engine_core benchmark::benchmark Threads::Threads
+target_link_libraries(vkspline_bench PRIVATE vkspline::core vkspline_internal benchmark::benchmark Threads::Threads
                       vkspline_warnings)
-if(TARGET engine_gpu)
-  target_link_libraries(vkspline_bench PRIVATE engine_gpu ${CMAKE_DL_LIBS})
+if(TARGET vkspline_gpu)
+  target_link_libraries(vkspline_bench PRIVATE vkspline::gpu Vulkan::Vulkan ${CMAKE_DL_LIBS})
 endif()
 
 # The adaptive benchmarks' track: the course data's goodRide.sp (tests/CMakeLists.txt's cache

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "core/basis.hpp"
-#include "core/fast_eval.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/fast_eval.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
 
 namespace vks::bench {
 

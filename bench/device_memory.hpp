@@ -1,7 +1,8 @@
-// Device memory the process holds, measured: vkspline_bench defines vkAllocateMemory and
-// vkFreeMemory itself (forwarding to the loader's), so every allocation the engine makes
-// passes through a counter. The engine keeps no allocation counter of its own, and a buffer
-// size summed by hand misses the per-call buffers of the subdivision and tessellation passes.
+// Device memory the process holds, measured: vkspline_bench puts its own vkAllocateMemory and
+// vkFreeMemory in front of the loader's in the engine's function table, so every allocation the
+// engine makes passes through a counter. The engine keeps no allocation counter of its own, and a
+// buffer size summed by hand misses the per-call buffers of the subdivision and tessellation
+// passes.
 #pragma once
 
 #include <cstdint>

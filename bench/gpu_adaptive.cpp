@@ -18,10 +18,10 @@
 
 #include "bench_support.hpp"
 #include "device_memory.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/tessellator.hpp"
 #include "gpu_support.hpp"
 #include "long_track.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 
 namespace vks::bench {
 namespace {

@@ -10,10 +10,10 @@
 
 #include "bench_support.hpp"
 #include "device_memory.hpp"
-#include "gpu/context.hpp"
-#include "gpu/evaluator.hpp"
-#include "gpu/resident_curve.hpp"
 #include "gpu_support.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/evaluator.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::bench {
 namespace {

@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "core/nurbs.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "gpu_support.hpp"
+#include "vkspline/core/nurbs.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::bench {
 namespace {

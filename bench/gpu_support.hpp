@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "gpu/context.hpp"
 #include "gpu/detail/timing.hpp"
-#include "gpu/evaluator.hpp"
-#include "gpu/subdivider.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/evaluator.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::bench {
 

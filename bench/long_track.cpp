@@ -9,7 +9,7 @@
 #include <random>
 #include <tuple>
 
-#include "core/track.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::bench {
 

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/reference.hpp"
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
-#include "core/vec.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::bench {
 

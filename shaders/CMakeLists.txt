@@ -1,6 +1,7 @@
-# The compute shaders, compiled to SPIR-V and embedded (see cmake/VksEmbedShaders.cmake).
-# Consumers link vkspline_shaders and include "spirv/<name>_comp.h"; shared/ holds the
-# header that both C++ and GLSL include.
+# The engine's shaders, compiled to SPIR-V and embedded (see cmake/VksEmbedShaders.cmake):
+# vkspline_gpu links vkspline_shaders privately and includes "spirv/<name>_comp.h"; nothing of
+# it is installed. The headers both C++ and GLSL include: include/vkspline/shaders/ (the
+# public layouts) and shared/ (internal).
 include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
 
 vks_embed_shaders(vkspline_shaders
@@ -34,5 +35,5 @@ vks_embed_shaders(vkspline_shaders
     tess_tube_render.tese
     tess_shade.frag
   INCLUDE_DIRS
+    ${PROJECT_SOURCE_DIR}/include/vkspline/shaders
     ${CMAKE_CURRENT_SOURCE_DIR}/shared)
-target_include_directories(vkspline_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/shared)

@@ -8,7 +8,7 @@ set(VKSPLINE_USC_TRACKS "${PROJECT_SOURCE_DIR}/../shared/tracks-usc" CACHE PATH
 # Core tests: every tests/core/*.cpp is one file of properties.
 file(GLOB VKSPLINE_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(core_tests ${VKSPLINE_CORE_TEST_SOURCES})
-target_link_libraries(core_tests PRIVATE engine_core GTest::gtest_main vkspline_warnings)
+target_link_libraries(core_tests PRIVATE vkspline::core vkspline_internal GTest::gtest_main vkspline_warnings)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -22,7 +22,7 @@ add_test(NAME core_has_no_vulkan_includes
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
-if(TARGET engine_gpu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)
+if(TARGET vkspline_gpu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)
   add_subdirectory(gpu)
 endif()
 if(TARGET vkspline_coaster AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coaster/CMakeLists.txt)

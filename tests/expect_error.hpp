@@ -8,7 +8,7 @@
 #include <exception>
 #include <string>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::testing {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "core/vec.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::testing {
 

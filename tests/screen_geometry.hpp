@@ -11,8 +11,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
-#include "core/subdivision.hpp"
-#include "core/vec.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::testing {
 

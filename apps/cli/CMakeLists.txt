@@ -10,10 +10,10 @@ add_executable(vkspline
   tessellate_command.cpp
   track_selection.cpp
 )
-target_link_libraries(vkspline PRIVATE engine_core CLI11::CLI11 vkspline_warnings)
-if(TARGET engine_gpu)
+target_link_libraries(vkspline PRIVATE vkspline::core vkspline_internal CLI11::CLI11 vkspline_warnings)
+if(TARGET vkspline_gpu)
   target_sources(vkspline PRIVATE gpu_session.cpp)
-  target_link_libraries(vkspline PRIVATE engine_gpu)
+  target_link_libraries(vkspline PRIVATE vkspline::gpu)
   target_compile_definitions(vkspline PRIVATE VKSPLINE_HAVE_GPU=1)
 endif()
 # The binary lands at build/<preset>/vkspline so the README's commands stay short.

@@ -1,7 +1,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "core/continuity.hpp"
+#include "vkspline/core/continuity.hpp"
 
 namespace vks::cli {
 

@@ -6,11 +6,11 @@
 #include <memory>
 #include <optional>
 
-#include "gpu/context.hpp"
-#include "gpu/curve_source.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "track_selection.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::cli {
 

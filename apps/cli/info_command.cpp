@@ -2,9 +2,9 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 #ifdef VKSPLINE_HAVE_GPU
-#include "gpu/context.hpp"
+#include "vkspline/gpu/context.hpp"
 #endif
 
 namespace vks::cli {

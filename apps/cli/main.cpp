@@ -4,8 +4,8 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "core/error.hpp"
-#include "core/track.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace {
 

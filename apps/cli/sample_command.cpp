@@ -6,14 +6,14 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 #ifdef VKSPLINE_HAVE_GPU
-#include "gpu/evaluator.hpp"
 #include "gpu_session.hpp"
+#include "vkspline/gpu/evaluator.hpp"
 #endif
-#include "core/reference.hpp"
 #include "sample_writer.hpp"
 #include "svg_plot.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/vec.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::cli {
 

@@ -8,16 +8,16 @@
 #include <system_error>
 
 #include "commands.hpp"
-#include "core/error.hpp"
-#include "core/rational_subdivision.hpp"
-#include "core/reference.hpp"
-#include "core/subdivision.hpp"
 #include "sample_writer.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/subdivision.hpp"
 
 #ifdef VKSPLINE_HAVE_GPU
-#include "gpu/subdivider.hpp"
-#include "gpu/tessellator.hpp"
 #include "gpu_session.hpp"
+#include "vkspline/gpu/subdivider.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 #endif
 
 namespace vks::cli {

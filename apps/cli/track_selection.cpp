@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::cli {
 

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "core/nurbs.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
-#include "core/track.hpp"
+#include "vkspline/core/nurbs.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::cli {
 

@@ -1,4 +1,4 @@
-# vkspline_coaster: the roller-coaster demo. Headless rendering needs only engine_gpu and
+# vkspline_coaster: the roller-coaster demo. Headless rendering needs only vkspline::gpu and
 # libstb (PNG output); the window also needs GLFW and Dear ImGui (Debian's libimgui-dev,
 # whose static libimgui.a already holds the GLFW and Vulkan backends).
 find_package(CLI11 REQUIRED)
@@ -23,6 +23,7 @@ vks_embed_shaders(coaster_shaders
     ${PROJECT_SOURCE_DIR}/shaders/coaster_sky.vert
     ${PROJECT_SOURCE_DIR}/shaders/coaster_sky.frag
   INCLUDE_DIRS
+    ${PROJECT_SOURCE_DIR}/include/vkspline/shaders
     ${PROJECT_SOURCE_DIR}/shaders/shared)
 
 set(coaster_window_found OFF)
@@ -61,7 +62,7 @@ target_include_directories(coaster_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/shaders/shared)
 target_include_directories(coaster_lib SYSTEM PUBLIC ${VKSPLINE_STB_INCLUDE})
 target_link_libraries(coaster_lib
-  PUBLIC engine_gpu CLI11::CLI11
+  PUBLIC vkspline::gpu vkspline_internal Vulkan::Vulkan CLI11::CLI11
   PRIVATE coaster_shaders ${VKSPLINE_STB_LIBRARY} vkspline_warnings)
 target_compile_definitions(coaster_lib PRIVATE VKS_COASTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(coaster_window_found)

@@ -5,7 +5,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "coaster_layout.h"
-#include "core/vec.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::coaster {
 

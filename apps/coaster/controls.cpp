@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/basis.hpp"
 #include "options.hpp"
 #include "scene.hpp"
+#include "vkspline/core/basis.hpp"
 
 namespace vks::coaster {
 namespace {

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "camera.hpp"
-#include "core/spline.hpp"
+#include "vkspline/core/spline.hpp"
 
 struct GLFWwindow;
 

@@ -4,13 +4,13 @@
 #include <utility>
 
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
 #include "offscreen.hpp"
 #include "panel.hpp"
 #include "readback.hpp"
 #include "renderer.hpp"
 #include "swapchain.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 namespace {

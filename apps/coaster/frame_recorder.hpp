@@ -11,9 +11,9 @@
 #include <optional>
 #include <vector>
 
-#include "gpu/buffer.hpp"
 #include "gpu/graphics.hpp"
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 class Context;

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <utility>
 
-#include "gpu/error.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 

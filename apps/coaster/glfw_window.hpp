@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "gpu/context.hpp"
+#include "vkspline/gpu/context.hpp"
 
 struct GLFWwindow;
 

@@ -1,11 +1,11 @@
 // vkspline_coaster: the roller-coaster demo (see README.md, "The roller-coaster demo").
 #include <iostream>
 
-#include "core/track.hpp"
-#include "gpu/error.hpp"
 #include "options.hpp"
 #include "scene.hpp"
 #include "session.hpp"
+#include "vkspline/core/track.hpp"
+#include "vkspline/gpu/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace vks::coaster;

@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "gpu/context.hpp"
 #include "readback.hpp"
 #include "renderer.hpp"
 #include "track_mesh.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 // stb_image_write, compiled into Debian's libstb (no implementation macro needed here).
 #include <stb/stb_image_write.h>

@@ -9,9 +9,9 @@
 #include <span>
 
 #include "coaster_layout.h"
-#include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
 #include "gpu/graphics.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 class Context;

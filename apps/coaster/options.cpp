@@ -4,7 +4,7 @@
 #include <iostream>
 #include <vector>
 
-#include "core/basis.hpp"
+#include "vkspline/core/basis.hpp"
 
 namespace vks::coaster {
 

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "controls.hpp"
-#include "core/basis.hpp"
 #include "glfw_window.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
 #include "scene.hpp"
 #include "swapchain.hpp"
 #include "track_mesh.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "gpu/pipeline.hpp"
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 struct GLFWwindow;
 struct ImGuiContext;

@@ -5,8 +5,6 @@
 #include <glm/geometric.hpp>
 
 #include "camera.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
 #include "gpu/graphics.hpp"
 #include "scene.hpp"
 #include "spirv/coaster_ground_frag.h"
@@ -16,6 +14,8 @@
 #include "spirv/coaster_track_frag.h"
 #include "spirv/coaster_track_vert.h"
 #include "track_mesh.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "coaster_layout.h"
-#include "gpu/buffer.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 class Context;

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
 
 #ifndef VKS_COASTER_SOURCE_DIR
 #define VKS_COASTER_SOURCE_DIR "."

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "coaster_layout.h"
-#include "core/ride.hpp"
-#include "core/spline.hpp"
-#include "core/track.hpp"
+#include "vkspline/core/ride.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::coaster {
 

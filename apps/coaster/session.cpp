@@ -5,8 +5,8 @@
 #include <iostream>
 #include <vector>
 
-#include "core/basis.hpp"
-#include "gpu/error.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 

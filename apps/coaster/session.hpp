@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "gpu/context.hpp"
-#include "gpu/resident_curve.hpp"
 #include "options.hpp"
 #include "scene.hpp"
 #include "track_mesh.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::coaster {
 

@@ -4,9 +4,9 @@
 #include <utility>
 
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
 #include "renderer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 namespace {

@@ -6,14 +6,14 @@
 #include <stdexcept>
 
 #include "coaster_layout.h"
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
-#include "gpu/resident_curve.hpp"
 #include "scene.hpp"
 #include "spirv/coaster_track_comp.h"
-#include "spline_layout.h"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::coaster {
 namespace {

@@ -6,10 +6,10 @@
 
 #include <cstdint>
 
-#include "core/spline.hpp"
-#include "gpu/buffer.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 class Context;

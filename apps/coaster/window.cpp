@@ -16,11 +16,11 @@
 #include "controls.hpp"
 #include "frame_recorder.hpp"
 #include "glfw_window.hpp"
-#include "gpu/error.hpp"
 #include "panel.hpp"
 #include "renderer.hpp"
 #include "session.hpp"
 #include "swapchain.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::coaster {
 namespace {

@@ -1,6 +1,8 @@
-# engine_core: the mathematics and the reference. GLM and the standard library only: never
-# Vulkan (tests/core/core_has_no_vulkan checks the sources).
-add_library(engine_core STATIC
+# vkspline::core: the mathematics, the double-precision reference and track I/O. GLM and the
+# standard library only: never Vulkan (tests/core_has_no_vulkan_includes checks the sources).
+# Public headers: include/vkspline/core/ (and vkspline/version.hpp); the rest of this folder
+# is internal.
+add_library(vkspline_core STATIC
   basis.cpp
   catmull_rom_param.cpp
   continuity.cpp
@@ -24,7 +26,17 @@ add_library(engine_core STATIC
   track_text.cpp
   tridiagonal.cpp
 )
-target_include_directories(engine_core PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_include_directories(engine_core PRIVATE ${PROJECT_SOURCE_DIR}/shaders/shared)
-target_link_libraries(engine_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json
-                      vkspline_warnings)
+add_library(vkspline::core ALIAS vkspline_core)
+set_target_properties(vkspline_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_compile_features(vkspline_core PUBLIC cxx_std_20)
+target_include_directories(vkspline_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(vkspline_core PRIVATE ${PROJECT_SOURCE_DIR}/engine
+                           ${PROJECT_SOURCE_DIR}/shaders/shared)
+# nlohmann-json is header-only and used only inside the .cpp files: nothing of it reaches a
+# consumer, installed or not.
+target_link_libraries(vkspline_core PUBLIC glm::glm
+                      PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                              $<BUILD_INTERFACE:vkspline_warnings>)

@@ -1,4 +1,4 @@
-#include "core/basis.hpp"
+#include "vkspline/core/basis.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,11 +1,11 @@
-#include "core/catmull_rom_param.hpp"
+#include "vkspline/core/catmull_rom_param.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "core/basis.hpp"
-#include "core/error.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 namespace {

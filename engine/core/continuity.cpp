@@ -1,4 +1,4 @@
-#include "core/continuity.hpp"
+#include "vkspline/core/continuity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/reference.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks {
 

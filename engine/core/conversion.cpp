@@ -1,10 +1,10 @@
-#include "core/conversion.hpp"
+#include "vkspline/core/conversion.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <glm/matrix.hpp>
 
-#include "core/basis.hpp"
+#include "vkspline/core/basis.hpp"
 
 namespace vks {
 namespace {

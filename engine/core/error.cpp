@@ -1,4 +1,4 @@
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 

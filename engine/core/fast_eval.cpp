@@ -1,4 +1,4 @@
-#include "core/fast_eval.hpp"
+#include "vkspline/core/fast_eval.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -6,8 +6,8 @@
 #include <string>
 #include <thread>
 
-#include "core/conversion.hpp"
-#include "core/error.hpp"
+#include "vkspline/core/conversion.hpp"
+#include "vkspline/core/error.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>

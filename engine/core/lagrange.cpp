@@ -1,4 +1,4 @@
-#include "core/lagrange.hpp"
+#include "vkspline/core/lagrange.hpp"
 
 #include <cmath>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "core/nurbs.hpp"
+#include "vkspline/core/nurbs.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <string_view>
 #include <utility>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/rational_subdivision.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 namespace {

@@ -1,11 +1,11 @@
-#include "core/reference.hpp"
+#include "vkspline/core/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <stdexcept>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 

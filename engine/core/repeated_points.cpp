@@ -1,4 +1,4 @@
-#include "core/repeated_points.hpp"
+#include "vkspline/core/repeated_points.hpp"
 
 namespace vks {
 

@@ -1,4 +1,4 @@
-#include "core/ride.hpp"
+#include "vkspline/core/ride.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 namespace {

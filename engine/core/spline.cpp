@@ -1,10 +1,10 @@
-#include "core/spline.hpp"
+#include "vkspline/core/spline.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
 #include "core/tridiagonal.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 

@@ -1,4 +1,4 @@
-#include "core/subdivision.hpp"
+#include "vkspline/core/subdivision.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 namespace {

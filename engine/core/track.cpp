@@ -1,12 +1,12 @@
 // The curves of a track: their kinds, and building each kind's curve.
-#include "core/track.hpp"
+#include "vkspline/core/track.hpp"
 
 #include <utility>
 
-#include "core/catmull_rom_param.hpp"
-#include "core/error.hpp"
 #include "core/overloaded.hpp"
 #include "core/track_text.hpp"
+#include "vkspline/core/catmull_rom_param.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks {
 

@@ -13,9 +13,9 @@
 #include <system_error>
 #include <utility>
 
-#include "core/repeated_points.hpp"
-#include "core/track.hpp"
 #include "core/track_text.hpp"
+#include "vkspline/core/repeated_points.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks {
 

@@ -10,12 +10,12 @@
 #include <span>
 #include <utility>
 
-#include "core/error.hpp"
 #include "core/json_lines.hpp"
-#include "core/repeated_points.hpp"
-#include "core/track.hpp"
-#include "core/track_schema.hpp"
 #include "core/track_text.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/repeated_points.hpp"
+#include "vkspline/core/track.hpp"
+#include "vkspline/core/track_schema.hpp"
 
 namespace vks {
 

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
 #include "core/overloaded.hpp"
-#include "core/track.hpp"
-#include "core/track_schema.hpp"
 #include "core/track_text.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/track.hpp"
+#include "vkspline/core/track_schema.hpp"
 
 namespace vks {
 

@@ -1,4 +1,4 @@
-#include "core/track_schema.hpp"
+#include "vkspline/core/track_schema.hpp"
 
 #include "core/track_text.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/track.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::track_text {
 

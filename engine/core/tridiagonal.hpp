@@ -4,7 +4,7 @@
 #include <span>
 #include <vector>
 
-#include "core/vec.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks {
 

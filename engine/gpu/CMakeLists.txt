@@ -1,8 +1,15 @@
-# engine_gpu: the Vulkan backend (devices, memory, pipelines and the spline passes).
-find_package(Vulkan REQUIRED)
+# vkspline::gpu: the Vulkan backend (devices, memory, pipelines and the spline passes). Public
+# headers: include/vkspline/gpu/ and include/vkspline/shaders/ (the std430 layouts); the rest
+# of this folder and the embedded SPIR-V are internal.
+#
+# Vulkan is loaded at run time (detail/vulkan_loader.cpp: dlopen of libvulkan.so.1), never
+# linked: a program built on vkspline starts, and runs everything but the GPU, on a machine
+# without the Vulkan loader. Only the headers are needed to build (find_package(Vulkan) in
+# the top-level CMakeLists.txt).
 
-add_library(engine_gpu STATIC
+add_library(vkspline_gpu STATIC
   buffer.cpp
+  unique.cpp
   commands.cpp
   context.cpp
   curve_source.cpp
@@ -19,6 +26,7 @@ add_library(engine_gpu STATIC
   subdivider.cpp
   tessellator.cpp
   # internal plumbing the passes share (not part of the public API)
+  detail/vulkan_loader.cpp
   detail/chunk_stream.cpp
   detail/float_params.cpp
   detail/gather_source.cpp
@@ -32,7 +40,14 @@ add_library(engine_gpu STATIC
   # gpu::Tessellator's planning
   tessellation/plan.cpp
 )
-target_include_directories(engine_gpu PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(engine_gpu
-  PUBLIC engine_core Vulkan::Vulkan vkspline_shaders
-  PRIVATE vkspline_warnings)
+add_library(vkspline::gpu ALIAS vkspline_gpu)
+set_target_properties(vkspline_gpu PROPERTIES EXPORT_NAME gpu POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vkspline_gpu PRIVATE ${PROJECT_SOURCE_DIR}/engine
+                           ${PROJECT_SOURCE_DIR}/include/vkspline/shaders)
+# No prototypes inside the engine: every Vulkan call goes through the loaded function
+# pointers of detail/vulkan_functions.hpp, and one that does not fails to compile.
+target_compile_definitions(vkspline_gpu PRIVATE VK_NO_PROTOTYPES)
+target_link_libraries(vkspline_gpu
+  PUBLIC vkspline_core Vulkan::Headers
+  PRIVATE $<BUILD_INTERFACE:vkspline_shaders> $<BUILD_INTERFACE:vkspline_warnings>
+          ${CMAKE_DL_LIBS})

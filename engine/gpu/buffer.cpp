@@ -1,11 +1,12 @@
-#include "gpu/buffer.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 #include <algorithm>
 #include <cstring>
 
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
 

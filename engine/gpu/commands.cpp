@@ -4,8 +4,9 @@
 #include <limits>
 #include <utility>
 
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
 

@@ -3,7 +3,7 @@
 
 #include <vulkan/vulkan.h>
 
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 

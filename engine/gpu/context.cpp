@@ -1,4 +1,4 @@
-#include "gpu/context.hpp"
+#include "vkspline/gpu/context.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +11,10 @@
 #include <utility>
 
 #include "gpu/commands.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/error.hpp"
+#include "vkspline/gpu/loader.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 namespace {
@@ -212,6 +215,7 @@ std::string format_device_info(const DeviceInfo& info) {
 }
 
 std::vector<DeviceInfo> describe_devices() {
+  load_vulkan();
   VkInstance instance = create_instance({}, {}, nullptr);
   std::vector<DeviceInfo> infos;
   try {
@@ -307,6 +311,7 @@ Context::Context(const ContextOptions& options)
     : log_(std::make_unique<ValidationLog>()), validation_(options.validation) {
   log_->print = options.print_validation_messages;
   log_->hook = options.on_validation_message;
+  load_vulkan();
   try {
     open_instance(options);
     choose_physical_device(options);
@@ -433,8 +438,12 @@ void Context::open_device(const ContextOptions& options) {
   device.enabledExtensionCount = static_cast<std::uint32_t>(options.device_extensions.size());
   device.ppEnabledExtensionNames = options.device_extensions.data();
   VKS_CHECK(vkCreateDevice(physical_device_, &device, nullptr, &device_));
+  features_ = enabled;
   vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+  open_command_pool();
+}
 
+void Context::open_command_pool() {
   VkCommandPoolCreateInfo pool{};
   pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
   pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -442,11 +451,80 @@ void Context::open_device(const ContextOptions& options) {
   VKS_CHECK(vkCreateCommandPool(device_, &pool, nullptr, &command_pool_));
 }
 
+Context::Context(const ExternalDevice& external)
+    : log_(std::make_unique<ValidationLog>()), validation_(false), external_(true) {
+  load_vulkan();
+  try {
+    wrap(external);
+    open_command_pool();
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+// The application's objects, checked for what the engine needs; nothing is created here.
+void Context::wrap(const ExternalDevice& external) {
+  auto refuse = [](const std::string& what) {
+    throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT, "the application's Vulkan device: " + what);
+  };
+  if (external.instance == VK_NULL_HANDLE || external.physical_device == VK_NULL_HANDLE ||
+      external.device == VK_NULL_HANDLE || external.queue == VK_NULL_HANDLE) {
+    refuse("ExternalDevice needs the instance, physical device, device and queue (one is null)");
+  }
+  if (external.instance_api_version < VK_API_VERSION_1_2) {
+    refuse("the instance was created for Vulkan " +
+           api_version_string(external.instance_api_version) +
+           "; the engine needs 1.2 (VkApplicationInfo::apiVersion)");
+  }
+  info_ = query_device(external.physical_device, 0);
+  if (info_.api_version < VK_API_VERSION_1_2) {
+    refuse(info_.name + " offers Vulkan " + api_version_string(info_.api_version) +
+           "; the engine needs 1.2");
+  }
+  std::uint32_t families = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(external.physical_device, &families, nullptr);
+  std::vector<VkQueueFamilyProperties> properties(families);
+  vkGetPhysicalDeviceQueueFamilyProperties(external.physical_device, &families, properties.data());
+  if (external.queue_family >= families ||
+      (properties[external.queue_family].queueFlags & VK_QUEUE_COMPUTE_BIT) == 0) {
+    refuse("queue family " + std::to_string(external.queue_family) +
+           " does not compute (the engine's passes are compute dispatches)");
+  }
+  VkPhysicalDeviceProperties device_properties{};
+  vkGetPhysicalDeviceProperties(external.physical_device, &device_properties);
+  const VkPhysicalDeviceLimits& limits = device_properties.limits;
+  constexpr std::uint32_t kLargestWorkgroup =
+      std::max<std::uint32_t>(VKS_WORKGROUP_SIZE, VKS_TESS_BATCH_SEGMENTS);
+  if (limits.maxComputeWorkGroupInvocations < kLargestWorkgroup ||
+      limits.maxComputeWorkGroupSize[0] < kLargestWorkgroup) {
+    refuse("compute workgroups of " + std::to_string(kLargestWorkgroup) +
+           " invocations are not supported");
+  }
+  instance_ = external.instance;
+  physical_device_ = external.physical_device;
+  device_ = external.device;
+  queue_ = external.queue;
+  queue_family_ = external.queue_family;
+  features_ = external.enabled_features;
+  limits_ = limits;
+  vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
+  info_.compute_timestamps = properties[queue_family_].timestampValidBits > 0;
+  selection_ = "the application's device (" + info_.name + ", " + device_type_name(info_.type) +
+               "), queue family " + std::to_string(queue_family_);
+}
+
 Context::~Context() {
   destroy();
 }
 
 void Context::destroy() noexcept {
+  if (external_) {
+    // Only the command pool is ours; every engine submission was waited for.
+    if (command_pool_ != VK_NULL_HANDLE) vkDestroyCommandPool(device_, command_pool_, nullptr);
+    command_pool_ = VK_NULL_HANDLE;
+    return;
+  }
   if (device_ != VK_NULL_HANDLE) {
     vkDeviceWaitIdle(device_);
     if (command_pool_ != VK_NULL_HANDLE) vkDestroyCommandPool(device_, command_pool_, nullptr);

@@ -10,11 +10,11 @@
 #include <glm/matrix.hpp>
 #include <glm/vec4.hpp>
 
-#include "core/basis.hpp"
-#include "core/spline.hpp"
-#include "gpu/curve_source.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu {
 

@@ -1,10 +1,10 @@
-#include "gpu/curve_source.hpp"
+#include "vkspline/gpu/curve_source.hpp"
 
 #include <cmath>
 
-#include "core/error.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu {
 

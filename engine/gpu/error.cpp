@@ -1,4 +1,4 @@
-#include "gpu/error.hpp"
+#include "vkspline/gpu/error.hpp"
 
 #include <filesystem>
 

@@ -1,4 +1,4 @@
-#include "gpu/evaluator.hpp"
+#include "vkspline/gpu/evaluator.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,20 +6,21 @@
 #include <limits>
 #include <string>
 
-#include "core/error.hpp"
-#include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/chunk_stream.hpp"
 #include "gpu/detail/gather_source.hpp"
 #include "gpu/detail/timestamps.hpp"
 #include "gpu/detail/timing.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "gpu/shader_binaries.hpp"
 #include "spirv/evaluate_pieces_comp.h"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu {
 namespace {

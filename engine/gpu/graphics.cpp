@@ -4,10 +4,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/error.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
-#include "gpu/memory.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
+#include "vkspline/gpu/memory.hpp"
 
 namespace vks::gpu {
 

@@ -11,16 +11,11 @@
 #include <span>
 
 #include "gpu/pipeline.hpp"
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 
 class Context;
-
-using UniqueImage = UniqueHandle<VkImage, vkDestroyImage>;
-using UniqueImageView = UniqueHandle<VkImageView, vkDestroyImageView>;
-using UniqueRenderPass = UniqueHandle<VkRenderPass, vkDestroyRenderPass>;
-using UniqueFramebuffer = UniqueHandle<VkFramebuffer, vkDestroyFramebuffer>;
 
 // A 2-D image (one mip level, one layer, optimal tiling) with its own device-local memory
 // and one view of all of it.

@@ -1,9 +1,10 @@
-#include "gpu/memory.hpp"
+#include "vkspline/gpu/memory.hpp"
 
 #include <string>
 
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
 namespace {

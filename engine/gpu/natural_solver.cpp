@@ -5,12 +5,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/resident_curve.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/shader_binaries.hpp"
-#include "spline_layout.h"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 namespace {

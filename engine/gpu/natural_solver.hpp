@@ -3,8 +3,8 @@
 
 #include <vulkan/vulkan.h>
 
-#include "gpu/buffer.hpp"
 #include "gpu/pipeline.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 

@@ -5,9 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
 

@@ -9,7 +9,7 @@
 #include <initializer_list>
 #include <span>
 
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 

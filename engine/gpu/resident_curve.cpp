@@ -1,4 +1,4 @@
-#include "gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 #include <cmath>
 #include <glm/vec4.hpp>
@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "gpu/context.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 

@@ -1,4 +1,4 @@
-#include "gpu/resident_pieces.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -6,15 +6,16 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/basis.hpp"
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/resident_curve.hpp"
 #include "spirv/catmull_rom_pieces_comp.h"
 #include "spirv/nurbs_pieces_comp.h"
-#include "spline_layout.h"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 namespace {

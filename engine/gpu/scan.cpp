@@ -5,12 +5,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "spline_layout.h"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 // The generated headers define internal-linkage arrays: only this file includes these two.
+#include "gpu/detail/vulkan_functions.hpp"
 #include "spirv/scan_add_comp.h"
 #include "spirv/scan_blocks_comp.h"
 

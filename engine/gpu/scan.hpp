@@ -15,8 +15,8 @@
 #include <memory>
 #include <vector>
 
-#include "gpu/buffer.hpp"
 #include "gpu/pipeline.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 

@@ -2,7 +2,7 @@
 
 #include <cstddef>
 
-#include "spline_layout.h"
+#include "vkspline/shaders/spline_layout.h"
 
 // The generated headers define internal-linkage arrays: include them in this file only.
 #include "spirv/evaluate_comp.h"

@@ -3,7 +3,7 @@
 // The roles live beside it: subdivision/plan (what a call does), subdivision/pipelines (the
 // pipeline cache), subdivision/bounded_run and subdivision/recursive_run (recording the
 // passes), subdivision/submitter (execution).
-#include "gpu/subdivider.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,17 +12,18 @@
 #include <string>
 #include <variant>
 
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/detail/chunk_stream.hpp"
 #include "gpu/detail/gather_source.hpp"
 #include "gpu/detail/timing.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/subdivision/bounded_run.hpp"
 #include "gpu/subdivision/pipelines.hpp"
 #include "gpu/subdivision/plan.hpp"
 #include "gpu/subdivision/recursive_run.hpp"
 #include "gpu/subdivision/submitter.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 
@@ -166,21 +167,30 @@ GpuSubdivisionSummary Subdivider::subdivide(const CurveSource& source,
   return counted.summary;
 }
 
-ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
-                                                const SubdivisionOptions& options,
-                                                std::uint64_t capacity,
-                                                GpuSubdivisionSummary* summary) {
-  const SubdivisionPlan plan = plan_subdivision(*context_, source, options);
+namespace {
+
+// A polyline the GPU writes without a readback: capacity above 0, in whole quads
+// (padded_vertices) within one storage buffer.
+void check_capacity(const Context& context, std::uint64_t capacity) {
   if (capacity == 0) throw_bad_input("a resident polyline needs a capacity above 0");
-  // Whole quads (padded_vertices) within one storage buffer.
   const std::uint64_t max_capacity = std::min<std::uint64_t>(
-      context_->limits().maxStorageBufferRange / sizeof(GpuVertex) / kQuadVertices * kQuadVertices,
+      context.limits().maxStorageBufferRange / sizeof(GpuVertex) / kQuadVertices * kQuadVertices,
       VKS_SCAN_SATURATED - 1);
   if (capacity > max_capacity) {
     throw_limit("a resident polyline of " + std::to_string(capacity) +
                 " vertices exceeds one storage buffer (at most " + std::to_string(max_capacity) +
                 " on this device)");
   }
+}
+
+}  // namespace
+
+ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
+                                                const SubdivisionOptions& options,
+                                                std::uint64_t capacity,
+                                                GpuSubdivisionSummary* summary) {
+  const SubdivisionPlan plan = plan_subdivision(*context_, source, options);
+  check_capacity(*context_, capacity);
   ResidentPolyline out;
   out.context_ = context_;
   out.capacity_ = capacity;
@@ -218,6 +228,70 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
     out.header_ = run.take_header();
   }
   gather.keep();
+  return out;
+}
+
+// --- Recording into the application's command buffer ---------------------------------------
+
+struct RecordedPolyline::State {
+  State(Context& context, const SubdivisionPlan& p, SubdivisionPipelines& pipelines,
+        std::uint64_t capacity)
+      : plan(p), run(context, plan, pipelines, capacity, true) {}
+  SubdivisionPlan plan;  // before the run, which points at it
+  BoundedRun run;
+};
+
+RecordedPolyline::RecordedPolyline() = default;
+RecordedPolyline::~RecordedPolyline() = default;
+RecordedPolyline::RecordedPolyline(RecordedPolyline&&) noexcept = default;
+RecordedPolyline& RecordedPolyline::operator=(RecordedPolyline&&) noexcept = default;
+
+VkBuffer RecordedPolyline::indirect_buffer() const {
+  return state_ ? state_->run.header().get() : VK_NULL_HANDLE;
+}
+
+layout::SubdivideHeader RecordedPolyline::read_header() const {
+  if (!state_) throw Error(ErrorCode::BadInput, "read_header() of an empty RecordedPolyline");
+  const layout::SubdivideHeader header = gpu::read_header(state_->run.header());
+  check_errors(header, state_->plan);
+  return header;
+}
+
+VkDeviceSize Subdivider::vertex_buffer_bytes(std::uint64_t capacity) {
+  return padded_vertices(capacity) * sizeof(GpuVertex);
+}
+
+RecordedPolyline Subdivider::record(VkCommandBuffer commands, const CurveSource& source,
+                                    const SubdivisionOptions& options,
+                                    const PolylineTarget& target) {
+  SubdivisionPlan plan = plan_subdivision(*context_, source, options);
+  if (plan.closed && target.close_loop) {  // the final-vertex entry, as an open curve has
+    plan.params.final_vertex = 1;
+    plan.entries = plan.segments + 1;
+  }
+  if (!plan.bounded) {
+    throw_bad_input(
+        "Subdivider::record takes the bounded modes (MaxLength, Flatness, ScreenFlatness): "
+        "Recursive sizes each level from a readback of the last (use subdivide_resident)");
+  }
+  if (commands == VK_NULL_HANDLE || target.vertices == VK_NULL_HANDLE) {
+    throw_bad_input("Subdivider::record needs a command buffer and a target vertex buffer");
+  }
+  check_capacity(*context_, target.capacity);
+  RecordedPolyline out;
+  out.state_ =
+      std::make_unique<RecordedPolyline::State>(*context_, plan, *pipelines_, target.capacity);
+  // Earlier reads (a draw, a compute pass) and writes of the target finish first.
+  VkPipelineStageFlags before = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  if (graphics_queue_)
+    before |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT;
+  memory_barrier(commands, before, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  // The solve (a Natural curve) is recorded, not run: its cache is not kept (~GatherSource).
+  GatherSource gather(source, pipelines_->natural());
+  out.state_->run.record_counts(commands, gather);
+  out.state_->run.record_indirect_emit(commands, target.vertices, target.capacity);
+  resident_barrier(commands, graphics_queue_);
   return out;
 }
 

@@ -1,4 +1,4 @@
-#include "gpu/tessellator.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,24 +13,25 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/basis.hpp"
-#include "core/error.hpp"
-#include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/gather_source.hpp"
 #include "gpu/detail/timestamps.hpp"
-#include "gpu/error.hpp"
 #include "gpu/graphics.hpp"
-#include "gpu/memory.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/resident_curve.hpp"
 #include "gpu/tessellation/plan.hpp"
-#include "gpu/unique.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
+#include "vkspline/gpu/memory.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 // The generated headers define internal-linkage arrays: include them in this file only.
+#include "gpu/detail/vulkan_functions.hpp"
 #include "spirv/tess_count_comp.h"
 #include "spirv/tess_curve_capture_tese.h"
 #include "spirv/tess_curve_render_tese.h"
@@ -267,13 +268,17 @@ Buffer host_buffer(Context& context, const void* data, VkDeviceSize bytes) {
 
 // The device must tessellate and store from the vertex pipeline, on a queue that draws.
 void check_support(const Context& context) {
-  VkPhysicalDeviceFeatures features{};
-  vkGetPhysicalDeviceFeatures(context.physical_device(), &features);
+  // Enabled, not only supported: an application's device (ExternalDevice) may leave them off.
+  const VkPhysicalDeviceFeatures& features = context.enabled_features();
   if (!features.tessellationShader || !features.vertexPipelineStoresAndAtomics) {
-    throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
-                        "the tessellation path needs tessellationShader and "
-                        "vertexPipelineStoresAndAtomics, which " +
-                            context.device_info().name + " lacks: use the compute backend");
+    throw NoDeviceError(
+        VK_ERROR_FEATURE_NOT_PRESENT,
+        std::string("the tessellation path needs tessellationShader and "
+                    "vertexPipelineStoresAndAtomics") +
+            (context.external() ? " enabled on the application's device, which "
+                                  "has them off"
+                                : ", which " + context.device_info().name + " lacks") +
+            ": use the compute backend");
   }
   std::uint32_t family_count = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &family_count, nullptr);

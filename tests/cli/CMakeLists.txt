@@ -8,7 +8,7 @@ add_executable(cli_rows_check rows_check.cpp ${PROJECT_SOURCE_DIR}/apps/cli/trac
                               ${PROJECT_SOURCE_DIR}/tests/gpu/pieces_bound.cpp)
 target_include_directories(cli_rows_check PRIVATE ${PROJECT_SOURCE_DIR}/apps/cli
                                                   ${PROJECT_SOURCE_DIR}/tests/gpu)
-target_link_libraries(cli_rows_check PRIVATE engine_core vkspline_warnings)
+target_link_libraries(cli_rows_check PRIVATE vkspline::core vkspline_internal vkspline_warnings)
 foreach(name
     samples_every_course_track_with_every_applicable_basis
     sample_rows_follow_the_contract
@@ -26,7 +26,7 @@ foreach(name
 endforeach()
 
 # The GPU backend through the CLI: only where it is built (the sanitizer build leaves it out).
-if(NOT TARGET engine_gpu)
+if(NOT TARGET vkspline_gpu)
   return()
 endif()
 foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_one

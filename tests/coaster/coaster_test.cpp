@@ -18,17 +18,17 @@
 
 #include "camera.hpp"
 #include "coaster_layout.h"
-#include "core/spline.hpp"
-#include "core/track.hpp"
 #include "error_bound.hpp"
-#include "gpu/buffer.hpp"
-#include "gpu/context.hpp"
-#include "gpu/resident_curve.hpp"
 #include "offscreen.hpp"
 #include "renderer.hpp"
 #include "scene.hpp"
 #include "session.hpp"
 #include "track_mesh.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/track.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace fs = std::filesystem;
 using namespace vks::coaster;

@@ -11,7 +11,7 @@
 // differences of magnitude <= 2 M, M the largest coordinate; comparisons allow 64 eps M
 // (positions) and the pyramid, itself a chain of 6 affine combinations with coefficients up
 // to ~d_max / d_min, 1e-12 relative.
-#include "core/catmull_rom_param.hpp"
+#include "vkspline/core/catmull_rom_param.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
 
 namespace {
 

@@ -26,11 +26,11 @@
 #include <string>
 #include <vector>
 
-#include "core/basis.hpp"
-#include "core/continuity.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
 #include "property_support.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/continuity.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
 
 namespace vks::test {
 namespace {

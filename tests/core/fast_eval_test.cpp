@@ -1,16 +1,16 @@
 // The fast CPU evaluator (the benchmark's competitor) gives the reference's rows, in the
 // GPU's row order, within the float32 error of the power form it evaluates.
-#include "core/fast_eval.hpp"
+#include "vkspline/core/fast_eval.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/conversion.hpp"
-#include "core/reference.hpp"
 #include "expect_error.hpp"
 #include "random_points.hpp"
+#include "vkspline/core/conversion.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace {
 

@@ -19,7 +19,7 @@
 // combination (p levels, plus one per inserted knot); comparisons allow
 // kPositionTolerance = 16 (p + 2) eps max |P_i|, and each test reports its worst error in
 // those units of eps max |P_i|.
-#include "core/nurbs.hpp"
+#include "vkspline/core/nurbs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,11 +37,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
-#include "core/track.hpp"
 #include "expect_error.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace {
 

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "core/basis.hpp"
-#include "core/reference.hpp"
-#include "core/vec.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::test {
 

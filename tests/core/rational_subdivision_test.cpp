@@ -10,7 +10,7 @@
 //  - the NURBS circle subdivides onto the unit circle;
 //  - bad options, bad pieces and oversized outputs throw.
 // The worst ratios measured are printed ("[ rational ]" lines) for the record.
-#include "core/rational_subdivision.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,12 +25,12 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
 #include "expect_error.hpp"
 #include "property_support.hpp"
 #include "screen_geometry.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // The ride's mathematics: arc length and its inverse, the rotation-minimizing frame (double
 // reflection and Sloan's method) on every course track and the showcase, and the speed from
 // energy conservation.
-#include "core/ride.hpp"
+#include "vkspline/core/ride.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
-#include "core/spline.hpp"
-#include "core/track.hpp"
 #include "expect_error.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace fs = std::filesystem;
 using vks::ArcLengthTable;

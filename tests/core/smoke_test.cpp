@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/reference.hpp"
+#include "vkspline/core/reference.hpp"
 
 TEST(Smoke, catmull_rom_segment_starts_at_second_point) {
   vks::Spline s({{0, 0, 0}, {1, 0, 0}, {2, 1, 0}, {3, 1, 0}}, {});

@@ -1,6 +1,6 @@
 // Properties of the CPU reference subdivision, checked independently of the method: chord
 // lengths and distances are measured on the reference curve, densely sampled.
-#include "core/subdivision.hpp"
+#include "vkspline/core/subdivision.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@
 #include <limits>
 #include <random>
 
-#include "core/rational_subdivision.hpp"
 #include "expect_error.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
 
 namespace {
 

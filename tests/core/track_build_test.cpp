@@ -8,9 +8,9 @@
 #include <set>
 #include <string>
 
-#include "core/reference.hpp"
-#include "core/track.hpp"
 #include "track_test_support.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace fs = std::filesystem;
 using namespace vks::track_test;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/track.hpp"
 #include "track_test_support.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace fs = std::filesystem;
 using namespace vks::track_test;

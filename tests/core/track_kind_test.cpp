@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/track.hpp"
 #include "track_test_support.hpp"
+#include "vkspline/core/track.hpp"
 
 using namespace vks::track_test;
 

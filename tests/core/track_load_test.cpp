@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "core/track.hpp"
 #include "track_test_support.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace fs = std::filesystem;
 using namespace vks::track_test;

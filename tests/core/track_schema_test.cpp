@@ -1,7 +1,7 @@
 // The schema table (core/track_schema.hpp) says what README.md ("Track files") documents. The
 // expected values are written here from README.md and track.hpp's header, never read from the
 // table under test.
-#include "core/track_schema.hpp"
+#include "vkspline/core/track_schema.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/track.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace schema = vks::track_schema;
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "core/track.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::track_test {
 

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "core/basis.hpp"
-#include "core/error.hpp"
-#include "core/spline.hpp"
 #include "property_support.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/spline.hpp"
 
 namespace vks::test {
 namespace {

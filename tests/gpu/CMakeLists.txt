@@ -3,7 +3,7 @@
 # device the tests skip, except when CI=true, where they fail.
 file(GLOB VKSPLINE_GPU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(gpu_tests ${VKSPLINE_GPU_TEST_SOURCES})
-target_link_libraries(gpu_tests PRIVATE engine_gpu GTest::gtest_main vkspline_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(gpu_tests PRIVATE vkspline::gpu vkspline_internal vkspline_shaders Vulkan::Vulkan GTest::gtest_main vkspline_warnings ${CMAKE_DL_LIBS})
 target_include_directories(gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(gpu_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/reference.hpp"
 #include "error_bound.hpp"
-#include "gpu/resident_curve.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "core/reference.hpp"
 #include "error_bound.hpp"
-#include "gpu/resident_curve.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::gpu_test {
 namespace {

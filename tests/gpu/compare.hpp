@@ -5,9 +5,9 @@
 #include <span>
 #include <string>
 
-#include "core/spline.hpp"
-#include "gpu/context.hpp"
-#include "gpu/evaluator.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/evaluator.hpp"
 
 namespace vks::gpu_test {
 

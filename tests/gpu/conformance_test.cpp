@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "compare.hpp"
-#include "core/basis.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/core/basis.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "gpu/detail/timing.hpp"
-#include "gpu/error.hpp"
-#include "gpu/resident_curve.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/gpu/error.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::gpu_test {
 namespace {

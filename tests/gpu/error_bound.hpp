@@ -55,8 +55,8 @@
 #include <span>
 #include <vector>
 
-#include "core/spline.hpp"
-#include "core/vec.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::gpu_test {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <iostream>
 
-#include "gpu/error.hpp"
+#include "vkspline/gpu/error.hpp"
 
 // The validation layer 1.3.239 (Debian 12) leaks a few KB of its own per vkQueueSubmit under
 // synchronization validation (reference cycles it never breaks; seen only with the layer on).

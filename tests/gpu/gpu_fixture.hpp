@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "gpu/context.hpp"
-#include "gpu/evaluator.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/evaluator.hpp"
 
 namespace vks::gpu_test {
 

@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/vec.hpp"
-#include "gpu/subdivider.hpp"
+#include "vkspline/core/vec.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 

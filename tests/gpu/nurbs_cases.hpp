@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "core/nurbs.hpp"
+#include "vkspline/core/nurbs.hpp"
 
 namespace vks::gpu_test {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/catmull_rom_param.hpp"
-#include "core/rational_subdivision.hpp"
+#include "vkspline/core/catmull_rom_param.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
 
 namespace vks::gpu_test {
 namespace {

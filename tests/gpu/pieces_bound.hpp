@@ -39,8 +39,8 @@
 #include <span>
 #include <vector>
 
-#include "core/nurbs.hpp"
-#include "core/vec.hpp"
+#include "vkspline/core/nurbs.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::gpu_test {
 

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <vector>
 
-#include "core/catmull_rom_param.hpp"
-#include "gpu/resident_curve.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_check.hpp"
 #include "pieces_fixture.hpp"
+#include "vkspline/core/catmull_rom_param.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 namespace vks::gpu_test {
 namespace {

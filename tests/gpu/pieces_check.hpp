@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <string>
 
-#include "gpu/evaluator.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "pieces_bound.hpp"
+#include "vkspline/gpu/evaluator.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu_test {
 

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "core/nurbs.hpp"
-#include "core/track.hpp"
-#include "gpu/subdivider.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_check.hpp"
 #include "pieces_fixture.hpp"
+#include "vkspline/core/nurbs.hpp"
+#include "vkspline/core/track.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 namespace {

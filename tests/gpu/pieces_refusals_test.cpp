@@ -4,14 +4,14 @@
 
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/nurbs.hpp"
 #include "expect_error.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
-#include "gpu/subdivider.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_fixture.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/nurbs.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/rational_subdivision.hpp"
-#include "gpu/resident_pieces.hpp"
-#include "gpu/subdivider.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_bound.hpp"
 #include "pieces_fixture.hpp"
 #include "screen_geometry.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/rational_subdivision.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -1,6 +1,6 @@
 // Upload once: the control points go to the device one time; every later evaluation, with
 // any sample count, tension, basis or closed flag, re-dispatches on the resident buffer.
-#include "gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <cstring>
 #include <vector>
 
-#include "core/error.hpp"
 #include "expect_error.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -13,8 +13,8 @@
 #include <span>
 #include <vector>
 
-#include "gpu/buffer.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu_test {
 namespace {

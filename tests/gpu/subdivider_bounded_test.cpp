@@ -9,11 +9,11 @@
 #include <iostream>
 #include <vector>
 
-#include "core/reference.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
 #include "subdivider_fixture.hpp"
 #include "subdivision_comparison.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "core/reference.hpp"
-#include "core/track.hpp"
 #include "gpu/detail/timing.hpp"
 #include "screen_geometry.hpp"
 #include "subdivider_fixture.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::gpu_test {
 namespace {

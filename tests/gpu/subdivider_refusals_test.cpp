@@ -6,11 +6,11 @@
 #include <chrono>
 #include <limits>
 
-#include "core/error.hpp"
 #include "expect_error.hpp"
-#include "gpu/resident_pieces.hpp"
 #include "random_points.hpp"
 #include "subdivider_fixture.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu_test {
 namespace {

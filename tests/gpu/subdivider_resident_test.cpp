@@ -6,11 +6,11 @@
 #include <cstring>
 #include <vector>
 
-#include "core/error.hpp"
 #include "expect_error.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
 #include "subdivider_fixture.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::gpu_test {
 namespace {

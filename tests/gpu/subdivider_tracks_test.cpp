@@ -8,10 +8,10 @@
 #include <iostream>
 #include <string>
 
-#include "core/track.hpp"
 #include "screen_geometry.hpp"
 #include "subdivider_fixture.hpp"
 #include "subdivision_comparison.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::gpu_test {
 namespace {

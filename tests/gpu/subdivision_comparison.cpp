@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <glm/geometric.hpp>
 
-#include "core/reference.hpp"
 #include "error_bound.hpp"
 #include "float_rounding.hpp"
 #include "grouped_vertices.hpp"
 #include "screen_geometry.hpp"
 #include "subdivision_mirror.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
-#include "gpu/subdivider.hpp"
 #include "subdivision_report.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 

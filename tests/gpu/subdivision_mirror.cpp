@@ -5,8 +5,8 @@
 #include <glm/matrix.hpp>
 #include <limits>
 
-#include "core/basis.hpp"
 #include "error_bound.hpp"
+#include "vkspline/core/basis.hpp"
 
 namespace vks::gpu_test {
 

@@ -11,9 +11,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
 #include "float_rounding.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
 
 namespace vks::gpu_test {
 

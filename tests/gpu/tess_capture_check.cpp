@@ -6,9 +6,9 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 
-#include "core/reference.hpp"
 #include "error_bound.hpp"
 #include "screen_geometry.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string>
 
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
-#include "gpu/tessellator.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 
 namespace vks::gpu_test {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
-#include "core/reference.hpp"
 #include "tess_capture_check.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::gpu_test {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "core/spline.hpp"
-#include "gpu/tessellator.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 
 namespace vks::gpu_test {
 

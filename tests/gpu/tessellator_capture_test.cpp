@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "core/reference.hpp"
-#include "gpu/subdivider.hpp"
 #include "tessellator_fixture.hpp"
+#include "vkspline/core/reference.hpp"
+#include "vkspline/gpu/subdivider.hpp"
 
 namespace vks::gpu_test {
 namespace {

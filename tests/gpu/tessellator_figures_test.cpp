@@ -7,9 +7,9 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
-#include "core/track.hpp"
 #include "gpu/detail/timing.hpp"
 #include "tessellator_fixture.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::gpu_test {
 namespace {

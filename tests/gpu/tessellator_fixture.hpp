@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "core/spline.hpp"
-#include "core/subdivision.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/tessellator.hpp"
 #include "gpu_fixture.hpp"
 #include "tess_capture_check.hpp"
+#include "vkspline/core/spline.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/tessellator.hpp"
 
 namespace vks::gpu_test {
 

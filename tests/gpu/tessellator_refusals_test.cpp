@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "core/error.hpp"
 #include "expect_error.hpp"
 #include "tessellator_fixture.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::gpu_test {
 namespace {

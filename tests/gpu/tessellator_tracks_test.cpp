@@ -8,9 +8,9 @@
 #include <iostream>
 #include <string>
 
-#include "core/track.hpp"
 #include "tess_tube_check.hpp"
 #include "tessellator_fixture.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::gpu_test {
 namespace {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/reference.hpp"
 #include "expect_error.hpp"
 #include "tess_tube_check.hpp"
 #include "tessellator_fixture.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/core/reference.hpp"
 
 namespace vks::gpu_test {
 namespace {

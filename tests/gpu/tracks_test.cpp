@@ -6,8 +6,8 @@
 #include <map>
 
 #include "compare.hpp"
-#include "core/track.hpp"
 #include "gpu_fixture.hpp"
+#include "vkspline/core/track.hpp"
 
 namespace vks::gpu_test {
 namespace {

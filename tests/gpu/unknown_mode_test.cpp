@@ -20,15 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
 #include "expect_error.hpp"
-#include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/pipeline.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
-#include "gpu/subdivider.hpp"
 #include "gpu/subdivision/plan.hpp"
 #include "gpu/tessellation/plan.hpp"
 #include "gpu_fixture.hpp"
@@ -38,7 +32,13 @@
 #include "spirv/subdivide_pieces_count_comp.h"
 #include "spirv/subdivide_pieces_emit_comp.h"
 #include "spirv/tess_count_comp.h"
-#include "spline_layout.h"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
+#include "vkspline/gpu/subdivider.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu_test {
 namespace {

@@ -2,10 +2,11 @@
 
 #include <algorithm>
 
-#include "gpu/buffer.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/memory.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/memory.hpp"
 
 namespace vks::gpu {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::gpu {
 

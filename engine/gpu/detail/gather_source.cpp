@@ -1,8 +1,8 @@
 #include "gpu/detail/gather_source.hpp"
 
 #include "gpu/natural_solver.hpp"
-#include "gpu/resident_curve.hpp"
-#include "gpu/resident_pieces.hpp"
+#include "vkspline/gpu/resident_curve.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 namespace vks::gpu {
 

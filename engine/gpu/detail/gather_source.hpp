@@ -6,7 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
-#include "gpu/curve_source.hpp"
+#include "vkspline/gpu/curve_source.hpp"
 
 namespace vks::gpu {
 

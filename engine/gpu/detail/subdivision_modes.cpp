@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "core/error.hpp"
 #include "gpu/detail/float_params.hpp"
+#include "vkspline/core/error.hpp"
 
 namespace vks::gpu {
 

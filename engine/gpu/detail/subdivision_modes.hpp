@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <glm/mat4x4.hpp>
 
-#include "core/subdivision.hpp"
-#include "spline_layout.h"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 

@@ -2,8 +2,9 @@
 
 #include <vector>
 
-#include "gpu/context.hpp"
-#include "gpu/error.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
 

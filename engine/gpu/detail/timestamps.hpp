@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gpu/unique.hpp"
+#include "vkspline/gpu/unique.hpp"
 
 namespace vks::gpu {
 

@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "core/subdivision.hpp"
-#include "gpu/curve_source.hpp"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/curve_source.hpp"
 
 namespace vks::gpu {
 

@@ -5,20 +5,22 @@
 #include <cstring>
 
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/subdivision/pipelines.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 BoundedRun::BoundedRun(Context& context, const SubdivisionPlan& plan,
-                       SubdivisionPipelines& pipelines, std::uint64_t capacity)
+                       SubdivisionPipelines& pipelines, std::uint64_t capacity, bool own_tables)
     : plan_(&plan),
       pipelines_(&pipelines),
       params_(make_params(context, plan, capacity)),
       counts_(make_uint_buffer(context, plan.entries)),
       blocks_(make_uint_buffer(context, block_count())),
       header_(make_header(context)),
-      tables_(pipelines.tables_for(plan)),
+      own_tables_(own_tables ? make_tables(context, plan) : Buffer()),
+      tables_(own_tables ? own_tables_.get() : pipelines.tables_for(plan)),
       // natural, count, finish, and emit sets for up to three outputs (two stream slots or
       // one resident / timing buffer)
       descriptors_(context, 8, 8 * VKS_EMIT_BINDING_COUNT) {}

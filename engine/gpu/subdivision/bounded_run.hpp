@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "gpu/buffer.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/scan.hpp"
 #include "gpu/subdivision/plan.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 
@@ -25,8 +25,10 @@ class BoundedRun {
  public:
   // The run's buffers; `capacity`: the vertices its output holds (VKS_SCAN_SATURATED when
   // the output is streamed in chunks).
+  // With `own_tables`, the MaxLength break tables live in the run instead of the pipelines'
+  // shared scratch buffer: for commands that may still be pending when the next call runs.
   BoundedRun(Context& context, const SubdivisionPlan& plan, SubdivisionPipelines& pipelines,
-             std::uint64_t capacity);
+             std::uint64_t capacity, bool own_tables = false);
 
   // count -> scan -> finish, the gather source made current first. Ends with the header
   // visible to the indirect dispatch, compute and the host.
@@ -57,6 +59,7 @@ class BoundedRun {
   // MaxLength: every segment's break table (kSpeedBoundPieces floats), which the count pass
   // computes and the emit pass reads instead of computing it again for each run that reaches
   // the segment: SubdivisionPipelines::tables_for's buffer.
+  Buffer own_tables_;
   VkBuffer tables_ = VK_NULL_HANDLE;
   VkBuffer source_ = VK_NULL_HANDLE;
   DescriptorPool descriptors_;

@@ -4,12 +4,13 @@
 #include <span>
 #include <string>
 
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
-#include "gpu/resident_pieces.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
 
 // The generated headers define internal-linkage arrays: only this file includes these.
+#include "gpu/detail/vulkan_functions.hpp"
 #include "spirv/subdivide_count_comp.h"
 #include "spirv/subdivide_emit_comp.h"
 #include "spirv/subdivide_emit_leaves_comp.h"
@@ -106,13 +107,21 @@ const ComputePipeline& SubdivisionPipelines::bounded(const SubdivisionPlan& plan
   return *slot;
 }
 
+namespace {
+VkDeviceSize table_bytes(const SubdivisionPlan& plan) {
+  return plan.stored_tables ? plan.segments * kSpeedBoundPieces * sizeof(float) : 16;
+}
+}  // namespace
+
+Buffer make_tables(Context& context, const SubdivisionPlan& plan) {
+  return Buffer(context, std::max<VkDeviceSize>(table_bytes(plan), 16),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+}
+
 VkBuffer SubdivisionPipelines::tables_for(const SubdivisionPlan& plan) {
-  const VkDeviceSize bytes =
-      plan.stored_tables ? plan.segments * kSpeedBoundPieces * sizeof(float) : 16;
-  if (tables_.get() == VK_NULL_HANDLE || tables_.size() < bytes) {
+  if (tables_.get() == VK_NULL_HANDLE || tables_.size() < table_bytes(plan)) {
     tables_ = Buffer();  // free the old one first
-    tables_ = Buffer(*context_, std::max<VkDeviceSize>(bytes, 16),
-                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+    tables_ = make_tables(*context_, plan);
   }
   return tables_.get();
 }

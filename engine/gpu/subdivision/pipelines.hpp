@@ -9,12 +9,12 @@
 #include <cstdint>
 #include <memory>
 
-#include "gpu/buffer.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/scan.hpp"
 #include "gpu/subdivision/plan.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 
@@ -83,5 +83,8 @@ class SubdivisionPipelines {
   std::unique_ptr<Recursive> recursive_;
   Buffer tables_;
 };
+
+// A buffer for the MaxLength break tables of `plan` (16 bytes for the other modes).
+Buffer make_tables(Context& context, const SubdivisionPlan& plan);
 
 }  // namespace vks::gpu

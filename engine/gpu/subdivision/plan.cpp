@@ -4,11 +4,11 @@
 #include <cstring>
 #include <string>
 
-#include "core/basis.hpp"
-#include "core/error.hpp"
-#include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
+#include "vkspline/core/basis.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 namespace {

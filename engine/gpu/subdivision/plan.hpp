@@ -5,11 +5,11 @@
 
 #include <cstdint>
 
-#include "core/subdivision.hpp"
-#include "gpu/buffer.hpp"
-#include "gpu/curve_source.hpp"
-#include "gpu/subdivider.hpp"
-#include "spline_layout.h"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/gpu/subdivider.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 

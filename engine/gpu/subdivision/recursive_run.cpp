@@ -5,12 +5,13 @@
 #include <glm/vec2.hpp>
 #include <string>
 
-#include "core/error.hpp"
 #include "gpu/commands.hpp"
-#include "gpu/context.hpp"
 #include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/subdivision/pipelines.hpp"
 #include "gpu/subdivision/submitter.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 RecursiveRun::RecursiveRun(Context& context, const SubdivisionPlan& plan,

@@ -12,10 +12,10 @@
 #include <memory>
 #include <vector>
 
-#include "gpu/buffer.hpp"
 #include "gpu/pipeline.hpp"
 #include "gpu/scan.hpp"
 #include "gpu/subdivision/plan.hpp"
+#include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
 

@@ -5,10 +5,10 @@
 #include <limits>
 #include <string>
 
-#include "core/error.hpp"
-#include "gpu/context.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
+#include "vkspline/core/error.hpp"
+#include "vkspline/gpu/context.hpp"
 
 namespace vks::gpu {
 namespace {

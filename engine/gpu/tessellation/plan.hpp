@@ -7,10 +7,10 @@
 #include <span>
 #include <vector>
 
-#include "core/subdivision.hpp"
-#include "gpu/curve_source.hpp"
-#include "gpu/tessellator.hpp"
-#include "spline_layout.h"
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/gpu/tessellator.hpp"
+#include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
 

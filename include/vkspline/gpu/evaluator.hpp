@@ -1,0 +1,104 @@
+// Uniform samples of a resident curve on the GPU (shaders/evaluate.comp, and
+// shaders/evaluate_pieces.comp for pieces), streamed back in bounded chunks.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/shaders/spline_layout.h"
+
+namespace vks::gpu {
+
+class ComputePipeline;
+class Context;
+
+// One output row: position p(u) and first derivative dp/du, float32 (24 bytes).
+using GpuSample = layout::GpuSample;
+
+// Where each row of an evaluation lies, the same rows as the CPU CSV: segment-major, sample
+// j of segment k at u = j/N for j = 0..N-1, plus for an open curve a last row (segment S-1,
+// u = 1).
+struct SampleGrid {
+  std::uint64_t segments = 0;
+  std::uint32_t samples_per_segment = 0;
+  bool closed = false;
+
+  std::uint64_t row_count() const { return segments * samples_per_segment + (closed ? 0 : 1); }
+  std::uint64_t segment_of(std::uint64_t row) const {
+    const std::uint64_t k = row / samples_per_segment;
+    return k < segments ? k : segments - 1;
+  }
+  // Exactly the CPU's u: j / N in double, 1 for the final row.
+  double u_of(std::uint64_t row) const {
+    if (row >= segments * samples_per_segment) return 1.0;
+    return static_cast<double>(row % samples_per_segment) / samples_per_segment;
+  }
+};
+
+// Receives rows [first_row, first_row + rows.size()) of an evaluation, in order. The span
+// points into mapped device memory and is valid only during the call.
+using SampleCallback =
+    std::function<void(std::span<const GpuSample> rows, std::uint64_t first_row)>;
+
+struct EvaluatorOptions {
+  // Samples each invocation produces (a specialization constant of the shaders).
+  std::uint32_t samples_per_invocation = VKS_SAMPLES_PER_INVOCATION;
+  // The largest output chunk in bytes; 0 picks min(maxStorageBufferRange, 64 MiB, 1/8 of
+  // the smallest memory heap). Tests force it small to exercise chunking.
+  VkDeviceSize max_chunk_bytes = 0;
+  // Always compute into device-local memory and copy to a host-cached readback buffer, even
+  // where device-local memory is itself host-visible and cached (lavapipe, UMA), which
+  // otherwise lets the shader write straight into the memory the host reads.
+  bool force_staged_readback = false;
+};
+
+// Owns the pipelines of the spline passes. Calls block until their GPU work is done, so
+// nothing stays in flight between calls. Not thread-safe: one call at a time per Context
+// (they share its queue, which Vulkan requires the caller to synchronize).
+class Evaluator {
+ public:
+  explicit Evaluator(Context& context, const EvaluatorOptions& options = {});
+  ~Evaluator();
+  Evaluator(const Evaluator&) = delete;
+  Evaluator& operator=(const Evaluator&) = delete;
+
+  // Evaluates `source` with `samples_per_segment` (N) samples per segment and hands every
+  // row to `consume`, chunk by chunk in row order; the next chunk is computed while the
+  // callback runs. Host memory stays within two chunks whatever the row count. Nothing is
+  // uploaded: the points (or pieces) are resident, the basis matrix and gather rule are push
+  // constants, and a Natural curve's tangents are solved on the GPU (cached per closed flag).
+  // A uniform cubic's rows are those of its CPU reference at the same u; pieces' rows those of
+  // vks::rational_de_casteljau on piece k, u its own parameter in [0, 1], dC/du with respect to
+  // it. Throws Error(BadInput) for N = 0, N > 2^24 or a source of another context.
+  SampleGrid sample(const CurveSource& source, std::uint32_t samples_per_segment,
+                    const SampleCallback& consume);
+
+  VkDeviceSize chunk_bytes() const { return chunk_rows_ * sizeof(GpuSample); }
+  std::uint32_t samples_per_invocation() const { return run_; }
+  bool direct_readback() const { return direct_readback_; }
+
+ private:
+  friend struct detail::TimingAccess;
+  struct Plan;
+  struct Pipelines;
+  Plan plan(const CurveSource& source, std::uint32_t samples_per_segment) const;
+  const ComputePipeline& pipeline_for(const CurveSource& source, bool write_only);
+
+  Context* context_;
+  std::uint32_t run_;
+  std::uint64_t chunk_rows_ = 0;
+  bool direct_readback_ = false;
+  std::unique_ptr<Pipelines> pipelines_;
+};
+
+// All rows in one vector, for small outputs (the caller owns the memory): sample() collected.
+std::vector<GpuSample> sample_all(Evaluator& evaluator, const CurveSource& source,
+                                  std::uint32_t samples_per_segment);
+
+}  // namespace vks::gpu

@@ -1,0 +1,205 @@
+// Adaptive subdivision of a resident curve (uniform cubic or pieces) on the GPU: the modes of
+// core/subdivision.hpp (Recursive, MaxLength, Flatness, ScreenFlatness) as compute passes,
+// producing the CPU reference's vertex list in the CPU reference's order. docs/SUBDIVISION.md
+// describes the passes, the bounds and the float32 ambiguity policy the tests apply.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "vkspline/core/subdivision.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/shaders/spline_layout.h"
+
+namespace vks::gpu {
+
+class Context;
+class SubdivisionPipelines;
+
+// One output vertex: segment, u (float32) and p(u) (float32), 20 bytes.
+using GpuVertex = layout::GpuVertex;
+
+// What a GPU subdivision reports besides its vertices.
+struct GpuSubdivisionSummary {
+  std::uint64_t vertex_count = 0;  // every vertex, the final u = 1 included
+  std::size_t segments = 0;
+  std::size_t segments_at_depth_limit = 0;  // Recursive (as Subdivision's)
+  std::size_t segments_behind_camera = 0;   // ScreenFlatness (as Subdivision's)
+  std::uint32_t levels = 0;                 // Recursive: breadth-first levels tested
+};
+
+// Receives vertices [first, first + vertices.size()) in order, chunk by chunk. The span
+// points into mapped device memory and is valid only during the call.
+using VertexCallback =
+    std::function<void(std::span<const GpuVertex> vertices, std::uint64_t first)>;
+
+struct SubdividerOptions {
+  // Items (segments, intervals, vertices) each invocation handles in a row: long runs let the
+  // bounded emit pass prepare the entries a run crosses once per run (the lavapipe figures
+  // that chose 32 are in docs/BENCHMARKS.md). A multiple of 4 lets the emit write whole
+  // quads of vertices; any other run length takes them one at a time.
+  std::uint32_t items_per_invocation = kDefaultItemsPerInvocation;
+  static constexpr std::uint32_t kDefaultItemsPerInvocation = 32;
+  // The largest output chunk in bytes; 0 picks min(maxStorageBufferRange, 64 MiB, 1/8 of
+  // the smallest heap), as the evaluator does. Tests force it small to exercise chunking.
+  VkDeviceSize max_chunk_bytes = 0;
+  // Copy chunks to a host-cached buffer even where device-local memory is host-visible.
+  bool force_staged_readback = false;
+};
+
+// A polyline kept on the GPU for drawing without a readback: the vertices and the header
+// the GPU wrote (layout::SubdivideHeader) whose first 16 bytes are a VkDrawIndirectCommand
+// with vertexCount = min(total, capacity). The work that wrote them has completed and a
+// barrier made them visible to indirect reads, vertex input and shader reads of later
+// commands on the context's queue: vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, 0) with a
+// line strip and vertex_buffer() bound (stride sizeof(GpuVertex), position at offset
+// offsetof(GpuVertex, position), R32G32B32_SFLOAT) draws it.
+class ResidentPolyline {
+ public:
+  VkBuffer vertex_buffer() const { return vertices_.get(); }
+  VkBuffer indirect_buffer() const { return header_.get(); }
+  std::uint64_t capacity() const { return capacity_; }
+  // Reads the header back (host-visible memory; no GPU work). For tests and tools: drawing
+  // never needs it. header.total > capacity means the output was cut short.
+  layout::SubdivideHeader read_header() const;
+  // Copies the first `count` vertices back (a transfer and a wait): for tests.
+  std::vector<GpuVertex> read_vertices(std::uint64_t count) const;
+
+ private:
+  friend class Subdivider;
+  Context* context_ = nullptr;
+  Buffer vertices_;
+  Buffer header_;
+  std::uint64_t capacity_ = 0;
+};
+
+// Where Subdivider::record writes the vertices: a buffer the application owns, made with
+// VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (and VK_BUFFER_USAGE_VERTEX_BUFFER_BIT to draw from it)
+// and at least Subdivider::vertex_buffer_bytes(capacity) bytes, written from offset 0 as
+// GpuVertex (20 bytes: segment, u, position).
+struct PolylineTarget {
+  VkBuffer vertices = VK_NULL_HANDLE;
+  std::uint64_t capacity = 0;  // vertices; a longer polyline is cut to its first `capacity`
+  // A closed curve's polyline ends with the closing vertex too (segment S-1, u = 1: the first
+  // vertex's point), so that a line strip draws the whole loop (Vulkan has no line loop).
+  // subdivide() and subdivide_resident() leave it out, as the CPU reference does.
+  bool close_loop = true;
+};
+
+// What Subdivider::record recorded: the buffers and descriptor sets the commands use and the
+// GPU-written header (layout::SubdivideHeader), whose first 16 bytes are the
+// VkDrawIndirectCommand of the polyline (vertexCount = min(total, capacity), instanceCount 1).
+// Keep it alive until the command buffer has completed (or was reset without being submitted):
+// destroying it earlier frees what pending commands use. Move-only.
+class RecordedPolyline {
+ public:
+  RecordedPolyline();
+  ~RecordedPolyline();
+  RecordedPolyline(RecordedPolyline&&) noexcept;
+  RecordedPolyline& operator=(RecordedPolyline&&) noexcept;
+
+  // vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, sizeof(VkDrawIndirectCommand)).
+  VkBuffer indirect_buffer() const;
+  // After the command buffer completed: the header (host-visible memory, no GPU work). Throws
+  // Error(Internal) if a shader flagged an error (an unknown mode). header.total > capacity
+  // means the draw was cut short.
+  layout::SubdivideHeader read_header() const;
+
+ private:
+  friend class Subdivider;
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// Owns the subdivision pipelines. Calls block until their GPU work is done; not thread-safe
+// (one call at a time per Context, which shares its queue).
+class Subdivider {
+ public:
+  explicit Subdivider(Context& context, const SubdividerOptions& options = {});
+  ~Subdivider();
+  Subdivider(const Subdivider&) = delete;
+  Subdivider& operator=(const Subdivider&) = delete;
+
+  // Subdivides `source` and hands every vertex to `consume`, chunk by chunk in order (the
+  // next chunk is computed while the callback runs). Nothing is uploaded: the points (or
+  // pieces) are resident, a Natural curve's tangents are solved on the GPU (cached per closed
+  // flag), and the parameters (basis, gather rule, mode, L or T, the screen) travel in a
+  // 272-byte block written through mapped memory. The host reads back only the total count
+  // (and, in Recursive mode, one count per level), then the vertices. A uniform cubic's
+  // vertices are vks::subdivide's; pieces' (segment k = piece k, bounded modes only, with the
+  // rational bounds of core/rational_subdivision.hpp) vks::subdivide_pieces'.
+  //
+  // Throws what vks::validate throws for bad options; Error(BadInput) for Recursive max_depth
+  // > kMaxDepth (u = i 2^-d must be exact in float32), Recursive pieces, or a length or
+  // tolerance that float32 rounds to 0 or infinity; Error(LimitExceeded) when the output
+  // exceeds options.max_vertices (a count that overflows 32 bits included) or one level of
+  // the recursion exceeds a storage buffer, before any vertex buffer is allocated.
+  GpuSubdivisionSummary subdivide(const CurveSource& source, const SubdivisionOptions& options,
+                                  const VertexCallback& consume);
+
+  // The polyline into a device-local vertex buffer of `capacity` vertices plus the indirect
+  // draw header. The bounded modes read nothing back: count, scan, header and an indirect
+  // dispatch of the emit pass run in one submission, and a total above the capacity (or an
+  // overflow) only truncates the draw (vertex_count = capacity; read_header() tells). The
+  // Recursive mode still reads one count per level to size the next level. Throws
+  // Error(LimitExceeded) when capacity vertices exceed one storage buffer, Error(BadInput) for
+  // capacity 0, otherwise as subdivide().
+  ResidentPolyline subdivide_resident(const CurveSource& source, const SubdivisionOptions& options,
+                                      std::uint64_t capacity,
+                                      GpuSubdivisionSummary* summary = nullptr);
+
+  // Records the subdivision of `source` into the application's command buffer `commands`
+  // (begun, outside a render pass, from a pool of context.queue_family()), writing the
+  // vertices into `target` and the draw command into the returned recording's header; nothing
+  // is submitted, waited for or read back. The bounded modes only (MaxLength, Flatness,
+  // ScreenFlatness): Recursive sizes each level from the last and needs a readback.
+  //
+  // Barriers recorded: first, from the vertex-input, indirect-draw and compute stages to the
+  // compute stage (a draw or compute pass that read or wrote target.vertices earlier in the
+  // same queue is finished before the engine writes it); last, from the compute stage's
+  // writes to the indirect-draw, vertex-input, vertex-shader and compute stages' reads. A
+  // draw after it needs no barrier of its own; a use on another queue needs the caller's
+  // semaphore and ownership transfer.
+  //
+  // Costs: a 272-byte parameter block written through mapped memory, a few small device
+  // buffers and descriptor sets per call (owned by the recording), no upload. A Natural
+  // curve's tangent solve is recorded too, and the curve's cache is not trusted afterwards
+  // (the next call solves again). The resident curve must stay alive, and must not be used by
+  // another call, until the commands complete. Throws Error(BadInput) for Recursive, a null
+  // target buffer or capacity 0, Error(LimitExceeded) when capacity vertices exceed one
+  // storage buffer, otherwise as subdivide().
+  RecordedPolyline record(VkCommandBuffer commands, const CurveSource& source,
+                          const SubdivisionOptions& options, const PolylineTarget& target);
+
+  // The bytes a PolylineTarget of `capacity` vertices needs (whole quads of GpuVertex).
+  static VkDeviceSize vertex_buffer_bytes(std::uint64_t capacity);
+
+  VkDeviceSize chunk_bytes() const { return chunk_vertices_ * sizeof(GpuVertex); }
+  bool direct_readback() const { return direct_readback_; }
+
+  // The deepest Recursive max_depth the GPU takes: u = i 2^-d stays exact in float32.
+  static constexpr std::uint32_t kMaxDepth = 24;
+
+ private:
+  friend struct detail::TimingAccess;
+  Context* context_;
+  std::uint64_t chunk_vertices_ = 0;
+  bool direct_readback_ = false;
+  bool graphics_queue_ = false;
+  std::unique_ptr<SubdivisionPipelines> pipelines_;
+};
+
+// All vertices in one vector, for small outputs (the caller owns the memory): subdivide()
+// collected.
+std::vector<GpuVertex> subdivide_all(Subdivider& subdivider, const CurveSource& source,
+                                     const SubdivisionOptions& options,
+                                     GpuSubdivisionSummary* summary = nullptr);
+
+}  // namespace vks::gpu
