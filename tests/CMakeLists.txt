@@ -19,7 +19,7 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME core_has_no_vulkan_includes
          COMMAND sh -c "! grep -rnE '#include *[<\"](vulkan|volk|GLFW)' '${PROJECT_SOURCE_DIR}/engine/core'")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+if(TARGET vkspline)
   add_subdirectory(cli)
 endif()
 if(TARGET vkspline_gpu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt)
@@ -27,4 +27,8 @@ if(TARGET vkspline_gpu AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/CMakeLists.txt
 endif()
 if(TARGET vkspline_coaster AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coaster/CMakeLists.txt)
   add_subdirectory(coaster)
+endif()
+# The installed package, the examples against it, add_subdirectory and the .deb files.
+if(TARGET vkspline_gpu AND TARGET vkspline AND VKSPLINE_INSTALL)
+  add_subdirectory(package)
 endif()

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/track.hpp"
+#include "vkspline/version.hpp"
 
 namespace {
 
@@ -122,6 +123,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "vkspline: a Vulkan GPU spline engine. Evaluates Hermite, Bezier, Catmull-Rom, uniform "
       "B-spline and natural cubic curves from track files."};
+  app.set_version_flag("--version", "vkspline " VKSPLINE_VERSION_STRING,
+                       "Print the version and exit");
   app.require_subcommand(1);
   vks::cli::SampleOptions sample;
   vks::cli::CheckOptions check;

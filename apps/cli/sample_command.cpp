@@ -77,15 +77,14 @@ void sample_cpu(const std::vector<ReferenceCurve>& curves, std::size_t per_segme
 // The same rows from the GPU evaluator: each curve's data go to the device once, the rows
 // stream back chunk by chunk, in the CPU's order, as float32. NURBS and parameterized
 // Catmull-Rom curves are evaluated as pieces (gpu::ResidentPieces), derived on the GPU.
-void sample_gpu(const std::vector<ReferenceCurve>& curves, const SampleOptions& options,
-                SampleWriter& writer, Progress& progress) {
-  const auto context = open_context(options.device, options.validation);
-  gpu::Evaluator evaluator(*context);
+void sample_gpu(gpu::Context& context, const std::vector<ReferenceCurve>& curves,
+                const SampleOptions& options, SampleWriter& writer, Progress& progress) {
+  gpu::Evaluator evaluator(context);
   const auto per_segment = static_cast<std::uint32_t>(options.per_segment);
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ReferenceCurve& curve = curves[c];
     const gpu::SampleGrid grid{curve.segment_count(), per_segment, curve.closed};
-    const ResidentTrackCurve resident(*context, curve);
+    const ResidentTrackCurve resident(context, curve);
     evaluator.sample(resident.source(), per_segment,
                      [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
                        for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -96,7 +95,7 @@ void sample_gpu(const std::vector<ReferenceCurve>& curves, const SampleOptions& 
                        progress.update(writer.rows());
                      });
   }
-  check_validation(*context);
+  check_validation(context);
 }
 #endif
 
@@ -152,8 +151,10 @@ int run_sample(const SampleOptions& options) {
   Progress progress(total);
   if (gpu) {
 #ifdef VKSPLINE_HAVE_GPU
+    // The device too: without one (or without the Vulkan loader) no file is created.
+    const auto context = open_context(options.device, options.validation);
     SampleWriter writer(options.out, format);
-    sample_gpu(reference.curves, options, writer, progress);
+    sample_gpu(*context, reference.curves, options, writer, progress);
     writer.finish();
 #endif
   } else {

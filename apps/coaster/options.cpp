@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "vkspline/core/basis.hpp"
+#include "vkspline/version.hpp"
 
 namespace vks::coaster {
 
@@ -164,6 +165,8 @@ std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_cod
              "  vkspline_coaster                                  # the showcase ride\n"
              "  vkspline_coaster --frames 90 --record out/frames  # 3 s of the ride as PNGs\n"
              "  vkspline_coaster --benchmark 10                   # fps at 1280x720\n");
+  app.set_version_flag("--version", "vkspline_coaster " VKSPLINE_VERSION_STRING,
+                       "Print the version and exit");
   CommandLine line;
   add_ride_options(app, options, line);
   add_output_options(app, options, line);

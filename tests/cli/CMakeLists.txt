@@ -17,7 +17,8 @@ foreach(name
     every_command_has_help
     writes_svg_picture
     bin_format_matches_csv
-    samples_nurbs_circle_on_the_circle)
+    samples_nurbs_circle_on_the_circle
+    prints_its_version)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)
@@ -30,6 +31,7 @@ if(NOT TARGET vkspline_gpu)
   return()
 endif()
 foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_one
+             runs_cpu_commands_without_the_vulkan_loader
              tess_backend_gives_the_compute_vertices
              gpu_backend_samples_nurbs_and_parameterized_catmull_rom
              gpu_tessellates_nurbs_and_parameterized_catmull_rom)

@@ -243,6 +243,40 @@ case $test_name in
       fail "nurbs circle samples leave the circle"
     (($(wc -l <"$work/n.csv") == 1 + 4 * 16 + 1)) || fail "nurbs circle: 4 spans of 16 rows and the end row expected"
     ;;
+  runs_cpu_commands_without_the_vulkan_loader)
+    # The binary does not link the loader (it is dlopen'd at the first GPU call) ...
+    if command -v readelf >/dev/null; then
+      readelf -d "$vkspline" | grep -q 'NEEDED.*libvulkan' && fail "vkspline links libvulkan: $(readelf -d "$vkspline" | grep NEEDED)"
+    fi
+    # ... so with the loader hidden (a library path that does not exist), every CPU command
+    # gives its usual output, byte for byte, and the GPU says what to install.
+    track="$source_dir/tracks/showcase.json"
+    hidden=(env VKSPLINE_VULKAN_LIBRARY="$work/no/libvulkan.so.1")
+    for command in "sample $track -n 8" "sample $track -n 8 --format bin" "tessellate $track --tolerance 0.01" \
+                   "tessellate $track --recursive 0.05" "check $track" "--version" "sample --help"; do
+      # shellcheck disable=SC2086
+      "$vkspline" $command >"$work/with" 2>"$work/with.err"; rc_with=$?
+      # shellcheck disable=SC2086
+      "${hidden[@]}" "$vkspline" $command >"$work/without" 2>"$work/without.err"; rc_without=$?
+      ((rc_with == 0 && rc_without == 0)) || fail "'$command': exit $rc_with with the loader, $rc_without without: $(cat "$work/without.err")"
+      cmp -s "$work/with" "$work/without" || fail "'$command': output differs without the loader"
+      cmp -s "$work/with.err" "$work/without.err" || fail "'$command': messages differ without the loader"
+    done
+    for command in "sample $track --backend gpu --out $work/gpu.csv" \
+                   "tessellate $track --backend gpu --tolerance 0.01 --out $work/gpu.csv" "info"; do
+      # shellcheck disable=SC2086
+      "${hidden[@]}" "$vkspline" $command >"$work/out" 2>&1; rc=$?
+      ((rc == 1)) || fail "'$command' without the loader: exit $rc, expected 1 (a device problem)"
+      grep -q 'apt-get install libvulkan1 mesa-vulkan-drivers' "$work/out" || fail "'$command': no install hint: $(cat "$work/out")"
+      [[ -e "$work/gpu.csv" ]] && fail "'$command' left an output file without the loader"
+    done
+    ;;
+  prints_its_version)
+    "$vkspline" --version >"$work/v" 2>&1 || fail "--version exits non-zero"
+    grep -qE '^vkspline [0-9]+\.[0-9]+\.[0-9]+$' "$work/v" || fail "--version printed: $(cat "$work/v")"
+    grep -q "$(sed -n 's/^project(vkspline VERSION \([0-9.]*\).*/\1/p' "$source_dir/CMakeLists.txt")" "$work/v" ||
+      fail "--version is not the project's version: $(cat "$work/v")"
+    ;;
   *) fail "unknown test $test_name" ;;
 esac
 echo "PASS: $test_name"
