@@ -39,7 +39,8 @@ class FastEvaluator {
  public:
   static constexpr std::uint64_t kMinRowsPerThread = 16384;
 
-  // Computes every segment's power coefficients (B . G in double, rounded once to float).
+  // Computes every segment's power coefficients (B . G in double, rounded once to float): one
+  // allocation of 48 bytes a segment. Throws nothing of its own (the Spline is valid).
   explicit FastEvaluator(const Spline& spline, const FastEvalOptions& options = {});
 
   std::size_t segment_count() const { return coefficients_.size() / kFloatsPerSegment; }
@@ -50,8 +51,10 @@ class FastEvaluator {
   std::size_t coefficient_bytes() const { return coefficients_.size() * sizeof(float); }
 
   // Writes rows [first_row, first_row + out.size()) of the sampling with n samples per
-  // segment (n >= 1; first_row + out.size() <= row_count(n)), using the worker threads.
-  // Throws std::invalid_argument otherwise.
+  // segment (n >= 1; first_row + out.size() <= row_count(n)), using the worker threads, which
+  // it starts and joins within the call (below 2 kMinRowsPerThread rows the calling thread
+  // does it alone); nothing else is allocated. Throws Error(BadInput) for n = 0 or rows past
+  // row_count(n).
   void sample_rows(std::uint32_t n, std::uint64_t first_row, std::span<FastSample> out) const;
 
  private:

@@ -77,6 +77,7 @@ class NurbsCurve {
   NurbsCurve(int degree, std::vector<Vec3> points, std::vector<double> weights,
              std::vector<double> knots);
   // From homogeneous points (w P, w), kept exactly as given (knot insertion produces these).
+  // Throws SplineError as the constructor does (degree, weights w, finite points, knots).
   static NurbsCurve from_homogeneous(int degree, std::vector<Vec4> points,
                                      std::vector<double> knots);
 
@@ -96,12 +97,14 @@ class NurbsCurve {
   std::size_t span_count() const;
 
   // de Boor's algorithm in homogeneous coordinates, projected. t outside [t_min, t_max] is
-  // clamped to it; NaN throws std::domain_error.
+  // clamped to it; NaN throws Error(BadInput).
   Vec3 position(double t) const;
   // C(t), C'(t), ..., C^(order)(t) with respect to t (order >= 0). Orders above the degree are
   // zero for a polynomial curve but not for a rational one: the quotient rule carries on.
+  // Throws Error(BadInput) for a NaN t or a negative order.
   std::vector<Vec3> derivatives(double t, int order) const;
-  // Position, first and second derivative (zero where the degree is lower).
+  // Position, first and second derivative (zero where the degree is lower); NaN throws
+  // Error(BadInput).
   CurvePoint at(double t) const;
 
  private:
@@ -164,9 +167,10 @@ Segment cubic_segment(const BezierPiece& piece);
 
 // The rational Bezier curve with homogeneous control points `points` (at least one) at u:
 // position and derivatives up to `order` with respect to u (divide the k-th by (t1 - t0)^k
-// for the curve's parameter). de Casteljau in four dimensions, then the quotient rule.
+// for the curve's parameter). de Casteljau in four dimensions, then the quotient rule. Throws
+// Error(BadInput) for no points or a negative order.
 std::vector<Vec3> rational_bezier_derivatives(std::span<const Vec4> points, double u, int order);
-// Position, first and second derivative with respect to u.
+// Position, first and second derivative with respect to u (throws as above).
 CurvePoint rational_de_casteljau(std::span<const Vec4> points, double u);
 
 }  // namespace vks

@@ -49,7 +49,7 @@ struct RationalBound {
 
 // The functions below take a piece's p + 1 homogeneous control points (BezierPiece::points)
 // and throw SplineError unless 1 <= p <= kMaxNurbsDegree. The counts also throw SplineError
-// for a piece without a bound (a weight not > 0), and std::length_error for more than 4e9
+// for a piece without a bound (a weight not > 0), and Error(LimitExceeded) for more than 4e9
 // lines, like the counts of subdivision.hpp.
 
 // R0, R1, R2 of the header comment, in three dimensions.
@@ -91,6 +91,7 @@ struct FlatnessPlan {
   std::array<std::uint32_t, kSpeedBoundPieces> sub{};  // split: lines of sub-piece m
   bool in_front = true;  // ScreenFlatness: false when the piece fell back to object space
 };
+// Throws Error(BadInput) for a mode other than Flatness and ScreenFlatness.
 FlatnessPlan rational_flatness_plan(std::span<const Vec4> q, const SubdivisionOptions& options,
                                     bool rational);
 // u of line i's start (i < plan.total): i / total, or (m + j / sub[m]) / 8 for line j of
@@ -116,9 +117,9 @@ ScreenBound rational_screen_bound(std::span<const Vec4> q, const ScreenSpace& sc
 // midpoint recursion for Recursive); an open curve ends with (last piece, u = 1). Pieces not
 // in front of the camera in ScreenFlatness fall back to Flatness with
 // screen.fallback_tolerance and are counted in segments_behind_camera.
-// Throws std::invalid_argument for bad options (validate()), SplineError naming the piece for
-// a piece of degree outside 1 .. kMaxNurbsDegree, a non-finite coordinate or a weight not > 0,
-// and std::length_error, before allocating the vertices, for more than max_vertices.
+// Throws Error(BadInput) for bad options (validate()), SplineError naming the piece for a
+// piece of degree outside 1 .. kMaxNurbsDegree, a non-finite coordinate or a weight not > 0,
+// and Error(LimitExceeded), before allocating the vertices, for more than max_vertices.
 Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
                              const SubdivisionOptions& options);
 

@@ -28,18 +28,20 @@ double curvature(const CurvePoint& point);
 
 class ReferenceEvaluator {
  public:
+  // Keeps each segment's Bezier points (one allocation of 96 bytes a segment), so the
+  // evaluator does not refer to `spline` afterwards. Throws nothing of its own.
   explicit ReferenceEvaluator(const Spline& spline);
 
   std::size_t segment_count() const { return bezier_.size(); }
   const Segment& bezier(std::size_t segment) const { return bezier_[segment]; }
 
-  // segment in [0, segment_count), u in [0, 1].
+  // segment in [0, segment_count) (a precondition, not checked), u in [0, 1].
   CurvePoint at(std::size_t segment, double u) const;
   double curvature(std::size_t segment, double u) const;
 
   // The global parameter t in [0, segment_count]: segment floor(t), u = t - floor(t); t equal
   // to segment_count is the end of the last segment. t outside the range is clamped; NaN
-  // throws std::domain_error.
+  // throws Error(BadInput).
   CurvePoint at_global(double t) const;
 
  private:

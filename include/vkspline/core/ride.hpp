@@ -28,7 +28,8 @@ namespace vks {
 // agree with each other to rounding, and with the true length to about the tolerance.
 class ArcLengthTable {
  public:
-  // Throws std::invalid_argument for no segments or a non-finite control point.
+  // Throws Error(BadInput) for no segments or a non-finite control point. Costs the adaptive
+  // quadrature over every segment once, and a table of two doubles a panel.
   explicit ArcLengthTable(std::vector<Segment> bezier, double tolerance = 1e-12);
 
   std::size_t segment_count() const { return bezier_.size(); }
@@ -38,7 +39,7 @@ class ArcLengthTable {
   std::size_t panel_count() const { return breaks_.size() - 1; }
 
   // Position and derivatives with respect to t at the global parameter t (clamped to
-  // [0, segment_count]).
+  // [0, segment_count]). This call, arc_length and parameter throw Error(BadInput) for NaN.
   CurvePoint at(double t) const;
   // s(t) for t clamped to [0, segment_count]: in [0, length()].
   double arc_length(double t) const;
@@ -107,8 +108,10 @@ struct Frame {
 // The frame sampled at even arc length: sample i at s = i * spacing(), the last at length().
 class FrameTable {
  public:
-  // Throws std::invalid_argument for a spacing that is not positive and finite, or a curve
-  // of zero length.
+  // Throws Error(BadInput) for a spacing that is not positive and finite, a curve of zero
+  // length, an up vector that is zero or not finite, or a level_length that is not finite.
+  // Costs one Frame (112 bytes) and a few curve evaluations per sample, about
+  // length / spacing samples.
   FrameTable(const ArcLengthTable& path, bool closed, const FrameOptions& options = {});
 
   std::span<const Frame> samples() const { return samples_; }
@@ -124,7 +127,7 @@ class FrameTable {
 
   // The frame at arc length s (wrapped on closed curves, clamped on open ones): the position
   // and tangent from the curve itself, the normal interpolated between the two samples around
-  // s and made perpendicular to that tangent.
+  // s and made perpendicular to that tangent. Throws Error(BadInput) for a NaN s.
   Frame at(const ArcLengthTable& path, double s) const;
 
  private:
@@ -156,9 +159,10 @@ struct RideOptions {
 // the beginning when the car reaches the end; closed tracks wrap around.
 class Ride {
  public:
-  // Keeps a reference to `path`, which must outlive the Ride. Throws std::invalid_argument
-  // for a non-positive or non-finite gravity, negative minimum speed, or constant speed that
-  // is not positive.
+  // Keeps a reference to `path`, which must outlive the Ride. Throws Error(BadInput) for a
+  // non-positive or non-finite gravity, a negative or non-finite minimum speed, a Constant
+  // speed that is not positive and finite, or (Physics) a minimum speed of 0 with the start at
+  // the highest point, where the car would never move.
   Ride(const ArcLengthTable& path, bool closed, const RideOptions& options = {});
 
   const RideOptions& options() const { return options_; }
@@ -175,11 +179,13 @@ class Ride {
   std::uint64_t laps() const { return laps_; }
 
   // Advances the car by dt seconds (dt >= 0): ds/dt = v(s), integrated with classic
-  // fourth-order Runge-Kutta in sub-steps of at most 1/120 s.
+  // fourth-order Runge-Kutta in sub-steps of at most 1/120 s. Throws Error(BadInput) for a dt
+  // that is negative or not finite.
   void advance(double dt);
   // Back to s = 0.
   void restart();
-  // Places the car at arc length s (wrapped or clamped like FrameTable::at).
+  // Places the car at arc length s (wrapped or clamped like FrameTable::at); NaN throws
+  // Error(BadInput).
   void set_position(double s);
 
  private:

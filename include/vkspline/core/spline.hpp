@@ -20,7 +20,8 @@ struct CurveSpec {
 class Spline {
  public:
   // Throws SplineError when the point count does not suit the basis (the message names
-  // the minimum or the required form), or a coordinate or the tension is not finite.
+  // the minimum or the required form), or a coordinate or the tension is not finite. Keeps
+  // the points; a Natural curve also solves its tangents here (in double, linear in n).
   Spline(std::vector<Vec3> points, CurveSpec spec);
 
   const CurveSpec& spec() const { return spec_; }

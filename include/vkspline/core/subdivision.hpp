@@ -72,14 +72,17 @@ struct Subdivision {
   std::size_t segments_behind_camera = 0;
 };
 
-// Throws std::invalid_argument for a length or tolerance that is zero, negative or not
-// finite (and for a bad ScreenSpace in ScreenFlatness mode), and std::length_error when the
-// result would exceed max_vertices.
+// Throws Error(BadInput) for options validate() refuses, and Error(LimitExceeded) when the
+// result would exceed max_vertices (or a segment would need 4e9 lines), before the vertices
+// are allocated. Costs one allocation for the vertices (40 bytes each) and one per segment of
+// break points; Recursive evaluates the curve at every midpoint it tests.
 Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
                       const SubdivisionOptions& options);
 
-// Throws std::invalid_argument when `options` cannot describe a subdivision (the checks of
-// subdivide(), shared with the GPU path).
+// Throws Error(BadInput) when `options` cannot describe a subdivision: an unknown mode, the
+// mode's length or tolerance zero, negative or not finite, ScreenFlatness's viewport, fallback
+// tolerance, min_w or matrix not finite or not positive where they must be, a Recursive
+// max_depth above 40 (the checks of subdivide(), shared with the GPU path).
 void validate(const SubdivisionOptions& options);
 
 // The driver subdivide() and subdivide_pieces() (core/rational_subdivision.hpp) share: what a
@@ -98,7 +101,7 @@ struct SubdivisionSource {
   std::function<void(std::size_t k, std::uint32_t n, std::vector<double>& u)> breaks;
 };
 // Counts every segment first (closed form, or the midpoint recursion for Recursive), refuses a
-// total above options.max_vertices with std::length_error before allocating, then emits the
+// total above options.max_vertices with Error(LimitExceeded) before allocating, then emits the
 // vertices segment by segment; an open curve ends with (last segment, u = 1). Precondition:
 // validate(options) passed.
 Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
@@ -116,7 +119,8 @@ std::array<double, kSpeedBoundPieces> speed_bounds(const Segment& bezier);
 
 // MaxLength: with S(u) the integral of the piecewise-constant bound, S(1) >= arc length, and
 // for any a < b the chord |p(b) - p(a)| <= arc(a, b) <= S(b) - S(a). n = max(1, ceil(S(1)/L))
-// lines with break points u_i = S^-1(i S(1) / n) therefore have every chord <= L.
+// lines with break points u_i = S^-1(i S(1) / n) therefore have every chord <= L. The counts
+// here throw Error(LimitExceeded) when n would reach 4e9.
 std::uint32_t max_length_count(const Segment& bezier, double length);
 double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std::uint32_t n,
                         std::uint32_t i);

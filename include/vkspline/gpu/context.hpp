@@ -96,14 +96,19 @@ std::string api_version_string(std::uint32_t version);    // "1.3.230"
 // Several lines describing the device, for `vkspline info`.
 std::string format_device_info(const DeviceInfo& info);
 
-// Every physical device the loader reports, in enumeration order. Creates (and destroys) its
-// own instance without validation. Throws NoDeviceError when no driver is installed.
+// Every physical device the loader reports, in enumeration order. Loads Vulkan first
+// (loader.hpp) and creates (and destroys) its own instance without validation. Throws
+// NoDeviceError when the loader or a driver is not installed, VulkanError for other failures.
 std::vector<DeviceInfo> describe_devices();
 
 class Context {
  public:
-  // Throws NoDeviceError (no driver, no device, bad index, unusable device; the message
-  // names the fix) or VulkanError.
+  // Loads Vulkan (loader.hpp), creates the instance, picks the device, creates the logical
+  // device with one queue and a command pool; no memory is allocated. Throws NoDeviceError
+  // (no loader, no driver, no device, a bad index or VKSPLINE_DEVICE, an unusable device, no
+  // family that can present; the message names the fix), VulkanError with
+  // VK_ERROR_LAYER_NOT_PRESENT (DeviceUnavailable) when validation is asked for but the layer
+  // is not installed, or VulkanError for any other failure.
   explicit Context(const ContextOptions& options = {});
   // Runs the engine on the application's instance, device and queue (not owned). Checks what
   // the engine needs and throws NoDeviceError naming what is missing: Vulkan 1.2 (instance and
@@ -112,6 +117,10 @@ class Context {
   // application's (its layer and messenger, if any, see the engine's calls too), so
   // validation_enabled() is false.
   explicit Context(const ExternalDevice& external);
+  // The engine's own device: waits for it to be idle, then destroys the pool, the device and
+  // the instance. An ExternalDevice's: destroys only the command pool, without waiting (every
+  // blocking call has waited already; work the application submitted from Subdivider::record
+  // must have completed). Destroy every engine object made from the Context first.
   ~Context();
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
@@ -148,7 +157,9 @@ class Context {
   std::uint64_t bytes_uploaded() const { return bytes_uploaded_.load(); }
   void count_upload(std::uint64_t bytes) { bytes_uploaded_ += bytes; }
 
-  // Records a command buffer with `record`, submits it to the queue and waits for it.
+  // Records a command buffer with `record`, submits it to the queue and waits for it: one
+  // command buffer and one fence made and freed per call. Throws VulkanError (DeviceLost when
+  // the device was lost while waiting).
   void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
 
  private:

@@ -6,7 +6,8 @@
 //   evaluator.sample({resident, spec}, 16, consume);   // a uniform cubic
 //   evaluator.sample(pieces, 16, consume);             // pieces convert implicitly
 //
-// A CurveSource refers to the resident data; it owns nothing and must not outlive it.
+// A CurveSource refers to the resident data; it owns nothing and must not outlive it. Making
+// one does no GPU work and allocates nothing.
 #pragma once
 
 #include <cstddef>
@@ -33,7 +34,8 @@ class CurveSource {
 
   Context& context() const;
   bool is_pieces() const { return pieces_ != nullptr; }
-  // The uniform cubic's points and spec (is_pieces() false), or the pieces (true).
+  // The uniform cubic's points and spec (is_pieces() false), or the pieces (true). Asking for
+  // the other kind's throws Error(Internal).
   const ResidentCurve& curve() const;
   const CurveSpec& spec() const;
   const ResidentPieces& pieces() const;

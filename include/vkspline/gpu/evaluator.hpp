@@ -63,6 +63,10 @@ struct EvaluatorOptions {
 // (they share its queue, which Vulkan requires the caller to synchronize).
 class Evaluator {
  public:
+  // Builds the uniform cubics' pipelines and the Natural tangent solver, whose small pivot
+  // table it uploads (one submission and wait); pieces' pipelines are built on first use, one
+  // per degree. Throws Error(BadInput) for samples_per_invocation outside 1..1024, and
+  // VulkanError.
   explicit Evaluator(Context& context, const EvaluatorOptions& options = {});
   ~Evaluator();
   Evaluator(const Evaluator&) = delete;
@@ -75,7 +79,13 @@ class Evaluator {
   // constants, and a Natural curve's tangents are solved on the GPU (cached per closed flag).
   // A uniform cubic's rows are those of its CPU reference at the same u; pieces' rows those of
   // vks::rational_de_casteljau on piece k, u its own parameter in [0, 1], dC/du with respect to
-  // it. Throws Error(BadInput) for N = 0, N > 2^24 or a source of another context.
+  // it. Costs per call: a descriptor pool, one or two output chunks (a device buffer each,
+  // and a host-cached readback buffer each unless direct_readback()), a command buffer and a
+  // fence per chunk slot, one submission per chunk and a wait for each before its callback;
+  // a Natural curve's first evaluation for a closed flag also allocates and solves its
+  // tangents. Throws Error(BadInput) for N = 0, N > 2^24 or a source of another context,
+  // Error(LimitExceeded) when a Natural curve's tangents would pass maxStorageBufferRange,
+  // VulkanError, and whatever `consume` throws (the work in flight is waited for first).
   SampleGrid sample(const CurveSource& source, std::uint32_t samples_per_segment,
                     const SampleCallback& consume);
 

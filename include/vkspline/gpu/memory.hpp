@@ -23,11 +23,13 @@ struct MemoryTypeChoice {
   VkMemoryPropertyFlags flags = 0;
 };
 
-// The best memory type among `type_bits` for `use`; throws VulkanError if none qualifies.
+// The best memory type among `type_bits` for `use`; throws VulkanError if none qualifies
+// (VK_ERROR_FEATURE_NOT_PRESENT: ErrorCode::DeviceUnavailable).
 MemoryTypeChoice choose_memory_type(const VkPhysicalDeviceMemoryProperties& memory,
                                     std::uint32_t type_bits, MemoryUse use);
 
-// Allocates memory for `requirements` (the caller binds it).
+// Allocates memory for `requirements` (the caller binds it): one vkAllocateMemory. Throws
+// VulkanError (OutOfDeviceMemory when the device or host is out of memory).
 UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requirements,
                              MemoryUse use, VkMemoryPropertyFlags* flags_out);
 

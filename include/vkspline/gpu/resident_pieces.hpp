@@ -25,15 +25,20 @@ class ResidentPieces {
   // A NURBS: uploads its homogeneous points (float32 (w x, w y, w z, w)), its knots as float
   // pairs (hi, lo) and the knot index of each non-empty span, once, then computes the pieces
   // (nurbs_pieces.comp) and waits. `closed`: a periodic curve (make_periodic_nurbs), whose
-  // samples have no final u = 1 row. Throws SplineError for a homogeneous coordinate that is
-  // not a finite float32 or a weight that float32 rounds to 0, std::length_error past
-  // maxStorageBufferRange.
+  // samples have no final u = 1 row. Costs three uploads (points, knots, spans: three
+  // staging copies, each a submission and wait), a compute pipeline built for the call, the
+  // pieces buffer (16 (degree + 1) bytes a piece) and one more submission and wait. Throws
+  // SplineError for a homogeneous coordinate that is not a finite float32 or a weight that
+  // float32 rounds to 0, Error(LimitExceeded) when a buffer would pass
+  // maxStorageBufferRange, and VulkanError.
   static ResidentPieces nurbs(Context& context, const NurbsCurve& curve, bool closed);
 
   // Catmull-Rom with knot intervals |p_i+1 - p_i|^alpha (catmull_rom_param.hpp), from points
   // already resident: nothing is uploaded; the pieces (cubic, w = 1) are computed on the GPU
-  // (catmull_rom_pieces.comp). alpha in (0, 1]; open curves need 4 points, closed 3. Throws
-  // SplineError otherwise.
+  // (catmull_rom_pieces.comp): a compute pipeline built for the call, the pieces buffer
+  // (64 bytes a piece) and one submission and wait. alpha in (0, 1]; open curves need 4
+  // points, closed 3. Throws SplineError otherwise, Error(LimitExceeded) when the pieces would
+  // pass maxStorageBufferRange, and VulkanError.
   static ResidentPieces catmull_rom(const ResidentCurve& points, double alpha, bool closed);
 
   Context& context() const { return *context_; }
@@ -47,7 +52,8 @@ class ResidentPieces {
   // Bytes this object copied to the device (0 for catmull_rom: the points were resident).
   std::uint64_t uploaded_bytes() const { return uploaded_bytes_; }
 
-  // Copies the pieces back (a transfer and a wait): for tests and tools.
+  // Copies the pieces back (read_device_buffer: a readback buffer, a transfer and a wait):
+  // for tests and tools.
   std::vector<glm::vec4> read_pieces() const;
 
  private:

@@ -69,7 +69,8 @@ class ResidentPolyline {
   // Reads the header back (host-visible memory; no GPU work). For tests and tools: drawing
   // never needs it. header.total > capacity means the output was cut short.
   layout::SubdivideHeader read_header() const;
-  // Copies the first `count` vertices back (a transfer and a wait): for tests.
+  // Copies the first min(count, capacity()) vertices back (read_device_buffer: a readback
+  // buffer, a transfer and a wait): for tests.
   std::vector<GpuVertex> read_vertices(std::uint64_t count) const;
 
  private:
@@ -108,8 +109,9 @@ class RecordedPolyline {
   // vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, sizeof(VkDrawIndirectCommand)).
   VkBuffer indirect_buffer() const;
   // After the command buffer completed: the header (host-visible memory, no GPU work). Throws
-  // Error(Internal) if a shader flagged an error (an unknown mode). header.total > capacity
-  // means the draw was cut short.
+  // Error(Internal) if a shader flagged an error (an unknown mode), Error(BadInput) for an
+  // empty (default-made or moved-from) recording. header.total > capacity means the draw was
+  // cut short.
   layout::SubdivideHeader read_header() const;
 
  private:
@@ -118,10 +120,15 @@ class RecordedPolyline {
   std::unique_ptr<State> state_;
 };
 
-// Owns the subdivision pipelines. Calls block until their GPU work is done; not thread-safe
-// (one call at a time per Context, which shares its queue).
+// Owns the subdivision pipelines. Calls block until their GPU work is done (record() excepted:
+// it submits nothing); not thread-safe (one call at a time per Context, which shares its
+// queue).
 class Subdivider {
  public:
+  // Builds the scan and finish pipelines and the Natural tangent solver, whose small pivot
+  // table it uploads (one submission and wait); the count and emit pipelines of each mode
+  // (and pieces' degree) are built on their first use. Throws Error(BadInput) for
+  // items_per_invocation outside 1..1024, and VulkanError.
   explicit Subdivider(Context& context, const SubdividerOptions& options = {});
   ~Subdivider();
   Subdivider(const Subdivider&) = delete;
@@ -136,21 +143,31 @@ class Subdivider {
   // vertices are vks::subdivide's; pieces' (segment k = piece k, bounded modes only, with the
   // rational bounds of core/rational_subdivision.hpp) vks::subdivide_pieces'.
   //
+  // Costs per call: count buffers of a few bytes a segment and, for the vertices, the chunk
+  // slots Evaluator::sample uses; one submission and wait for the count (Recursive: one per
+  // level), then one submission per chunk, each waited for before its callback.
+  //
   // Throws what vks::validate throws for bad options; Error(BadInput) for Recursive max_depth
-  // > kMaxDepth (u = i 2^-d must be exact in float32), Recursive pieces, or a length or
-  // tolerance that float32 rounds to 0 or infinity; Error(LimitExceeded) when the output
-  // exceeds options.max_vertices (a count that overflows 32 bits included) or one level of
-  // the recursion exceeds a storage buffer, before any vertex buffer is allocated.
+  // > kMaxDepth (u = i 2^-d must be exact in float32), Recursive pieces, a source of another
+  // context, or a length, tolerance or screen parameter that float32 cannot hold (0 or
+  // infinity); Error(LimitExceeded) when the output exceeds options.max_vertices (a count that
+  // overflows 32 bits included), or the counts or one level of the recursion exceed a storage
+  // buffer, before any vertex buffer is allocated; Error(Internal) if a shader flags an error;
+  // VulkanError; whatever `consume` throws.
   GpuSubdivisionSummary subdivide(const CurveSource& source, const SubdivisionOptions& options,
                                   const VertexCallback& consume);
 
   // The polyline into a device-local vertex buffer of `capacity` vertices plus the indirect
-  // draw header. The bounded modes read nothing back: count, scan, header and an indirect
-  // dispatch of the emit pass run in one submission, and a total above the capacity (or an
-  // overflow) only truncates the draw (vertex_count = capacity; read_header() tells). The
-  // Recursive mode still reads one count per level to size the next level. Throws
-  // Error(LimitExceeded) when capacity vertices exceed one storage buffer, Error(BadInput) for
-  // capacity 0, otherwise as subdivide().
+  // draw header. The bounded modes make no host decision between passes: count, scan, header
+  // and an indirect dispatch of the emit pass run in one submission, which is waited for (the
+  // host then reads only the 48-byte header, from host-visible memory, for errors and the
+  // summary), and a total above the capacity (or an overflow) only truncates the draw
+  // (vertex_count = capacity; read_header() tells). The Recursive mode still reads one count
+  // per level to size the next level. Costs the vertex buffer (20 bytes a vertex, in whole
+  // quads), the header and the count buffers. Throws Error(LimitExceeded) when capacity
+  // vertices exceed one storage buffer, Error(BadInput) for capacity 0, otherwise as
+  // subdivide() (but a bounded mode's total is not held against options.max_vertices: the
+  // capacity bounds the draw).
   ResidentPolyline subdivide_resident(const CurveSource& source, const SubdivisionOptions& options,
                                       std::uint64_t capacity,
                                       GpuSubdivisionSummary* summary = nullptr);
@@ -161,20 +178,24 @@ class Subdivider {
   // is submitted, waited for or read back. The bounded modes only (MaxLength, Flatness,
   // ScreenFlatness): Recursive sizes each level from the last and needs a readback.
   //
-  // Barriers recorded: first, from the vertex-input, indirect-draw and compute stages to the
-  // compute stage (a draw or compute pass that read or wrote target.vertices earlier in the
+  // Barriers recorded: first, from the compute stage (and, on a queue that does graphics, the
+  // vertex-input and indirect-draw stages) to the compute stage, with earlier shader writes
+  // made visible (a draw or compute pass that read or wrote target.vertices earlier in the
   // same queue is finished before the engine writes it); last, from the compute stage's
-  // writes to the indirect-draw, vertex-input, vertex-shader and compute stages' reads. A
-  // draw after it needs no barrier of its own; a use on another queue needs the caller's
-  // semaphore and ownership transfer.
+  // writes to the indirect-draw and compute stages' reads (and, on a graphics queue, the
+  // vertex-input and vertex-shader stages'). A draw after it needs no barrier of its own; a
+  // use on another queue needs the caller's semaphore and ownership transfer.
   //
-  // Costs: a 272-byte parameter block written through mapped memory, a few small device
-  // buffers and descriptor sets per call (owned by the recording), no upload. A Natural
-  // curve's tangent solve is recorded too, and the curve's cache is not trusted afterwards
-  // (the next call solves again). The resident curve must stay alive, and must not be used by
-  // another call, until the commands complete. Throws Error(BadInput) for Recursive, a null
-  // target buffer or capacity 0, Error(LimitExceeded) when capacity vertices exceed one
-  // storage buffer, otherwise as subdivide().
+  // Costs: a 272-byte parameter block and a 48-byte header in host-visible memory, device
+  // buffers sized by the segment count (4 bytes a segment for the counts, 32 more for
+  // MaxLength's speed tables) and a descriptor pool, all owned by the recording; no upload,
+  // no submission. A Natural curve's tangent solve is recorded too (its buffer is allocated
+  // on first use), and the curve's cache is not trusted afterwards (the next call solves
+  // again). The resident curve must stay alive, and must not be used by another call, until
+  // the commands complete. Throws Error(BadInput) for Recursive, a null command buffer or
+  // target buffer, or capacity 0, Error(LimitExceeded) when capacity vertices exceed one
+  // storage buffer, otherwise as subdivide() for the options and the source (the total is not
+  // held against options.max_vertices: the capacity bounds the draw).
   RecordedPolyline record(VkCommandBuffer commands, const CurveSource& source,
                           const SubdivisionOptions& options, const PolylineTarget& target);
 

@@ -5,8 +5,10 @@
 // section swept along the curve, the quad domain). A capture mode writes every vertex the
 // tessellator produced to a buffer, for tests and for `vkspline tessellate --backend tess`.
 //
-// The device needs tessellationShader and vertexPipelineStoresAndAtomics (capture), and the
-// context's queue must do graphics. See docs/TESSELLATION.md for the design and figures.
+// The device needs tessellationShader and vertexPipelineStoresAndAtomics (the capture mode
+// stores from the evaluation shader; the constructor asks for both, enabled, whatever the
+// call), and the context's queue must do graphics. See docs/TESSELLATION.md for the design and
+// figures.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -93,7 +95,9 @@ struct TubeOptions {
 };
 
 // The cross-section's vertices in the (side, up) plane: xy the point (offset included), zw
-// the unit outward normal. The tube closes from the last vertex back to the first.
+// the unit outward normal. The tube closes from the last vertex back to the first. Throws
+// Error(BadInput) for a radius that is not positive and finite, an offset that is not finite
+// or a Circle of fewer than 3 sides.
 std::vector<glm::dvec4> tube_profile(const TubeOptions& tube);
 
 struct TubeCapture {
@@ -142,8 +146,12 @@ struct RenderedFrame {
 // Calls block until their GPU work is done. One call at a time per Context.
 class Tessellator {
  public:
-  // Throws NoDeviceError (Error(DeviceUnavailable)) when the device lacks tessellation
-  // shaders or vertex-pipeline stores, or the context's queue cannot do graphics.
+  // Builds the count pipeline, the four graphics pipelines (curve and tube, capture and
+  // render), two render passes and the Natural tangent solver, whose small pivot table it
+  // uploads (one submission and wait). Throws NoDeviceError (Error(DeviceUnavailable)) when
+  // the device lacks (or the application did not enable) tessellation shaders or
+  // vertex-pipeline stores, or the context's queue cannot do graphics; Error(BadInput) when
+  // max_level (after the device's limit) is below 2; VulkanError.
   explicit Tessellator(Context& context, const TessellatorOptions& options = {});
   ~Tessellator();
   Tessellator(const Tessellator&) = delete;
@@ -151,17 +159,31 @@ class Tessellator {
 
   // Tessellates `source` (a uniform cubic) with `options` (MaxLength, Flatness or
   // ScreenFlatness; Recursive has no closed form) and reads back every vertex. Throws what
-  // vks::validate throws for bad options; Error(BadInput) for Recursive, pieces or a length or
-  // tolerance that float32 cannot hold; Error(LimitExceeded) past options.max_vertices or the
-  // memory budget.
+  // vks::validate throws for bad options; Error(BadInput) for Recursive, pieces, a source of
+  // another context or a length or tolerance that float32 cannot hold; Error(LimitExceeded)
+  // past options.max_vertices, maxStorageBufferRange for one draw's records, a quarter of the
+  // smallest memory heap, or the device's workgroup count; Error(Internal) if the count pass
+  // flags an error; VulkanError.
+  //
+  // Costs: small host-visible buffers for the parameters (and a tube's profile and knot
+  // normals), per-segment and per-batch buffers the host reads, two submissions and waits
+  // (the count pass; then the draws, after the host sized the capture), and a host-visible
+  // capture buffer of every vertex, copied into the returned vectors. Nothing is uploaded
+  // through staging.
   CurveCapture capture_curve(const CurveSource& source, const SubdivisionOptions& options);
-  // The same along the curve, with `tube`'s cross-section around it.
+  // The same along the curve, with `tube`'s cross-section around it. Throws as above and
+  // Error(BadInput) for what tube_profile refuses, a profile of more vertices than max_level,
+  // an up vector that is zero or not finite, or knot normals of the wrong count or not finite.
   TubeCapture capture_tube(const CurveSource& source, const SubdivisionOptions& options,
                            const TubeOptions& tube);
 
   // Renders the curve (tube == nullptr) or the tube into an offscreen colour + depth target
-  // of options.width x options.height, `repetitions` times, timing each frame (the count pass
-  // and the draws) with timestamps.
+  // of view.width x view.height, view.repetitions times, timing each frame (the count pass
+  // and the draws) with timestamps where the queue has them, else by the host's wall clock.
+  // Costs the parameter buffers as capture does, a colour and a depth image, a pixel readback
+  // buffer (when read_pixels), one submission and wait per repetition and, for the last, a
+  // copy of the pixels. Throws Error(BadInput) for a side outside 1..8192, otherwise as
+  // capture_curve / capture_tube (no capture buffer, so no max_vertices or heap limit).
   RenderedFrame render(const CurveSource& source, const SubdivisionOptions& options,
                        const RenderOptions& view, const TubeOptions* tube = nullptr);
 
