@@ -46,5 +46,5 @@ int main(int argc, char** argv) try {
   if (argc > 3) std::ofstream(argv[3]) << vks::to_json(track);
 } catch (const vks::Error& error) {
   std::fprintf(stderr, "core_only: %s\n", error.what());
-  return error.code() == vks::ErrorCode::BadInput ? 2 : 1;
+  return vks::exit_status(error.code());  // 2: bad input or a limit, 1: the rest
 }

@@ -410,7 +410,7 @@ int main(int argc, char** argv) try {
     vkCmdPushConstants(cb, layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(matrix), &matrix);
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cb, 0, 1, &vertices.buffer, &offset);
-    vkCmdDrawIndirect(cb, polyline.indirect_buffer(), 0, 1, sizeof(VkDrawIndirectCommand));
+    vkCmdDrawIndirect(cb, polyline.indirect_buffer(), 0, 1, 0);
     vkCmdEndRenderPass(cb);
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -464,5 +464,5 @@ int main(int argc, char** argv) try {
   return validation_messages == 0 ? 0 : 3;
 } catch (const vks::Error& error) {
   std::fprintf(stderr, "render_curve: %s\n", error.what());
-  return error.code() == vks::ErrorCode::BadInput ? 2 : 1;
+  return vks::exit_status(error.code());  // 2: bad input or a limit, 1: the rest
 }

@@ -37,5 +37,5 @@ int main(int argc, char** argv) try {
   }
 } catch (const vks::Error& error) {
   std::fprintf(stderr, "sample_curve: %s\n", error.what());
-  return error.code() == vks::ErrorCode::BadInput ? 2 : 1;
+  return vks::exit_status(error.code());  // 2: bad input or a limit, 1: the rest
 }

@@ -106,7 +106,7 @@ class RecordedPolyline {
   RecordedPolyline(RecordedPolyline&&) noexcept;
   RecordedPolyline& operator=(RecordedPolyline&&) noexcept;
 
-  // vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, sizeof(VkDrawIndirectCommand)).
+  // vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, 0) (one draw: the stride is unused).
   VkBuffer indirect_buffer() const;
   // After the command buffer completed: the header (host-visible memory, no GPU work). Throws
   // Error(Internal) if a shader flagged an error (an unknown mode), Error(BadInput) for an
