@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "gpu/detail/vulkan_functions.hpp"
 #include "vkspline/gpu/context.hpp"
@@ -98,6 +99,15 @@ void compute_barrier(VkCommandBuffer commands) {
   memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                  VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+}
+
+bool queue_draws(const Context& context) {
+  std::uint32_t families = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, nullptr);
+  std::vector<VkQueueFamilyProperties> properties(families);
+  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, properties.data());
+  return context.queue_family() < families &&
+         (properties[context.queue_family()].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
 }
 
 }  // namespace vks::gpu

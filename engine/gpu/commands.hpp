@@ -45,6 +45,9 @@ UniqueSemaphore make_semaphore(VkDevice device);
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
                     VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
                     VkAccessFlags dst_access);
+// Whether the context's queue family draws (VK_QUEUE_GRAPHICS_BIT): only then may a barrier
+// name the vertex stages.
+bool queue_draws(const Context& context);
 // One compute pass's writes before the next pass's reads and writes.
 void compute_barrier(VkCommandBuffer commands);
 

@@ -186,6 +186,65 @@ SampleGrid Evaluator::sample(const CurveSource& source, std::uint32_t samples_pe
   return p.grid;
 }
 
+struct RecordedSamples::State {
+  explicit State(Context& context) : descriptors(context, 2, 5) {}
+  DescriptorPool descriptors;  // the solve's and the evaluation's sets
+};
+
+RecordedSamples::RecordedSamples() = default;
+RecordedSamples::~RecordedSamples() = default;
+RecordedSamples::RecordedSamples(RecordedSamples&&) noexcept = default;
+RecordedSamples& RecordedSamples::operator=(RecordedSamples&&) noexcept = default;
+
+RecordedSamples Evaluator::record(VkCommandBuffer commands, const CurveSource& source,
+                                  std::uint32_t samples_per_segment, const SampleTarget& target) {
+  Plan p = plan(source, samples_per_segment);
+  if (commands == VK_NULL_HANDLE || target.rows == VK_NULL_HANDLE) {
+    throw_bad_input("Evaluator::record needs a command buffer and a target buffer");
+  }
+  const std::uint64_t rows = p.grid.row_count();
+  if (target.capacity < rows) {
+    throw_limit("the evaluation has " + std::to_string(rows) + " rows; the target holds " +
+                std::to_string(target.capacity));
+  }
+  const std::uint64_t max_runs =
+      std::uint64_t{context_->limits().maxComputeWorkGroupCount[0]} * VKS_WORKGROUP_SIZE;
+  if (p.total_runs > max_runs) {
+    throw_limit("the evaluation needs " + std::to_string(p.total_runs) +
+                " invocations, more than one dispatch holds on this device (" +
+                std::to_string(max_runs) + "): use sample()");
+  }
+  p.runs_per_chunk = std::max<std::uint64_t>(p.total_runs, 1);  // one dispatch, every row
+  const ComputePipeline& pipeline = pipeline_for(source, false);
+  RecordedSamples out;
+  out.state_ = std::make_unique<RecordedSamples::State>(*context_);
+  out.grid_ = p.grid;
+  const bool draws = queue_draws(*context_);
+  VkPipelineStageFlags before = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  if (draws) before |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT;
+  memory_barrier(commands, before, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  // The solve (a Natural curve) is recorded, not run: its cache is not kept (~GatherSource).
+  GatherSource gather(source, pipelines_->natural);
+  const VkBuffer buffer = gather.record(commands, out.state_->descriptors);
+  const VkDescriptorSet set = out.state_->descriptors.allocate(
+      pipeline,
+      {{VKS_EVALUATE_BINDING_SOURCE, buffer}, {VKS_EVALUATE_BINDING_SAMPLES, target.rows}});
+  const Chunk chunk = p.chunk(0);
+  const layout::EvaluatePush push = p.push_for(chunk);
+  pipeline.bind(commands, set, &push);
+  vkCmdDispatch(commands, Plan::group_count(chunk), 1, 1);
+  VkPipelineStageFlags after = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  VkAccessFlags reads = VK_ACCESS_SHADER_READ_BIT;
+  if (draws) {
+    after |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT;
+    reads |= VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+  }
+  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, after,
+                 reads);
+  return out;
+}
+
 std::vector<GpuSample> sample_all(Evaluator& evaluator, const CurveSource& source,
                                   std::uint32_t samples_per_segment) {
   std::vector<GpuSample> out;

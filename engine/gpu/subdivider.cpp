@@ -96,15 +96,6 @@ Counted count(Context& context, const SubdivisionPlan& plan, SubdivisionPipeline
   return out;
 }
 
-bool queue_does_graphics(const Context& context) {
-  std::uint32_t families = 0;
-  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, nullptr);
-  std::vector<VkQueueFamilyProperties> properties(families);
-  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, properties.data());
-  return context.queue_family() < families &&
-         (properties[context.queue_family()].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
-}
-
 // Everything a draw of a resident polyline can touch, made visible to it. The vertex stages
 // are named only where the queue can run them (a compute-only queue family may not use them
 // in a barrier).
@@ -131,7 +122,7 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options) : con
   if (chunk_vertices_ >= kQuadVertices) chunk_vertices_ -= chunk_vertices_ % kQuadVertices;
   chunk_vertices_ = std::max<std::uint64_t>(chunk_vertices_, 1);
   direct_readback_ = gpu::direct_readback(context, options.force_staged_readback);
-  graphics_queue_ = queue_does_graphics(context);
+  graphics_queue_ = queue_draws(context);
   pipelines_ = std::make_unique<SubdivisionPipelines>(context, run);
 }
 

@@ -16,6 +16,7 @@
 #include "vkspline/core/error.hpp"
 #include "vkspline/gpu/buffer.hpp"
 #include "vkspline/gpu/error.hpp"
+#include "vkspline/gpu/evaluator.hpp"
 #include "vkspline/gpu/resident_curve.hpp"
 #include "vkspline/gpu/subdivider.hpp"
 #include "vkspline/gpu/tessellator.hpp"
@@ -125,6 +126,46 @@ TEST_F(ExternalDeviceTest, recorded_polyline_is_the_subdivided_one_with_its_clos
   const Recorded cut = record_and_run(wrapped, subdivider, open, options, total / 2, true);
   EXPECT_EQ(cut.header.vertex_count, total / 2);
   EXPECT_EQ(cut.header.total, total);
+}
+
+TEST_F(ExternalDeviceTest, recorded_rows_are_the_sampled_ones) {
+  gpu::Context wrapped(handles_of(context()));
+  gpu::Evaluator evaluator(wrapped);
+  const auto points = random_points(26, 3.0, 17);
+  const gpu::ResidentCurve curve(wrapped, points);
+  for (const CurveSpec& spec :
+       {CurveSpec{BasisType::CatmullRom, 0.5, false}, CurveSpec{BasisType::Natural, 0.5, true},
+        CurveSpec{BasisType::Hermite, 0.5, false}}) {
+    const gpu::CurveSource source(curve, spec);
+    for (std::uint32_t n : {1u, 7u, 64u}) {
+      const std::vector<gpu::GpuSample> sampled = gpu::sample_all(evaluator, source, n);
+      gpu::Buffer target(wrapped, gpu::Evaluator::sample_buffer_bytes(sampled.size()),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUse::Readback);
+      std::optional<gpu::RecordedSamples> recorded;
+      wrapped.submit_and_wait([&](VkCommandBuffer cb) {
+        recorded =
+            evaluator.record(cb, source, n, {.rows = target.get(), .capacity = sampled.size()});
+        gpu::memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+      });
+      EXPECT_EQ(recorded->grid().row_count(), sampled.size());
+      target.invalidate_for_host_reads();
+      EXPECT_EQ(
+          0, std::memcmp(target.mapped(), sampled.data(), sampled.size() * sizeof(gpu::GpuSample)))
+          << "recorded rows differ from sample()'s (basis " << static_cast<int>(spec.basis)
+          << ", N " << n << ")";
+      gpu::CommandBuffer commands(wrapped);
+      commands.begin();
+      EXPECT_ERROR(evaluator.record(commands.get(), source, n, {target.get(), sampled.size() - 1}),
+                   ErrorCode::LimitExceeded);
+      EXPECT_ERROR(evaluator.record(commands.get(), source, n, {VK_NULL_HANDLE, sampled.size()}),
+                   ErrorCode::BadInput);
+      EXPECT_ERROR(evaluator.record(commands.get(), source, 0, {target.get(), sampled.size()}),
+                   ErrorCode::BadInput);
+      commands.submit();
+      commands.wait();
+    }
+  }
 }
 
 TEST_F(ExternalDeviceTest, record_refuses_what_it_cannot_record) {

@@ -58,6 +58,33 @@ struct EvaluatorOptions {
   bool force_staged_readback = false;
 };
 
+// Where Evaluator::record writes the rows: a buffer the application owns, made with
+// VK_BUFFER_USAGE_STORAGE_BUFFER_BIT (and VK_BUFFER_USAGE_VERTEX_BUFFER_BIT to draw the
+// positions: stride sizeof(GpuSample), position at offset 0), of at least
+// Evaluator::sample_buffer_bytes(rows) bytes, written from offset 0 in the rows' order.
+struct SampleTarget {
+  VkBuffer rows = VK_NULL_HANDLE;
+  std::uint64_t capacity = 0;  // rows the buffer holds: at least the grid's row_count()
+};
+
+// What Evaluator::record recorded: the descriptor sets its dispatch uses. Keep it alive until
+// the command buffer has completed (or was reset without being submitted). Move-only.
+class RecordedSamples {
+ public:
+  RecordedSamples();
+  ~RecordedSamples();
+  RecordedSamples(RecordedSamples&&) noexcept;
+  RecordedSamples& operator=(RecordedSamples&&) noexcept;
+  // Where each row lies (segment, u).
+  const SampleGrid& grid() const { return grid_; }
+
+ private:
+  friend class Evaluator;
+  struct State;
+  std::unique_ptr<State> state_;
+  SampleGrid grid_;
+};
+
 // Owns the pipelines of the spline passes. Calls block until their GPU work is done, so
 // nothing stays in flight between calls. Not thread-safe: one call at a time per Context
 // (they share its queue, which Vulkan requires the caller to synchronize).
@@ -88,6 +115,24 @@ class Evaluator {
   // VulkanError, and whatever `consume` throws (the work in flight is waited for first).
   SampleGrid sample(const CurveSource& source, std::uint32_t samples_per_segment,
                     const SampleCallback& consume);
+
+  // Records the evaluation of `source` into the application's command buffer `commands`
+  // (begun, outside a render pass, from a pool of context.queue_family()): every row, in
+  // sample()'s order and with sample()'s values, into target.rows, in one dispatch (a Natural
+  // curve's tangent solve before it). Nothing is submitted, waited for or read back. Barriers
+  // recorded: first, from the compute stage (and vertex input where the queue draws) to the
+  // compute stage, so earlier uses of target.rows on the queue finish before it is written;
+  // last, from the compute stage's writes to the compute and (where the queue draws)
+  // vertex-input stages' reads. A host read needs the caller's own barrier to the host stage.
+  // The resident data must stay alive, and unused by other calls, until the commands
+  // complete; a Natural curve's tangent cache is not trusted afterwards. Throws as sample(),
+  // and Error(BadInput) for a null command buffer or target, Error(LimitExceeded) when
+  // target.capacity is below the row count or the rows need more than one dispatch
+  // (maxComputeWorkGroupCount).
+  RecordedSamples record(VkCommandBuffer commands, const CurveSource& source,
+                         std::uint32_t samples_per_segment, const SampleTarget& target);
+  // The bytes a SampleTarget of `rows` rows needs.
+  static VkDeviceSize sample_buffer_bytes(std::uint64_t rows) { return rows * sizeof(GpuSample); }
 
   VkDeviceSize chunk_bytes() const { return chunk_rows_ * sizeof(GpuSample); }
   std::uint32_t samples_per_invocation() const { return run_; }
