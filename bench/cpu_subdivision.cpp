@@ -49,8 +49,7 @@ void bm_cpu_subdivide(benchmark::State& state, SubdivisionMode mode, Size size) 
 
 void register_cpu_subdivision(const Plan& plan) {
   for (const Size& size : plan.adaptive_sizes) {
-    for (SubdivisionMode mode : {SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
-                                 SubdivisionMode::ScreenFlatness, SubdivisionMode::Recursive}) {
+    for (SubdivisionMode mode : kBenchedModes) {
       const std::string path = std::string("cpu_subdivide_") + mode_name(mode);
       benchmark::RegisterBenchmark(run_name(path, BasisType::CatmullRom, size, kTrackTag).c_str(),
                                    bm_cpu_subdivide, mode, size)

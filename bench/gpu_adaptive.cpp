@@ -220,8 +220,7 @@ void bm_tessellation(benchmark::State& state, SubdivisionMode mode, Size size) {
 
 void register_gpu_adaptive(const Plan& plan) {
   for (const Size& size : plan.adaptive_sizes) {
-    for (SubdivisionMode mode : {SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
-                                 SubdivisionMode::ScreenFlatness, SubdivisionMode::Recursive}) {
+    for (SubdivisionMode mode : kBenchedModes) {
       const std::string path = std::string("gpu_adaptive_") + mode_name(mode);
       benchmark::RegisterBenchmark(run_name(path, BasisType::CatmullRom, size, kTrackTag).c_str(),
                                    bm_adaptive, mode, size, 0u)

@@ -4,6 +4,7 @@
 // evaluation of N samples per segment, the size the run is named after.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,10 +51,15 @@ struct CalibratedOptions {
   SubdivisionOptions options;
   std::uint64_t predicted_vertices = 0;  // the closed form's count (bounded modes), else 0
   double parameter() const {
-    return options.mode == SubdivisionMode::Flatness ||
-                   options.mode == SubdivisionMode::ScreenFlatness
-               ? options.tolerance
-               : options.length;
+    switch (options.mode) {  // no default: a new mode says which parameter it calibrates
+      case SubdivisionMode::Flatness:
+      case SubdivisionMode::ScreenFlatness:
+        return options.tolerance;
+      case SubdivisionMode::Recursive:
+      case SubdivisionMode::MaxLength:
+        return options.length;
+    }
+    return options.length;
   }
 };
 const CalibratedOptions& calibrated_options(const LongTrack& track, SubdivisionMode mode,
@@ -61,5 +67,22 @@ const CalibratedOptions& calibrated_options(const LongTrack& track, SubdivisionM
 
 // "recursive", "max_length", "flatness", "screen_flatness": the benchmark names' suffix.
 const char* mode_name(SubdivisionMode mode);
+
+// The modes the CPU subdivision and GPU adaptive runs sweep, in their order. Every mode is
+// benchmarked: a new one fails this static_assert until it is listed here (and calibrated in
+// calibrated_options).
+inline constexpr std::array kBenchedModes = {SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
+                                             SubdivisionMode::ScreenFlatness,
+                                             SubdivisionMode::Recursive};
+static_assert(
+    [] {
+      for (SubdivisionMode mode : kAllSubdivisionModes) {
+        bool benched = false;
+        for (SubdivisionMode b : kBenchedModes) benched = benched || b == mode;
+        if (!benched) return false;
+      }
+      return kBenchedModes.size() == kAllSubdivisionModes.size();
+    }(),
+    "benchmark every subdivision mode: add the new one to kBenchedModes");
 
 }  // namespace vks::bench

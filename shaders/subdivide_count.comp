@@ -22,6 +22,11 @@
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 #include "subdivide_common.glsl"
+// Written for VKS_SUBDIVIDE_MODE_COUNT 4: a new mode needs its count in segment_count_of
+// (docs/CONTRIBUTING.md, "Add an adaptive mode"); then update the count here.
+#if VKS_SUBDIVIDE_MODE_COUNT != 4
+#error "the subdivision modes changed: give the new mode its count in segment_count_of"
+#endif
 
 layout(std430, set = 0, binding = VKS_COUNT_BINDING_COUNTS) restrict writeonly buffer Counts {
   uint counts[];

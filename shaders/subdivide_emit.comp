@@ -28,6 +28,11 @@
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 #include "subdivide_common.glsl"
+// Written for VKS_SUBDIVIDE_MODE_COUNT 4: a new mode needs its table in prepare and its u in vertex_of
+// (docs/CONTRIBUTING.md, "Add an adaptive mode"); then update the count here.
+#if VKS_SUBDIVIDE_MODE_COUNT != 4
+#error "the subdivision modes changed: give the new mode its table in prepare and its u in vertex_of"
+#endif
 
 layout(std430, set = 0, binding = VKS_EMIT_BINDING_OFFSETS) restrict readonly buffer Offsets {
   uint offsets[];  // entry e's first vertex within its block of kRun entries

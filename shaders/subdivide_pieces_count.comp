@@ -18,6 +18,11 @@ layout(constant_id = VKS_SPEC_DEGREE) const uint kDegree = 3u;
 #include "subdivide_common.glsl"
 #include "rational.glsl"
 #include "subdivide_pieces_common.glsl"
+// Written for VKS_SUBDIVIDE_MODE_COUNT 4: a new mode needs its count in piece_count_of
+// (docs/CONTRIBUTING.md, "Add an adaptive mode"); then update the count here.
+#if VKS_SUBDIVIDE_MODE_COUNT != 4
+#error "the subdivision modes changed: give the new mode its count in piece_count_of"
+#endif
 
 layout(std430, set = 0, binding = VKS_COUNT_BINDING_COUNTS) restrict writeonly buffer Counts {
   uint counts[];

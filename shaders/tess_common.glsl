@@ -10,6 +10,11 @@
 #extension GL_GOOGLE_include_directive : require
 #include "spline_layout.h"
 #include "bounds.glsl"
+// Written for VKS_SUBDIVIDE_MODE_COUNT 4: a new mode needs its count in segment_count, its u in vertex_u, and known_mode
+// (docs/CONTRIBUTING.md, "Add an adaptive mode"); then update the count here.
+#if VKS_SUBDIVIDE_MODE_COUNT != 4
+#error "the subdivision modes changed: give the new mode its count in segment_count, its u in vertex_u, and known_mode"
+#endif
 
 layout(std430, set = 0, binding = VKS_TESS_BINDING_SOURCE) readonly buffer Source {
   vec4 source[];

@@ -23,6 +23,15 @@ constexpr std::array<NameEntry, 5> kNames = {{{BasisType::Hermite, "hermite"},
                                               {BasisType::CatmullRom, "catmull-rom"},
                                               {BasisType::BSpline, "bspline"},
                                               {BasisType::Natural, "natural"}}};
+// A basis missing here would be named "unknown" and could not be parsed.
+constexpr bool names_every_basis() {
+  if (kNames.size() != kAllBases.size()) return false;
+  for (std::size_t i = 0; i < kNames.size(); ++i) {
+    if (kNames[i].basis != kAllBases[i] || kNames[i].name.empty()) return false;
+  }
+  return true;
+}
+static_assert(names_every_basis(), "kNames must name every basis of kAllBases, in its order");
 
 }  // namespace
 

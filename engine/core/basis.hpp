@@ -23,9 +23,37 @@ enum class BasisType : std::uint32_t {
   Natural = 4,     // interpolating C2 cubic with uniform knots (tridiagonal solve)
 };
 
+// Every basis, in the enum's order: the tests, the benchmarks and the demo sweep this list.
 inline constexpr std::array<BasisType, 5> kAllBases = {BasisType::Hermite, BasisType::Bezier,
                                                        BasisType::CatmullRom, BasisType::BSpline,
                                                        BasisType::Natural};
+
+namespace detail {
+// True when kAllBases lists `basis` at the index of its numeric value. The switch has a case
+// for every enumerator and no default, so a new basis fails the build (-Wswitch) here until it
+// is added to the switch, and the static_assert below until it is in kAllBases.
+constexpr bool listed_in_all_bases(BasisType basis) {
+  switch (basis) {
+    case BasisType::Hermite:
+    case BasisType::Bezier:
+    case BasisType::CatmullRom:
+    case BasisType::BSpline:
+    case BasisType::Natural: {
+      const auto index = static_cast<std::uint32_t>(basis);
+      return index < kAllBases.size() && kAllBases[index] == basis;
+    }
+  }
+  return true;  // not an enumerator
+}
+constexpr bool all_bases_lists_every_basis() {
+  for (std::uint32_t value = 0; value < 256; ++value) {
+    if (!listed_in_all_bases(static_cast<BasisType>(value))) return false;
+  }
+  return true;
+}
+}  // namespace detail
+static_assert(detail::all_bases_lists_every_basis(),
+              "kAllBases must list every BasisType, at the index of its value");
 
 inline constexpr double kDefaultTension = 0.5;
 

@@ -280,8 +280,18 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
   for (const BezierPiece& piece : pieces) {
     for (const Vec4& q : piece.points) rational = rational || q.w != pieces[0].points[0].w;
   }
-  const bool flatness =
-      options.mode == SubdivisionMode::Flatness || options.mode == SubdivisionMode::ScreenFlatness;
+  // Which plan the pieces follow. No default: a new mode must say how pieces count it, or it
+  // would silently count as MaxLength.
+  bool flatness = false;
+  switch (options.mode) {
+    case SubdivisionMode::Flatness:
+    case SubdivisionMode::ScreenFlatness:
+      flatness = true;
+      break;
+    case SubdivisionMode::MaxLength:
+    case SubdivisionMode::Recursive:  // counts by position alone (subdivide_segments)
+      break;
+  }
   std::vector<FlatnessPlan> plans(flatness ? pieces.size() : 0);
 
   SubdivisionSource source;

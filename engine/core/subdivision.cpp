@@ -176,8 +176,12 @@ void validate(const SubdivisionOptions& options) {
     case SubdivisionMode::MaxLength:
       check_positive(options.length, "the maximum line length");
       break;
-    default:
-      throw_bad_input("unknown subdivision mode " + std::to_string(static_cast<int>(options.mode)));
+  }
+  // No default above, so a new mode must say what it checks (-Wswitch); a value that is no
+  // mode at all falls through to here.
+  if (std::find(kAllSubdivisionModes.begin(), kAllSubdivisionModes.end(), options.mode) ==
+      kAllSubdivisionModes.end()) {
+    throw_bad_input("unknown subdivision mode " + std::to_string(static_cast<int>(options.mode)));
   }
   if (options.mode == SubdivisionMode::Recursive && options.max_depth > 40) {
     throw_bad_input("the recursion depth limit must be at most 40");
@@ -274,13 +278,21 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
     return out;
   };
   source.breaks = [&](std::size_t k, std::uint32_t n, std::vector<double>& u) {
-    const auto bounds = options.mode == SubdivisionMode::MaxLength
-                            ? speed_bounds(curve.bezier(k))
-                            : std::array<double, kSpeedBoundPieces>{};
+    bool uniform = true;     // u_i = i / n; else MaxLength's arc-length breaks
+    switch (options.mode) {  // no default: a new mode says where its break points go
+      case SubdivisionMode::MaxLength:
+        uniform = false;
+        break;
+      case SubdivisionMode::Flatness:
+      case SubdivisionMode::ScreenFlatness:
+      case SubdivisionMode::Recursive:  // not called: its breaks come from the recursion
+        break;
+    }
+    const auto bounds =
+        uniform ? std::array<double, kSpeedBoundPieces>{} : speed_bounds(curve.bezier(k));
     for (std::uint32_t i = 0; i < n; ++i) {
-      u.push_back(options.mode == SubdivisionMode::MaxLength
-                      ? max_length_break(bounds, n, i)
-                      : static_cast<double>(i) / static_cast<double>(n));
+      u.push_back(uniform ? static_cast<double>(i) / static_cast<double>(n)
+                          : max_length_break(bounds, n, i));
     }
   };
   return subdivide_segments(source, closed, options);

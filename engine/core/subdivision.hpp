@@ -33,6 +33,39 @@ enum class SubdivisionMode {
   ScreenFlatness,
 };
 
+// Every mode, in the enum's order (= the GPU's VKS_SUBDIVIDE_* numbering, which
+// gpu/detail/subdivision_modes.hpp checks): the tests sweep this list. docs/CONTRIBUTING.md
+// lists everything a new mode touches.
+inline constexpr std::array kAllSubdivisionModes = {
+    SubdivisionMode::Recursive, SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
+    SubdivisionMode::ScreenFlatness};
+
+namespace detail {
+// True when kAllSubdivisionModes lists `mode` at the index of its value. A case for every
+// enumerator and no default: a new mode fails the build here (-Wswitch) until it has a case,
+// then the static_assert below until it is in kAllSubdivisionModes.
+constexpr bool listed_in_all_modes(SubdivisionMode mode) {
+  switch (mode) {
+    case SubdivisionMode::Recursive:
+    case SubdivisionMode::MaxLength:
+    case SubdivisionMode::Flatness:
+    case SubdivisionMode::ScreenFlatness: {
+      const auto index = static_cast<std::size_t>(mode);
+      return index < kAllSubdivisionModes.size() && kAllSubdivisionModes[index] == mode;
+    }
+  }
+  return true;  // not an enumerator
+}
+constexpr bool all_modes_lists_every_mode() {
+  for (int value = 0; value < 256; ++value) {
+    if (!listed_in_all_modes(static_cast<SubdivisionMode>(value))) return false;
+  }
+  return true;
+}
+}  // namespace detail
+static_assert(detail::all_modes_lists_every_mode(),
+              "kAllSubdivisionModes must list every SubdivisionMode, at the index of its value");
+
 // Where a curve is seen from, for ScreenFlatness. A point x maps to clip space
 // c = view_projection * (x, 1), then to pixels ((c.x/c.w + 1) W/2, (c.y/c.w + 1) H/2).
 struct ScreenSpace {

@@ -17,7 +17,8 @@ foreach(name
     every_command_has_help
     writes_svg_picture
     bin_format_matches_csv
-    samples_nurbs_circle_on_the_circle)
+    samples_nurbs_circle_on_the_circle
+    bases_are_the_clis)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

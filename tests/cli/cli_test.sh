@@ -7,6 +7,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
+# Every basis the CLI names (bases_are_the_clis checks this list against --help).
+bases="catmull-rom bspline natural bezier hermite"
+
 # Segments of n points for a basis, open curves (the contract in README.md); empty when the
 # count does not suit the basis.
 segments() {
@@ -53,12 +56,26 @@ need_device() {
 }
 
 case $test_name in
+  bases_are_the_clis)
+    # The sweeps above cover every basis --help names, and segments() has a rule for each.
+    named=$("$vkspline" sample --help | sed -n 's/.*--basis TEXT *Spline type: \(.*\) (default.*/\1/p' |
+      tr -d ' ' | tr ',' '\n' | sort | tr '\n' ' ')
+    [[ -n $named ]] || fail "no basis list in sample --help"
+    ours=$(printf '%s\n' $bases | sort | tr '\n' ' ')
+    [[ $named == "$ours" ]] || fail "--help names '$named', cli_test.sh's \$bases is '$ours'"
+    for basis in $bases; do
+      found=
+      for n in 4 5 6 7 8 9 10; do [[ -n $(segments $basis $n) ]] && found=1; done
+      [[ -n $found ]] || fail "segments() has no rule for $basis"
+    done
+    echo "bases: $ours"
+    ;;
   samples_every_course_track_with_every_applicable_basis)
     [[ -d $usc/splines ]] || { echo "course tracks not found at $usc: skipped"; exit 77; }
     count=0
     for file in "$usc"/splines/*.sp; do
       n=$(head -n 1 "$file" | awk '{print $1}')
-      for basis in catmull-rom bspline natural bezier hermite; do
+      for basis in $bases; do
         seg=$(segments $basis "$n")
         if [[ -z $seg ]]; then
           # Not applicable: the CLI must refuse with the file and what was expected.

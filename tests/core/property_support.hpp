@@ -73,9 +73,11 @@ inline std::size_t valid_count(BasisType basis, bool closed, std::size_t want) {
       return std::max<std::size_t>(4, want + (want % 2));
     case BasisType::Natural:
       return std::max<std::size_t>(closed ? 3 : 2, want);
-    default:
+    case BasisType::CatmullRom:
+    case BasisType::BSpline:
       return std::max<std::size_t>(closed ? 3 : 4, want);
   }
+  return want;  // no default above: a new basis writes its own rule (-Wswitch)
 }
 
 // One random data set: random_points(seed, count for want, scale, offset).

@@ -576,8 +576,7 @@ TEST(RationalSubdivision, polynomial_pieces_subdivide_like_subdivide) {
         for (const Vec3& b : ref.bezier(k)) piece.points.emplace_back(b, 1.0);
         pieces.push_back(std::move(piece));
       }
-      for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
-                        SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+      for (auto mode : vks::kAllSubdivisionModes) {
         SubdivisionOptions options =
             options_for(mode, mode == SubdivisionMode::Flatness ? 1e-3 : 0.2);
         options.screen = perspective_camera(3.0, 800, 600);  // some segments behind
@@ -667,8 +666,7 @@ TEST(RationalSubdivision, rejects_bad_lengths_and_tolerances) {
   const auto pieces = vks::bezier_pieces(circle9());
   for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
                      std::numeric_limits<double>::infinity()}) {
-    for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
-                      SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+    for (auto mode : vks::kAllSubdivisionModes) {
       EXPECT_ERROR(vks::subdivide_pieces(pieces, false, options_for(mode, bad)),
                    vks::ErrorCode::BadInput)
           << "mode " << static_cast<int>(mode) << " value " << bad;

@@ -14,6 +14,7 @@
 
 #include "core/rational_subdivision.hpp"
 #include "expect_error.hpp"
+#include "mode_examples.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
 
@@ -230,12 +231,11 @@ TEST(Subdivision, a_mode_outside_the_enum_is_refused_as_bad_input) {
   const std::vector<vks::BezierPiece> pieces = {
       {.t0 = 0.0, .t1 = 1.0, .points = {{0, 0, 0, 1}, {1, 1, 0, 1}, {2, 0, 0, 1}, {3, 1, 0, 1}}}};
   SubdivisionOptions options;  // valid lengths and tolerances: only the mode is wrong
-  for (SubdivisionMode known : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
-                                SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+  for (SubdivisionMode known : vks::kAllSubdivisionModes) {
     options.mode = known;
     EXPECT_NO_THROW(vks::validate(options)) << "mode " << static_cast<int>(known);
   }
-  for (int unknown : {4, 9, 255, -1}) {
+  for (int unknown : {static_cast<int>(vks::kAllSubdivisionModes.size()), 9, 255, -1}) {
     options.mode = static_cast<SubdivisionMode>(unknown);
     EXPECT_ERROR(vks::validate(options), vks::ErrorCode::BadInput) << "mode " << unknown;
     EXPECT_ERROR(vks::subdivide(ref, false, options), vks::ErrorCode::BadInput) << unknown;
@@ -443,3 +443,52 @@ TEST(Subdivision, speed_bound_integral_inverts_the_break_points) {
 }
 
 }  // namespace
+
+// Every mode of kAllSubdivisionModes has a CPU reference that the GPU paths are compared with:
+// on every basis, open and closed, each mode's example options (mode_examples.hpp) give at
+// least one line per segment, counts that add up to the vertices, break points that rise from
+// u = 0 inside each segment, vertices exactly on the reference curve, and an open curve's
+// final (last segment, u = 1). A mode without its case in subdivide() fails here (or earlier,
+// in the build).
+TEST(Subdivision, every_mode_has_a_cpu_reference_whose_vertices_lie_on_the_curve) {
+  for (SubdivisionMode mode : vks::kAllSubdivisionModes) {
+    for (BasisType basis : vks::kAllBases) {
+      for (bool closed : {false, true}) {
+        std::size_t n = 12;  // the first count from 12 up that the basis takes
+        while (vks::point_count_error(basis, n, closed)) ++n;
+        const Spline spline(random_points(n, 2.0, 17), {basis, 0.5, closed});
+        const ReferenceEvaluator ref(spline);
+        const SubdivisionOptions options = vks::testing::example_options(mode, 2.0);
+        const vks::Subdivision s = vks::subdivide(ref, closed, options);
+        const std::string what = std::string(vks::testing::mode_spelling(mode)) + ", " +
+                                 std::string(vks::basis_name(basis)) +
+                                 (closed ? " closed" : " open");
+        ASSERT_EQ(s.counts.size(), ref.segment_count()) << what;
+        std::size_t total = closed ? 0 : 1;
+        for (std::uint32_t c : s.counts) {
+          EXPECT_GE(c, 1u) << what;
+          total += c;
+        }
+        ASSERT_EQ(s.vertices.size(), total) << what;
+        std::size_t v = 0;
+        for (std::size_t k = 0; k < s.counts.size(); ++k) {
+          for (std::uint32_t i = 0; i < s.counts[k]; ++i, ++v) {
+            const vks::SubdivisionVertex& x = s.vertices[v];
+            EXPECT_EQ(x.segment, k) << what;
+            if (i == 0) {
+              EXPECT_EQ(x.u, 0.0) << what << " segment " << k;
+            } else {
+              EXPECT_GT(x.u, s.vertices[v - 1].u) << what << " segment " << k;
+            }
+            EXPECT_LT(x.u, 1.0) << what;
+            EXPECT_EQ(x.position, ref.at(k, x.u).position) << what << " segment " << k;
+          }
+        }
+        if (!closed) {
+          EXPECT_EQ(s.vertices.back().segment, ref.segment_count() - 1) << what;
+          EXPECT_EQ(s.vertices.back().u, 1.0) << what;
+        }
+      }
+    }
+  }
+}

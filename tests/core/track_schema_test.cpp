@@ -112,3 +112,75 @@ TEST(TrackSchema, each_kind_takes_the_keys_the_format_gives_it) {
     }
   }
 }
+
+namespace {
+
+// One non-default value per curve key, in a curve whose other keys (`rest`) make it valid.
+struct KeySample {
+  std::string_view key;
+  std::string_view value;  // JSON
+  std::string_view rest;   // the curve's other members, JSON
+};
+constexpr std::string_view kFourPoints =
+    R"("points": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 1]])";
+// Every key of schema::kCurveKeys needs a sample here (the test below checks): a new key is
+// then shown to be read (it changes what the writer writes) and written (to_json names it).
+constexpr KeySample kKeySamples[] = {
+    {"name", R"("sample")", kFourPoints},
+    {"basis", R"("bspline")", kFourPoints},
+    {"tension", "0.25", kFourPoints},
+    {"closed", "true", kFourPoints},
+    {"alpha", "0.5", kFourPoints},
+    {"points", R"([[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 2]])", R"("closed": true)"},
+    {"degree", "2", R"("basis": "nurbs", "points": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 1]])"},
+    {"knots", R"("uniform")",
+     R"("basis": "nurbs", "points": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 1]])"},
+    {"weights", "[1, 2, 3, 4]",
+     R"("basis": "nurbs", "points": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 1]])"},
+};
+
+std::string track_with(std::string_view members) {
+  return R"({"format": "vkspline-track", "version": 1, "name": "t", "curves": [{)" +
+         std::string(members) + "}]}";
+}
+
+std::string joined(std::string_view a, std::string_view b) {
+  if (a.empty()) return std::string(b);
+  if (b.empty()) return std::string(a);
+  return std::string(a) + ", " + std::string(b);
+}
+
+}  // namespace
+
+TEST(TrackSchema, every_curve_key_is_read_written_and_type_checked) {
+  std::set<std::string> sampled;
+  for (const KeySample& s : kKeySamples) sampled.insert(std::string(s.key));
+  ASSERT_EQ(sampled, set_of(schema::kCurveKeyNames))
+      << "kKeySamples needs one sample for every key of track_schema::kCurveKeys";
+  for (const KeySample& s : kKeySamples) {
+    SCOPED_TRACE(std::string(s.key));
+    const std::string member = "\"" + std::string(s.key) + "\": " + std::string(s.value);
+    const std::string with = track_with(joined(s.rest, member));
+    // Read: the key shapes the track (the writer's output changes), unless it is required.
+    const vks::Track track = vks::parse_json_track(with, "with.json");
+    const std::string written = vks::to_json(track);
+    try {
+      const vks::Track without = vks::parse_json_track(track_with(s.rest), "without.json");
+      EXPECT_NE(vks::to_json(without), written)
+          << "\"" << s.key << "\" is read but changes nothing";
+    } catch (const vks::TrackError&) {
+      // A required key: its absence is refused.
+    }
+    // Written: to_json names the key, and reads back to itself.
+    EXPECT_NE(written.find("\"" + std::string(s.key) + "\""), std::string::npos) << written;
+    EXPECT_EQ(vks::to_json(vks::parse_json_track(written, "written.json")), written);
+    // Type-checked: an object where the key wants a value is refused, naming the key.
+    const std::string wrong = track_with(joined(s.rest, "\"" + std::string(s.key) + "\": {}"));
+    try {
+      vks::parse_json_track(wrong, "wrong.json");
+      ADD_FAILURE() << "\"" << s.key << "\": {} was accepted";
+    } catch (const vks::TrackError& error) {
+      EXPECT_NE(error.message().find(std::string(s.key)), std::string::npos) << error.what();
+    }
+  }
+}

@@ -33,9 +33,12 @@ std::size_t expected_min(BasisType basis, bool closed) {
       return 4;  // two (position, tangent) pairs
     case BasisType::Natural:
       return closed ? 3 : 2;
-    default:
+    case BasisType::Bezier:
+    case BasisType::CatmullRom:
+    case BasisType::BSpline:
       return closed ? 3 : 4;
   }
+  return 0;  // no default above: a new basis writes its own minimum (-Wswitch)
 }
 
 bool expected_valid(BasisType basis, std::size_t n, bool closed) {

@@ -15,8 +15,11 @@
 
 #include "core/error.hpp"
 #include "core/rational_subdivision.hpp"
+#include "expect_error.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
 #include "gpu/resident_pieces.hpp"
 #include "gpu/subdivider.hpp"
+#include "mode_examples.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_bound.hpp"
 #include "pieces_fixture.hpp"
@@ -54,6 +57,37 @@ bool ambiguous_count(std::span<const Vec4> q, const SubdivisionOptions& options,
     if (near_integer(measure(sub))) return true;
   }
   return false;
+}
+
+// Every bounded mode of the GPU's table runs on pieces (the pieces' count and emit shaders) and
+// counts as the CPU's subdivide_pieces does, within one line a piece (a float32 ceiling), with
+// no NaN u (an emit pass's mark of a mode it does not know). The unbounded modes are refused.
+TEST_F(PiecesTest, every_bounded_mode_of_the_table_runs_on_pieces_like_the_cpu) {
+  gpu::Subdivider subdivider(context());
+  const NurbsCase c = make_case(3, Knots::NonUniform, Weights::Mild, 12, 77);
+  const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+  const std::vector<BezierPiece> exact = bezier_pieces(c.curve);
+  for (const gpu::ModeInfo& info : gpu::kSubdivisionModes) {
+    const std::string name = vks::testing::mode_spelling(info.mode);
+    const SubdivisionOptions options = vks::testing::example_options(info.mode, 10.0);
+    if (!info.bounded) {
+      EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, options), vks::ErrorCode::BadInput)
+          << name;
+      continue;
+    }
+    const Subdivision cpu = subdivide_pieces(exact, c.closed, options);
+    const std::vector<gpu::GpuVertex> vertices = gpu::subdivide_all(subdivider, resident, options);
+    std::vector<std::uint32_t> counts(exact.size(), 0);
+    for (std::size_t v = 0; v + (c.closed ? 0 : 1) < vertices.size(); ++v) {
+      ASSERT_LT(vertices[v].segment, counts.size()) << name;
+      ++counts[vertices[v].segment];
+    }
+    for (std::size_t k = 0; k < exact.size(); ++k) {
+      EXPECT_LE(std::abs(static_cast<double>(counts[k]) - cpu.counts[k]), 1.0)
+          << name << " piece " << k;
+    }
+    for (const gpu::GpuVertex& x : vertices) ASSERT_FALSE(std::isnan(x.u)) << name;
+  }
 }
 
 TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantees) {

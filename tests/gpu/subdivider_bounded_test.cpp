@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "core/reference.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
+#include "mode_examples.hpp"
 #include "random_points.hpp"
 #include "screen_geometry.hpp"
 #include "subdivider_fixture.hpp"
@@ -58,6 +60,28 @@ TEST_F(SubdividerTest, bounded_modes_match_the_cpu_and_keep_their_guarantees) {
   RecordProperty("max_length", max_length.summary());
   RecordProperty("flatness", flatness.summary());
   RecordProperty("screen", screen.summary());
+}
+
+// Every row of the GPU's mode table (gpu/detail/subdivision_modes.hpp) runs on the subdivider
+// and matches the CPU reference on every sweep curve: a mode without its shader code (the count
+// pass flags it and the run throws), its float32 mirror (subdivision_comparison.cpp) or its CPU
+// reference fails here.
+TEST_F(SubdividerTest, every_mode_of_the_table_matches_the_cpu) {
+  for (const gpu::ModeInfo& info : gpu::kSubdivisionModes) {
+    SubdivisionReport report;
+    const std::string name = vks::testing::mode_spelling(info.mode);
+    for_each_sweep_curve(23, [&](const CurveCase& c, double extent, const Spline& spline,
+                                 const gpu::ResidentCurve& curve) {
+      SubdivisionOptions options = vks::testing::example_options(info.mode, extent);
+      options.max_depth = 8;
+      const Checked r = run_and_compare(curve, spline, options, describe(c, name));
+      EXPECT_EQ(r.run.summary.vertex_count, r.run.vertices.size()) << name;
+      EXPECT_GT(r.run.vertices.size(), 0u) << name;
+      report.merge(r.report);
+    });
+    std::cout << "[ subdiv   ] " << name << ": " << report.summary() << "\n";
+    EXPECT_LE(report.ambiguous, ambiguity_cap(report.expected_ambiguous)) << name;
+  }
 }
 
 TEST_F(SubdividerTest, max_length_count_stays_within_twice_the_ideal) {

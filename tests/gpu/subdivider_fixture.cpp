@@ -1,5 +1,6 @@
 #include "subdivider_fixture.hpp"
 
+#include "gpu/detail/subdivision_modes.hpp"
 #include "random_points.hpp"
 #include "subdivision_comparison.hpp"
 
@@ -22,9 +23,9 @@ Checked SubdividerTest::run_and_compare(const gpu::ResidentCurve& curve, const S
                                         const SubdivisionOptions& options,
                                         const std::string& label) {
   Checked out{.run = run_gpu(subdivider(), curve, spline.spec(), options)};
-  out.report = options.mode == SubdivisionMode::Recursive
-                   ? compare_recursive(spline, options, out.run.vertices, out.run.summary, label)
-                   : compare_bounded(spline, options, out.run.vertices, label);
+  out.report = gpu::mode_info(options.mode).bounded
+                   ? compare_bounded(spline, options, out.run.vertices, label)
+                   : compare_recursive(spline, options, out.run.vertices, out.run.summary, label);
   EXPECT_TRUE(out.report.passed()) << out.report.first_failure;
   return out;
 }

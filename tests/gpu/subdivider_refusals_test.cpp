@@ -24,8 +24,7 @@ TEST_F(SubdividerTest, bad_lengths_and_tolerances_are_refused_before_any_work) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   for (double bad : {0.0, -1.0, nan, inf, 1e-60, 1e60}) {
-    for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
-                      SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+    for (auto mode : kAllSubdivisionModes) {
       SubdivisionOptions options;
       options.mode = mode;
       options.length = bad;

@@ -69,8 +69,7 @@ TEST_F(SubdividerTest, uploads_no_control_points) {
   for (const CurveSpec& spec :
        {CurveSpec{BasisType::CatmullRom, 0.5, false}, CurveSpec{BasisType::Natural, 0.5, false},
         CurveSpec{BasisType::Natural, 0.5, true}}) {
-    for (auto mode : {SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
-                      SubdivisionMode::Recursive, SubdivisionMode::ScreenFlatness}) {
+    for (auto mode : kAllSubdivisionModes) {
       SubdivisionOptions options;
       options.mode = mode;
       options.length = 0.3;

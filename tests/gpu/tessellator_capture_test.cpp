@@ -14,7 +14,10 @@
 #include <vector>
 
 #include "core/reference.hpp"
+#include "expect_error.hpp"
+#include "gpu/detail/subdivision_modes.hpp"
 #include "gpu/subdivider.hpp"
+#include "mode_examples.hpp"
 #include "tessellator_fixture.hpp"
 
 namespace vks::gpu_test {
@@ -203,6 +206,35 @@ TEST_F(TessellatorTest, gives_the_compute_subdividers_vertices_bit_for_bit) {
     }
   }
   std::cout << "[ tess     ] " << compared << " vertices equal to the subdivider's\n";
+}
+
+// Every bounded mode of the GPU's table draws on the tessellator exactly as the compute
+// subdivider emits it, and an unbounded one is refused: a mode without its tess_common.glsl
+// code (or its tessellator plan) fails here.
+TEST_F(TessellatorTest, every_bounded_mode_of_the_table_draws_the_subdividers_vertices) {
+  gpu::Subdivider subdivider(context());
+  const auto points = random_points_mt64(12, 3.0, 91);
+  const gpu::ResidentCurve curve(context(), points);
+  const CurveSpec spec{BasisType::CatmullRom, 0.5, false};
+  for (const gpu::ModeInfo& info : gpu::kSubdivisionModes) {
+    const std::string name = vks::testing::mode_spelling(info.mode);
+    const SubdivisionOptions options = vks::testing::example_options(info.mode, 3.0);
+    if (!info.bounded) {
+      EXPECT_ERROR(tessellator().capture_curve({curve, spec}, options), vks::ErrorCode::BadInput)
+          << name;
+      continue;
+    }
+    const std::vector<gpu::TessVertex> rows =
+        tessellator().capture_curve({curve, spec}, options).polyline();
+    const std::vector<gpu::GpuVertex> want = gpu::subdivide_all(subdivider, {curve, spec}, options);
+    ASSERT_EQ(rows.size(), want.size()) << name;
+    EXPECT_GT(rows.size(), 0u) << name;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      ASSERT_EQ(rows[r].segment, want[r].segment) << name << " row " << r;
+      ASSERT_EQ(std::memcmp(&rows[r].u, &want[r].u, sizeof(float)), 0) << name << " row " << r;
+      ASSERT_TRUE(same_bits(rows[r].position, want[r].position)) << name << " row " << r;
+    }
+  }
 }
 
 TEST_F(TessellatorTest, tessellation_uploads_no_control_points) {

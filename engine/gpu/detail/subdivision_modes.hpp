@@ -35,6 +35,18 @@ constexpr bool codes_are_indices() {
 }
 static_assert(codes_are_indices());
 
+// The table lists the core's modes in their order (so a new SubdivisionMode, once in
+// kAllSubdivisionModes, fails here until it has a row, a VKS_SUBDIVIDE_* code and a count).
+constexpr bool table_lists_every_mode() {
+  if (kSubdivisionModes.size() != kAllSubdivisionModes.size()) return false;
+  for (std::size_t i = 0; i < kSubdivisionModes.size(); ++i) {
+    if (kSubdivisionModes[i].mode != kAllSubdivisionModes[i]) return false;
+  }
+  return true;
+}
+static_assert(table_lists_every_mode(),
+              "kSubdivisionModes needs one row per vks::kAllSubdivisionModes, in its order");
+
 // The table's entry for `mode`; throws Error(BadInput) for a value that is none of the modes.
 const ModeInfo& mode_info(SubdivisionMode mode);
 

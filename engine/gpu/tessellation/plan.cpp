@@ -21,7 +21,7 @@ void check_source(const Context& context, const CurveSource& source,
         "the tessellation path draws uniform cubics; use the compute subdivider "
         "(gpu::Subdivider) for NURBS and parameterized Catmull-Rom curves");
   }
-  if (options.mode == SubdivisionMode::Recursive) {
+  if (!mode_info(options.mode).bounded) {  // Recursive, the one unbounded mode
     throw_bad_input(
         "the tessellation path has no recursive mode (a patch's level is chosen in closed "
         "form): use --max-length or --tolerance, or the cpu/gpu backends for --recursive");
@@ -52,6 +52,21 @@ std::vector<glm::vec4> checked_knot_normals(const TubeOptions& tube, std::size_t
   return out;
 }
 
+// Whether the segments of `basis` share their tangent at a knot by construction, so that a
+// tube's end ring can use the next segment's start tangent. No default: a new basis must say.
+bool shares_end_tangent(BasisType basis) {
+  switch (basis) {
+    case BasisType::Bezier:
+      return false;              // a joint is only C0 unless the points make it C1
+    case BasisType::Hermite:     // reads the same tangent point on both sides
+    case BasisType::CatmullRom:  // C1
+    case BasisType::BSpline:     // C2
+    case BasisType::Natural:     // C2
+      return true;
+  }
+  throw_bad_input("unknown basis " + std::to_string(static_cast<std::uint32_t>(basis)));
+}
+
 void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const TessLimits& limits) {
   layout::TessParams& t = p.params;
   p.profile = tube_profile(tube);
@@ -66,9 +81,7 @@ void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const Tess
   }
   t.tube = 1;
   t.profile_count = static_cast<std::uint32_t>(p.profile.size());
-  // Every basis but Bezier shares its tangent at a knot by construction (Catmull-Rom,
-  // B-spline and Natural are C1 or C2, Hermite reads the same tangent point).
-  t.shared_end_tangent = basis == BasisType::Bezier ? 0u : 1u;
+  t.shared_end_tangent = shares_end_tangent(basis) ? 1u : 0u;
   const glm::dvec3 up = tube.up;
   if (!std::isfinite(up.x) || !std::isfinite(up.y) || !std::isfinite(up.z) ||
       glm::dot(up, up) == 0.0) {

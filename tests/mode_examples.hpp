@@ -1,0 +1,47 @@
+// One valid set of options per subdivision mode, for the tests that sweep every mode
+// (vks::kAllSubdivisionModes, gpu::kSubdivisionModes): a few lines per segment on a curve
+// about `extent` across. The switch has no default, so a new mode does not compile in the
+// tests until it has its example here. Header-only: core_tests and gpu_tests both include it.
+#pragma once
+
+#include "core/subdivision.hpp"
+#include "screen_geometry.hpp"
+
+namespace vks::testing {
+
+inline SubdivisionOptions example_options(SubdivisionMode mode, double extent) {
+  SubdivisionOptions options;
+  options.mode = mode;
+  switch (mode) {
+    case SubdivisionMode::Recursive:
+    case SubdivisionMode::MaxLength:
+      options.length = 0.1 * extent;
+      break;
+    case SubdivisionMode::Flatness:
+      options.tolerance = 1e-3 * extent;
+      break;
+    case SubdivisionMode::ScreenFlatness:
+      options.tolerance = 0.5;  // pixels
+      options.screen = perspective_camera(6.0 * extent, 1280, 720);
+      options.screen.fallback_tolerance = 1e-3 * extent;
+      break;
+  }
+  return options;
+}
+
+// "Recursive", "MaxLength", ...: the enumerator's own spelling, as the docs name the modes.
+inline const char* mode_spelling(SubdivisionMode mode) {
+  switch (mode) {
+    case SubdivisionMode::Recursive:
+      return "Recursive";
+    case SubdivisionMode::MaxLength:
+      return "MaxLength";
+    case SubdivisionMode::Flatness:
+      return "Flatness";
+    case SubdivisionMode::ScreenFlatness:
+      return "ScreenFlatness";
+  }
+  return "?";
+}
+
+}  // namespace vks::testing
