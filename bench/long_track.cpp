@@ -182,10 +182,16 @@ const CalibratedOptions& calibrated_options(const LongTrack& track, SubdivisionM
   }
   const double p = std::exp(hi);
   out.predicted_vertices = exact_count(track, mode, p);
-  if (mode == SubdivisionMode::MaxLength) {
-    out.options.length = p;
-  } else {
-    out.options.tolerance = p;
+  switch (mode) {  // no default: a new mode says which parameter the bisection found
+    case SubdivisionMode::MaxLength:
+      out.options.length = p;
+      break;
+    case SubdivisionMode::Flatness:
+    case SubdivisionMode::ScreenFlatness:
+      out.options.tolerance = p;
+      break;
+    case SubdivisionMode::Recursive:  // returned above
+      break;
   }
   return cache[key] = out;
 }

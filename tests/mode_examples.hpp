@@ -29,6 +29,27 @@ inline SubdivisionOptions example_options(SubdivisionMode mode, double extent) {
   return options;
 }
 
+// What a bounded mode promises of every line it emits, for the checks of its output
+// (tests/gpu/subdivision_comparison.cpp, tests/gpu/tess_capture_check.cpp). No default: a new
+// mode says which it keeps, or that it keeps none.
+enum class Guarantee {
+  None,                  // nothing to check (Recursive's output is compared as a set of u)
+  ChordAtMostLength,     // MaxLength: |chord| <= length
+  CurveWithinTolerance,  // Flatness; ScreenFlatness (pixels where in front, else its fallback)
+};
+inline Guarantee guarantee_of(SubdivisionMode mode) {
+  switch (mode) {
+    case SubdivisionMode::MaxLength:
+      return Guarantee::ChordAtMostLength;
+    case SubdivisionMode::Flatness:
+    case SubdivisionMode::ScreenFlatness:
+      return Guarantee::CurveWithinTolerance;
+    case SubdivisionMode::Recursive:
+      return Guarantee::None;
+  }
+  return Guarantee::None;
+}
+
 // "Recursive", "MaxLength", ...: the enumerator's own spelling, as the docs name the modes.
 inline const char* mode_spelling(SubdivisionMode mode) {
   switch (mode) {

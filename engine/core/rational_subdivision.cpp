@@ -299,22 +299,38 @@ Subdivision subdivide_pieces(std::span<const BezierPiece> pieces, bool closed,
   source.position = [&](std::size_t k, double u) {
     return rational_de_casteljau(pieces[k].points, u).position;
   };
+  // The count and the break points per mode; no default, so a new mode says both (-Wswitch).
+  // Neither is called for Recursive, whose breaks come from the recursion.
   source.lines = [&](std::size_t k) {
     SegmentLines out;
-    if (flatness) {
-      plans[k] = rational_flatness_plan(pieces[k].points, options, rational);
-      out.lines = plans[k].total;
-      out.behind_camera = !plans[k].in_front;
-    } else {
-      out.lines = rational_max_length_count(pieces[k].points, options.length);
+    switch (options.mode) {
+      case SubdivisionMode::Flatness:
+      case SubdivisionMode::ScreenFlatness:
+        plans[k] = rational_flatness_plan(pieces[k].points, options, rational);
+        out.lines = plans[k].total;
+        out.behind_camera = !plans[k].in_front;
+        break;
+      case SubdivisionMode::MaxLength:
+        out.lines = rational_max_length_count(pieces[k].points, options.length);
+        break;
+      case SubdivisionMode::Recursive:
+        break;
     }
     return out;
   };
   source.breaks = [&](std::size_t k, std::uint32_t n, std::vector<double>& u) {
-    const auto bounds = flatness ? std::array<double, kSpeedBoundPieces>{}
-                                 : rational_speed_bounds(pieces[k].points);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      u.push_back(flatness ? flatness_plan_break(plans[k], i) : max_length_break(bounds, n, i));
+    switch (options.mode) {
+      case SubdivisionMode::Flatness:
+      case SubdivisionMode::ScreenFlatness:
+        for (std::uint32_t i = 0; i < n; ++i) u.push_back(flatness_plan_break(plans[k], i));
+        break;
+      case SubdivisionMode::MaxLength: {
+        const auto bounds = rational_speed_bounds(pieces[k].points);
+        for (std::uint32_t i = 0; i < n; ++i) u.push_back(max_length_break(bounds, n, i));
+        break;
+      }
+      case SubdivisionMode::Recursive:
+        break;
     }
   };
   return subdivide_segments(source, closed, options);

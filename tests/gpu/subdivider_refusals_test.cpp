@@ -70,7 +70,7 @@ TEST_F(SubdividerTest, a_mode_outside_the_enum_is_refused_as_bad_input) {
     const char* kind = source.is_pieces() ? "pieces" : "cubic";
     SubdivisionOptions options;
     EXPECT_GT(gpu::subdivide_all(subdivider(), source, options).size(), 1u) << kind;
-    for (int unknown : {4, 9, -1}) {
+    for (int unknown : {static_cast<int>(kAllSubdivisionModes.size()), 9, -1}) {
       options.mode = static_cast<SubdivisionMode>(unknown);
       EXPECT_ERROR(gpu::subdivide_all(subdivider(), source, options), vks::ErrorCode::BadInput)
           << kind << " mode " << unknown;

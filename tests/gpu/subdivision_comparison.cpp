@@ -10,6 +10,7 @@
 #include "error_bound.hpp"
 #include "float_rounding.hpp"
 #include "grouped_vertices.hpp"
+#include "mode_examples.hpp"
 #include "screen_geometry.hpp"
 #include "subdivision_mirror.hpp"
 
@@ -188,7 +189,9 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
       }
       const double ea = position_error(k, ua, pa);
       double allowed = 0.0, value = 0.0, raw = 0.0;
-      if (options.mode == SubdivisionMode::MaxLength) {
+      const vks::testing::Guarantee guarantee = vks::testing::guarantee_of(options.mode);
+      if (guarantee == vks::testing::Guarantee::None) continue;
+      if (guarantee == vks::testing::Guarantee::ChordAtMostLength) {
         const double s1 = speed_bound_integral(speed_bounds(ref.bezier(k)), 1.0);
         value = norm(pb - pa);
         // The exact chord is at most S_cpu(ub) - S_cpu(ua) = [S_g(ub) - S_g(ua)] +

@@ -8,6 +8,7 @@
 
 #include "core/reference.hpp"
 #include "error_bound.hpp"
+#include "mode_examples.hpp"
 #include "screen_geometry.hpp"
 
 namespace vks::gpu_test {
@@ -164,7 +165,9 @@ CaptureReport check_capture(const Spline& spline, const gpu::CurveCapture& captu
       const Vec3 a = p, b = vec_of(w.position);
       const double slack = std::sqrt(3.0) * (max_coordinate(limit.position) +
                                              max_coordinate(bound.at(k, w.u).position));
-      if (options.mode == SubdivisionMode::MaxLength) {
+      const vks::testing::Guarantee guarantee = vks::testing::guarantee_of(options.mode);
+      if (guarantee == vks::testing::Guarantee::None) continue;
+      if (guarantee == vks::testing::Guarantee::ChordAtMostLength) {
         const double chord = glm::length(b - a);
         report.worst_chord_ratio = std::max(report.worst_chord_ratio, chord / options.length);
         if (!(chord <= options.length * (1.0 + 1e-5) + slack)) {

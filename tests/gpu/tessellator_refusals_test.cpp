@@ -50,7 +50,7 @@ TEST_F(TessellatorTest, a_mode_outside_the_enum_is_refused_as_bad_input) {
   EXPECT_GT(tessellator().capture_curve(source, options).vertices.size(), 1u);
   gpu::RenderOptions view;
   view.width = view.height = 16;
-  for (int unknown : {4, 9, -1}) {
+  for (int unknown : {static_cast<int>(kAllSubdivisionModes.size()), 9, -1}) {
     options.mode = static_cast<SubdivisionMode>(unknown);
     EXPECT_ERROR((void)tessellator().capture_curve(source, options), vks::ErrorCode::BadInput)
         << "mode " << unknown;
