@@ -1,4 +1,5 @@
-// The documents name what the code has: README.md every basis and every track-file key,
+// The documents name what the code has: README.md every basis and every track-file key (and
+// engine/core/track.hpp's format comment every key),
 // docs/SUBDIVISION.md every subdivision mode, docs/CONTRIBUTING.md its five checklists. A
 // basis, key or mode added without its documentation fails here.
 #include <gtest/gtest.h>
@@ -61,6 +62,16 @@ TEST(Docs, readme_documents_every_track_file_key) {
   }
   for (std::string_view key : vks::track_schema::kCurveKeyNames) {
     EXPECT_TRUE(mentions_key(tracks, key)) << "README.md's Track files lacks \"" << key << "\"";
+  }
+}
+
+// track.hpp's opening comment describes the format key by key, for readers of the code.
+TEST(Docs, track_hpp_documents_every_track_file_key) {
+  const std::string header = read_doc("engine/core/track.hpp");
+  const std::string comment = header.substr(0, header.find("#pragma once"));
+  for (std::string_view key : vks::track_schema::kCurveKeyNames) {
+    EXPECT_NE(comment.find("\"" + std::string(key) + "\""), std::string::npos)
+        << "engine/core/track.hpp's format comment lacks \"" << key << "\"";
   }
 }
 

@@ -167,7 +167,7 @@ TEST(TrackSchema, every_curve_key_is_read_written_and_type_checked) {
     try {
       const vks::Track without = vks::parse_json_track(track_with(s.rest), "without.json");
       EXPECT_NE(vks::to_json(without), written)
-          << "\"" << s.key << "\" is read but changes nothing";
+          << "\"" << s.key << "\" is accepted but changes nothing (is it read?)";
     } catch (const vks::TrackError&) {
       // A required key: its absence is refused.
     }
