@@ -145,15 +145,16 @@ TEST_P(Conformance, gpu_matches_reference_within_bound) {
   RecordProperty("accuracy", line);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllBases, Conformance,
-    ::testing::Values(BasisCase{BasisType::Hermite, false}, BasisCase{BasisType::Hermite, true},
-                      BasisCase{BasisType::Bezier, false}, BasisCase{BasisType::Bezier, true},
-                      BasisCase{BasisType::CatmullRom, false},
-                      BasisCase{BasisType::CatmullRom, true}, BasisCase{BasisType::BSpline, false},
-                      BasisCase{BasisType::BSpline, true}, BasisCase{BasisType::Natural, false},
-                      BasisCase{BasisType::Natural, true}),
-    case_name);
+// Every basis of kAllBases, open then closed: a new basis is tested without an edit here.
+std::vector<BasisCase> all_basis_cases() {
+  std::vector<BasisCase> cases;
+  for (BasisType basis : kAllBases) {
+    for (bool closed : {false, true}) cases.push_back({basis, closed});
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBases, Conformance, ::testing::ValuesIn(all_basis_cases()), case_name);
 
 }  // namespace
 }  // namespace vks::gpu_test
