@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates the bundled tracks in the native JSON format (see engine/core/track.hpp).
+"""Generates the bundled tracks in the native JSON format (see include/vkspline/core/track.hpp).
 
     python3 tracks/generate.py          # rewrites tracks/*.json beside this script
 

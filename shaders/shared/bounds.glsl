@@ -1,4 +1,4 @@
-// The closed-form subdivision bounds of engine/core/subdivision.hpp in GLSL, written once
+// The closed-form subdivision bounds of include/vkspline/core/subdivision.hpp in GLSL, written once
 // for every pass that chooses a count per segment from a segment's Bezier form, without
 // reference to any pass's parameter block (the caller passes L, T, the camera).
 //

@@ -1,7 +1,7 @@
 // Pieces (rational Bezier curves of degree kDegree, homogeneous control points): evaluation
 // and the closed-form subdivision bounds, shared by evaluate_pieces.comp and the
 // subdivide_pieces_*.comp passes. The CPU reference of the bounds is
-// engine/core/rational_subdivision.hpp, which derives them; docs/GPU_ERROR_BOUND.md bounds
+// include/vkspline/core/rational_subdivision.hpp, which derives them; docs/GPU_ERROR_BOUND.md bounds
 // the evaluation.
 //
 // Include after spline_layout.h and bounds.glsl, with the degree declared as

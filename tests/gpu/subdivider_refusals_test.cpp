@@ -24,8 +24,7 @@ TEST_F(SubdividerTest, bad_lengths_and_tolerances_are_refused_before_any_work) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   for (double bad : {0.0, -1.0, nan, inf, 1e-60, 1e60}) {
-    for (auto mode : {SubdivisionMode::Recursive, SubdivisionMode::MaxLength,
-                      SubdivisionMode::Flatness, SubdivisionMode::ScreenFlatness}) {
+    for (auto mode : kAllSubdivisionModes) {
       SubdivisionOptions options;
       options.mode = mode;
       options.length = bad;
@@ -71,7 +70,7 @@ TEST_F(SubdividerTest, a_mode_outside_the_enum_is_refused_as_bad_input) {
     const char* kind = source.is_pieces() ? "pieces" : "cubic";
     SubdivisionOptions options;
     EXPECT_GT(gpu::subdivide_all(subdivider(), source, options).size(), 1u) << kind;
-    for (int unknown : {4, 9, -1}) {
+    for (int unknown : {static_cast<int>(kAllSubdivisionModes.size()), 9, -1}) {
       options.mode = static_cast<SubdivisionMode>(unknown);
       EXPECT_ERROR(gpu::subdivide_all(subdivider(), source, options), vks::ErrorCode::BadInput)
           << kind << " mode " << unknown;
