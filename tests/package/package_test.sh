@@ -112,9 +112,10 @@ case $test_name in
           -DVKSPLINE_SOURCE_DIR="$source_dir" -DCMAKE_CXX_FLAGS="$consumer_flags" >"$dir.log" 2>&1 ||
       fail "configuring the add_subdirectory consumer: $(tail -20 "$dir.log")"
     # Only the libraries and the consumer's own targets: no tests, benchmarks, tools or demo.
-    targets=$(cmake --build "$dir" --target help 2>/dev/null)
-    for unwanted in gpu_tests core_tests vkspline_bench vkspline: vkspline_coaster; do
-      grep -q "^$unwanted" <<<"$targets" && fail "a subproject build has the target ${unwanted%:}"
+    targets=$(ninja -C "$dir" -t targets all 2>/dev/null | cut -d: -f1)
+    grep -qx 'vkspline_gpu\|.*libvkspline_gpu.a' <<<"$targets" || fail "no vkspline_gpu in the subproject build"
+    for unwanted in gpu_tests core_tests coaster_tests vkspline_bench vkspline vkspline_coaster; do
+      grep -qx "$unwanted" <<<"$targets" && fail "a subproject build has the target $unwanted"
     done
     grep -q 'add_test\|gtest' "$dir/vkspline/CTestTestfile.cmake" 2>/dev/null && fail "a subproject build adds vkspline's tests"
     cmake --build "$dir" --target core_only sample_curve render_curve >"$dir.build.log" 2>&1 ||
