@@ -1,57 +1,35 @@
-// The destroy functions behind unique.hpp's handles.
+// The destroy functions behind unique.hpp's handles: each forwards to the loaded Vulkan
+// function (gpu/detail/vulkan_functions.hpp).
 #include "vkspline/gpu/unique.hpp"
 
 #include "gpu/detail/vulkan_functions.hpp"
 
+// clang-format off
+#define VKS_DESTROY_FUNCTIONS(X)                                                       \
+  X(buffer, VkBuffer, vkDestroyBuffer)                                                 \
+  X(memory, VkDeviceMemory, vkFreeMemory)                                              \
+  X(shader_module, VkShaderModule, vkDestroyShaderModule)                              \
+  X(descriptor_set_layout, VkDescriptorSetLayout, vkDestroyDescriptorSetLayout)        \
+  X(descriptor_pool, VkDescriptorPool, vkDestroyDescriptorPool)                        \
+  X(pipeline_layout, VkPipelineLayout, vkDestroyPipelineLayout)                        \
+  X(pipeline, VkPipeline, vkDestroyPipeline)                                           \
+  X(command_pool, VkCommandPool, vkDestroyCommandPool)                                 \
+  X(fence, VkFence, vkDestroyFence)                                                    \
+  X(query_pool, VkQueryPool, vkDestroyQueryPool)                                       \
+  X(semaphore, VkSemaphore, vkDestroySemaphore)                                        \
+  X(image, VkImage, vkDestroyImage)                                                    \
+  X(image_view, VkImageView, vkDestroyImageView)                                       \
+  X(render_pass, VkRenderPass, vkDestroyRenderPass)                                    \
+  X(framebuffer, VkFramebuffer, vkDestroyFramebuffer)
+// clang-format on
+
 namespace vks::gpu::destroy {
 
-void buffer(VkDevice device, VkBuffer handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyBuffer(device, handle, allocator);
-}
-void memory(VkDevice device, VkDeviceMemory handle, const VkAllocationCallbacks* allocator) {
-  vkFreeMemory(device, handle, allocator);
-}
-void shader_module(VkDevice device, VkShaderModule handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyShaderModule(device, handle, allocator);
-}
-void descriptor_set_layout(VkDevice device, VkDescriptorSetLayout handle,
-                           const VkAllocationCallbacks* allocator) {
-  vkDestroyDescriptorSetLayout(device, handle, allocator);
-}
-void descriptor_pool(VkDevice device, VkDescriptorPool handle,
-                     const VkAllocationCallbacks* allocator) {
-  vkDestroyDescriptorPool(device, handle, allocator);
-}
-void pipeline_layout(VkDevice device, VkPipelineLayout handle,
-                     const VkAllocationCallbacks* allocator) {
-  vkDestroyPipelineLayout(device, handle, allocator);
-}
-void pipeline(VkDevice device, VkPipeline handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyPipeline(device, handle, allocator);
-}
-void command_pool(VkDevice device, VkCommandPool handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyCommandPool(device, handle, allocator);
-}
-void fence(VkDevice device, VkFence handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyFence(device, handle, allocator);
-}
-void query_pool(VkDevice device, VkQueryPool handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyQueryPool(device, handle, allocator);
-}
-void semaphore(VkDevice device, VkSemaphore handle, const VkAllocationCallbacks* allocator) {
-  vkDestroySemaphore(device, handle, allocator);
-}
-void image(VkDevice device, VkImage handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyImage(device, handle, allocator);
-}
-void image_view(VkDevice device, VkImageView handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyImageView(device, handle, allocator);
-}
-void render_pass(VkDevice device, VkRenderPass handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyRenderPass(device, handle, allocator);
-}
-void framebuffer(VkDevice device, VkFramebuffer handle, const VkAllocationCallbacks* allocator) {
-  vkDestroyFramebuffer(device, handle, allocator);
-}
+#define VKS_DEFINE_DESTROY(name, Handle, vulkan_destroy)                              \
+  void name(VkDevice device, Handle handle, const VkAllocationCallbacks* allocator) { \
+    vulkan_destroy(device, handle, allocator);                                        \
+  }
+VKS_DESTROY_FUNCTIONS(VKS_DEFINE_DESTROY)
+#undef VKS_DEFINE_DESTROY
 
 }  // namespace vks::gpu::destroy
