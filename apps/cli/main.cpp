@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "core/atomic_file.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/track.hpp"
 #include "vkspline/version.hpp"
@@ -120,6 +121,8 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C or SIGTERM removes a half-written output file before the process ends.
+  vks::install_interrupt_cleanup();
   CLI::App app{
       "vkspline: a Vulkan GPU spline engine. Evaluates Hermite, Bezier, Catmull-Rom, uniform "
       "B-spline and natural cubic curves from track files."};

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <span>
 #include <stdexcept>
@@ -38,20 +39,19 @@ void put_csv_line(BufferedOutput& out, std::size_t curve, std::size_t segment, d
 
 BufferedOutput::BufferedOutput(const std::string& path, bool binary)
     : path_(path.empty() ? "-" : path), buffer_(kBufferBytes) {
+  // The tests' fault injection: a write that fails once this many bytes have gone out.
+  if (const char* after = std::getenv("VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES"); after != nullptr) {
+    fail_after_ = std::strtoll(after, nullptr, 10);
+  }
   if (path_ == "-") {
     file_ = stdout;
     return;
   }
-  file_ = std::fopen(path_.c_str(), binary ? "wb" : "w");
-  if (file_ == nullptr) {
-    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
-  }
-  owns_file_ = true;
+  atomic_.emplace(path_, binary);
+  file_ = atomic_->file();
 }
 
-BufferedOutput::~BufferedOutput() {
-  if (owns_file_ && file_ != nullptr) std::fclose(file_);
-}
+BufferedOutput::~BufferedOutput() = default;  // unfinished: the temporary file goes
 
 void BufferedOutput::put(const char* bytes, std::size_t size) {
   if (used_ + size > buffer_.size()) flush_buffer();
@@ -60,22 +60,27 @@ void BufferedOutput::put(const char* bytes, std::size_t size) {
 }
 
 void BufferedOutput::flush_buffer() {
+  if (used_ > 0 && fail_after_ >= 0 && written_ + used_ > static_cast<std::uint64_t>(fail_after_)) {
+    throw std::runtime_error("write to '" + path_ + "' failed: an injected failure after " +
+                             std::to_string(written_) +
+                             " bytes (VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES)");
+  }
   if (used_ > 0 && std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
     throw std::runtime_error("write to '" + path_ + "' failed: " + std::strerror(errno));
   }
+  written_ += used_;
   used_ = 0;
 }
 
 void BufferedOutput::finish() {
   flush_buffer();
+  if (atomic_) {
+    file_ = nullptr;
+    atomic_->commit();  // flushed, synced, renamed into place
+    return;
+  }
   if (std::fflush(file_) != 0) {
     throw std::runtime_error("write to '" + path_ + "' failed: " + std::strerror(errno));
-  }
-  if (owns_file_) {
-    const int rc = std::fclose(file_);
-    file_ = nullptr;
-    if (rc != 0)
-      throw std::runtime_error("closing '" + path_ + "' failed: " + std::strerror(errno));
   }
 }
 

@@ -5,18 +5,22 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "vkspline/core/vec.hpp"
 
 namespace vks::cli {
 
-// A buffered output to a file or stdout that reports write errors instead of losing data.
+// A buffered output to a file or stdout that reports write errors instead of losing data. A
+// file is written atomically (core/atomic_file.hpp): it appears, complete, at finish(), and an
+// error or interrupt before that leaves what was there before.
 class BufferedOutput {
  public:
   // path "-" or empty: standard output. Throws std::runtime_error when the file cannot be
-  // opened, naming it and the reason.
+  // created, naming it and the reason.
   BufferedOutput(const std::string& path, bool binary);
   ~BufferedOutput();
   BufferedOutput(const BufferedOutput&) = delete;
@@ -29,11 +33,13 @@ class BufferedOutput {
  private:
   void flush_buffer();
 
+  std::optional<AtomicFile> atomic_;  // a file; unset: standard output
   std::FILE* file_ = nullptr;
-  bool owns_file_ = false;
   std::string path_;
   std::vector<char> buffer_;
   std::size_t used_ = 0;
+  std::uint64_t written_ = 0;
+  long long fail_after_ = -1;  // VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES; -1: never
 };
 
 enum class SampleFormat { Csv, Bin };

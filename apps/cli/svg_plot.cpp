@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/atomic_file.hpp"
+
 namespace vks::cli {
 namespace {
 
@@ -119,10 +121,12 @@ void write_svg(const std::string& path, const std::string& title,
   }
   svg << "</svg>\n";
 
-  std::ofstream file(path);
-  if (!file) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-  file << svg.str();
-  if (!file.flush()) throw std::runtime_error("write to '" + path + "' failed");
+  AtomicFile file(path, false);  // complete or not at all
+  const std::string text = svg.str();
+  if (std::fwrite(text.data(), 1, text.size(), file.file()) != text.size()) {
+    throw std::runtime_error("write to '" + path + "' failed: " + std::strerror(errno));
+  }
+  file.commit();
 }
 
 }  // namespace vks::cli

@@ -1,6 +1,7 @@
 // vkspline_coaster: the roller-coaster demo (see README.md, "The roller-coaster demo").
 #include <iostream>
 
+#include "core/atomic_file.hpp"
 #include "options.hpp"
 #include "scene.hpp"
 #include "session.hpp"
@@ -8,6 +9,8 @@
 #include "vkspline/gpu/error.hpp"
 
 int main(int argc, char** argv) {
+  // Ctrl-C or SIGTERM removes a half-written output file before the process ends.
+  vks::install_interrupt_cleanup();
   using namespace vks::coaster;
   int exit_code = 0;
   const auto options = parse_options(argc, argv, &exit_code);

@@ -2,8 +2,10 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "readback.hpp"
 #include "renderer.hpp"
 #include "track_mesh.hpp"
@@ -77,10 +79,23 @@ void write_png(const std::filesystem::path& file, std::span<const std::uint8_t> 
     rgb[3 * i + 2] = rgba[4 * i + 2];
   }
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  // Through a temporary file renamed into place: a frame is complete or absent.
+  AtomicFile out(file.string(), true);
+  bool written = true;
+  auto put = [](void* context, void* data, int size) {
+    auto* state = static_cast<std::pair<std::FILE*, bool*>*>(context);
+    if (std::fwrite(data, 1, static_cast<std::size_t>(size), state->first) !=
+        static_cast<std::size_t>(size)) {
+      *state->second = false;
+    }
+  };
+  std::pair<std::FILE*, bool*> state{out.file(), &written};
   const int ok =
-      stbi_write_png(file.string().c_str(), static_cast<int>(width), static_cast<int>(height), 3,
-                     rgb.data(), static_cast<int>(width * 3));
-  if (ok == 0) throw std::runtime_error("could not write the PNG file " + file.string());
+      stbi_write_png_to_func(put, &state, static_cast<int>(width), static_cast<int>(height), 3,
+                             rgb.data(), static_cast<int>(width * 3));
+  if (ok == 0 || !written)
+    throw std::runtime_error("could not write the PNG file " + file.string());
+  out.commit();
 }
 
 }  // namespace vks::coaster

@@ -3,6 +3,7 @@
 # Public headers: include/vkspline/core/ (and vkspline/version.hpp); the rest of this folder
 # is internal.
 add_library(vkspline_core STATIC
+  atomic_file.cpp
   basis.cpp
   catmull_rom_param.cpp
   continuity.cpp

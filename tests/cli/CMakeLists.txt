@@ -19,7 +19,8 @@ foreach(name
     bin_format_matches_csv
     samples_nurbs_circle_on_the_circle
     prints_its_version
-    bases_are_the_clis)
+    bases_are_the_clis
+    outputs_are_never_half_written)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

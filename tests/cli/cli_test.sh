@@ -288,6 +288,49 @@ case $test_name in
       [[ -e "$work/gpu.csv" ]] && fail "'$command' left an output file without the loader"
     done
     ;;
+  outputs_are_never_half_written)
+    track="$source_dir/tracks/showcase.json"
+    out="$work/out.csv"
+    "$vkspline" sample "$track" -n 8 --out "$out" 2>/dev/null || fail "the first sample"
+    good=$(sha256sum <"$out")
+    leftovers() { ls -A "$work" | grep -c '^\.out\.csv\.'; }
+    # A write that fails midway (injected), on each backend: the old file stays, no temporary.
+    for backend in cpu gpu; do
+      [[ $backend == gpu ]] && ! "$vkspline" info >/dev/null 2>&1 && { [[ "${CI:-}" == true ]] && fail "no device under CI=true"; continue; }
+      VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=300000 "$vkspline" sample "$track" -n 512 --backend $backend \
+        --out "$out" >/dev/null 2>"$work/err"; rc=$?
+      ((rc == 1)) || fail "$backend: an injected write failure exited $rc, expected 1"
+      grep -q 'injected failure' "$work/err" || fail "$backend: the message: $(cat "$work/err")"
+      [[ $(sha256sum <"$out") == "$good" ]] || fail "$backend: a failed write replaced the previous file"
+      (($(leftovers) == 0)) || fail "$backend: a temporary file is left: $(ls -A "$work")"
+    done
+    # A full disk: a device is written in place (never replaced), the error says so.
+    "$vkspline" sample "$track" -n 64 --out /dev/full >/dev/null 2>"$work/err" && fail "/dev/full accepted"
+    grep -qi 'no space' "$work/err" || fail "/dev/full: $(cat "$work/err")"
+    [[ -c /dev/full ]] || fail "/dev/full is no longer a device"
+    # A folder that does not exist, and (unless root, which writes anywhere) a read-only one.
+    "$vkspline" sample "$track" --out "$work/none/x.csv" >/dev/null 2>"$work/err" && fail "a missing folder accepted"
+    grep -q "cannot write '$work/none/x.csv'" "$work/err" || fail "missing folder: $(cat "$work/err")"
+    if [[ $(id -u) != 0 ]]; then
+      mkdir "$work/ro" && cp "$out" "$work/ro/out.csv" && chmod 555 "$work/ro"
+      "$vkspline" sample "$track" -n 64 --out "$work/ro/out.csv" >/dev/null 2>"$work/err" && fail "a read-only folder accepted"
+      [[ $(sha256sum <"$work/ro/out.csv") == "$good" ]] || fail "read-only folder: the file changed"
+      chmod 755 "$work/ro"
+    else
+      echo "as root: the read-only folder case cannot be made (root writes anywhere); the rest ran"
+    fi
+    # The SVG too: a failed write leaves the old picture.
+    "$vkspline" sample "$track" -n 8 --svg "$work/p.svg" --out "$work/x.csv" 2>/dev/null || fail "svg"
+    svg=$(sha256sum <"$work/p.svg")
+    VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=1000 "$vkspline" sample "$track" -n 64 --svg "$work/p.svg" \
+      --out "$work/x.csv" >/dev/null 2>&1 && fail "the injected failure did not fail"
+    [[ $(sha256sum <"$work/p.svg") == "$svg" ]] || fail "a failed run replaced the SVG"
+    # SIGINT in the middle of a large output (from a process with the default handlers).
+    python3 "$source_dir/tests/cli/interrupt_check.py" "$vkspline" "$track" "$out" || fail "SIGINT"
+    # A pipe that closes ends quietly.
+    "$vkspline" sample "$track" -n 2000 2>"$work/err" | head -1 >/dev/null
+    [[ ! -s "$work/err" ]] || fail "a closed pipe printed: $(cat "$work/err")"
+    ;;
   prints_its_version)
     "$vkspline" --version >"$work/v" 2>&1 || fail "--version exits non-zero"
     grep -qE '^vkspline [0-9]+\.[0-9]+\.[0-9]+$' "$work/v" || fail "--version printed: $(cat "$work/v")"
