@@ -48,6 +48,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/vkspline/versi
 # GLSL, for the apps, tests and benchmarks that reach past the public API.
 add_library(vkspline_internal INTERFACE)
 target_include_directories(vkspline_internal INTERFACE ${PROJECT_SOURCE_DIR}/engine
+                           ${PROJECT_SOURCE_DIR}/apps
                            ${PROJECT_SOURCE_DIR}/include/vkspline/shaders
                            ${PROJECT_SOURCE_DIR}/shaders/shared)
 

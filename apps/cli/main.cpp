@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "common/command_line.hpp"
 #include "core/atomic_file.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/track.hpp"
@@ -62,7 +63,7 @@ CLI::App* add_sample(CLI::App& app, vks::cli::SampleOptions& sample) {
                    "Samples per segment N: rows at u = j/N, j = 0..N-1, plus u = 1 at the "
                    "end of an open curve")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vks::tools::positive_number());
   command
       ->add_option("--backend", sample.backend,
                    "Evaluator: cpu (the double reference) or gpu (Vulkan compute, float32)")
@@ -106,7 +107,7 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
   tolerance->excludes(recursive);
   command->add_option("--max-depth", tessellate.max_depth, "Recursion depth limit (--recursive)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 40));
+      ->check(vks::tools::whole_range(0, 40));
   command
       ->add_option("--backend", tessellate.backend,
                    "Subdivider: cpu (the double reference), gpu (compute: count, scan, emit) or "
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return vks::tools::parse_error_status(app, e);
   }
 
   try {

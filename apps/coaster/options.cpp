@@ -4,6 +4,7 @@
 #include <iostream>
 #include <vector>
 
+#include "common/command_line.hpp"
 #include "vkspline/core/basis.hpp"
 #include "vkspline/version.hpp"
 
@@ -60,7 +61,7 @@ void add_ride_options(CLI::App& app, CoasterOptions& options, CommandLine& line)
   app.add_option("--curve", options.scene.curve, "which curve of the track (0-based, default 0)");
   app.add_option("--scale", options.scene.scale,
                  "metres per track unit (default: 1, or larger for tracks under 20 m across)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(vks::tools::non_negative_number());
   app.add_option("--orientation", line.orientation,
                  "level (default): rotation-minimizing frame (double reflection) rolled back "
                  "to level on upright track; rmf: the pure rotation-minimizing frame; sloan: "
@@ -71,13 +72,13 @@ void add_ride_options(CLI::App& app, CoasterOptions& options, CommandLine& line)
       ->check(CLI::IsMember({"physics", "constant"}));
   app.add_option("--min-speed", options.scene.ride.min_speed,
                  "m/s at the highest point (default 3)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(vks::tools::non_negative_number());
   app.add_option("--cruise-speed", options.scene.ride.constant_speed,
                  "m/s with --speed constant (default 12)")
-      ->check(CLI::PositiveNumber);
+      ->check(vks::tools::positive_number());
   app.add_option("--tolerance", options.scene.tolerance,
                  "largest gap between the rails' tubes and the curve, m (default 0.004)")
-      ->check(CLI::PositiveNumber);
+      ->check(vks::tools::positive_number());
   app.add_flag("--no-supports", line.no_supports, "leave out the supports");
 }
 
@@ -91,18 +92,18 @@ void add_output_options(CLI::App& app, CoasterOptions& options, CommandLine& lin
       ->excludes(headless_opt);
   line.frames_opt = app.add_option("--frames", line.frames,
                                    "headless: frames to render (default 1); window: quit after N")
-                        ->check(CLI::PositiveNumber);
+                        ->check(vks::tools::positive_number());
   app.add_option("--record", options.record, "write the frames as DIR/000.png, 001.png, ...");
   app.add_option("--screenshot", options.screenshot, "write the last frame rendered as a PNG");
   app.add_option("--width", options.width, "frame width (default 1280)")
-      ->check(CLI::Range(1, 16384));
+      ->check(vks::tools::whole_range(1, 16384));
   app.add_option("--height", options.height, "frame height (default 720)")
-      ->check(CLI::Range(1, 16384));
+      ->check(vks::tools::whole_range(1, 16384));
   app.add_option("--benchmark", options.benchmark_seconds,
                  "render headless for SECONDS; print frames per second and frame-time percentiles")
-      ->check(CLI::PositiveNumber);
+      ->check(vks::tools::positive_number());
   app.add_option("--fps", options.fps, "ride time between recorded frames is 1/FPS s (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(vks::tools::positive_number());
   app.add_option("--start", options.start, "the car's starting position along the track, m");
   app.add_option("--camera", line.camera,
                  "ride: sit in the car; orbit: look at the ride from outside")
@@ -173,7 +174,7 @@ std::optional<CoasterOptions> parse_options(int argc, char** argv, int* exit_cod
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    *exit_code = app.exit(error);
+    *exit_code = vks::tools::parse_error_status(app, error);
     return std::nullopt;
   }
   if (!apply(line, options)) {

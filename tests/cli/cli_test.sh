@@ -140,7 +140,16 @@ case $test_name in
     ((rc != 0)) || fail "unwritable output accepted"
     grep -q 'cannot write' "$work/err" || fail "unwritable output: $(cat "$work/err")"
     "$vkspline" sample "$work/four.sp" --closed --open 2>"$work/err"; rc=$?
-    ((rc != 0)) || fail "--closed --open accepted"
+    ((rc == 2)) || fail "--closed --open: exit $rc, expected 2"
+    # Command-line mistakes as file mistakes: one line, exit status 2.
+    "$vkspline" sample "$work/four.sp" --per-segment 0 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "--per-segment 0: exit $rc, expected 2"
+    (($(wc -l <"$work/err") == 1)) || fail "--per-segment 0: more than one line: $(cat "$work/err")"
+    grep -q -- '--per-segment: must be a positive number, got 0' "$work/err" || fail "--per-segment 0: $(cat "$work/err")"
+    "$vkspline" sample "$work/four.sp" --no-such-option 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "an unknown option: exit $rc, expected 2"
+    (($(wc -l <"$work/err") == 1)) || fail "an unknown option: $(cat "$work/err")"
+    "$vkspline" --help >/dev/null 2>&1 || fail "--help exits non-zero"
     ;;
   every_command_has_help)
     for command in "" sample check; do
