@@ -303,16 +303,14 @@ case $test_name in
     "$vkspline" sample "$track" -n 8 --out "$out" 2>/dev/null || fail "the first sample"
     good=$(sha256sum <"$out")
     leftovers() { ls -A "$work" | grep -c '^\.out\.csv\.'; }
-    # A write that fails midway (injected), on each backend: the old file stays, no temporary.
-    for backend in cpu gpu; do
-      [[ $backend == gpu ]] && ! "$vkspline" info >/dev/null 2>&1 && { [[ "${CI:-}" == true ]] && fail "no device under CI=true"; continue; }
-      VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=300000 "$vkspline" sample "$track" -n 512 --backend $backend \
-        --out "$out" >/dev/null 2>"$work/err"; rc=$?
-      ((rc == 1)) || fail "$backend: an injected write failure exited $rc, expected 1"
-      grep -q 'injected failure' "$work/err" || fail "$backend: the message: $(cat "$work/err")"
-      [[ $(sha256sum <"$out") == "$good" ]] || fail "$backend: a failed write replaced the previous file"
-      (($(leftovers) == 0)) || fail "$backend: a temporary file is left: $(ls -A "$work")"
-    done
+    # A write that fails midway (injected): the old file stays, no temporary file is left (the
+    # GPU backend: gpu_failure_midway_leaves_the_previous_file).
+    VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=300000 "$vkspline" sample "$track" -n 512 --backend cpu \
+      --out "$out" >/dev/null 2>"$work/err"; rc=$?
+    ((rc == 1)) || fail "an injected write failure exited $rc, expected 1"
+    grep -q 'injected failure' "$work/err" || fail "the message: $(cat "$work/err")"
+    [[ $(sha256sum <"$out") == "$good" ]] || fail "a failed write replaced the previous file"
+    (($(leftovers) == 0)) || fail "a temporary file is left: $(ls -A "$work")"
     # A full disk: a device is written in place (never replaced), the error says so.
     "$vkspline" sample "$track" -n 64 --out /dev/full >/dev/null 2>"$work/err" && fail "/dev/full accepted"
     grep -qi 'no space' "$work/err" || fail "/dev/full: $(cat "$work/err")"
@@ -339,6 +337,21 @@ case $test_name in
     # A pipe that closes ends quietly.
     "$vkspline" sample "$track" -n 2000 2>"$work/err" | head -1 >/dev/null
     [[ ! -s "$work/err" ]] || fail "a closed pipe printed: $(cat "$work/err")"
+    ;;
+  gpu_failure_midway_leaves_the_previous_file)
+    track="$source_dir/tracks/showcase.json"
+    out="$work/out.csv"
+    "$vkspline" sample "$track" -n 8 --backend gpu --out "$out" 2>"$work/err" || {
+      [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/err")"
+      echo "no Vulkan device: skipped"; exit 77; }
+    good=$(sha256sum <"$out")
+    # The rows stream back while the GPU computes the next chunk: the failure lands mid-run.
+    VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=300000 "$vkspline" sample "$track" -n 512 --backend gpu \
+      --out "$out" >/dev/null 2>"$work/err"; rc=$?
+    ((rc == 1)) || fail "an injected write failure exited $rc, expected 1: $(cat "$work/err")"
+    grep -q 'injected failure' "$work/err" || fail "the message: $(cat "$work/err")"
+    [[ $(sha256sum <"$out") == "$good" ]] || fail "a failed GPU run replaced the previous file"
+    (($(ls -A "$work" | grep -c '^\.out\.csv\.') == 0)) || fail "a temporary file is left: $(ls -A "$work")"
     ;;
   prints_its_version)
     "$vkspline" --version >"$work/v" 2>&1 || fail "--version exits non-zero"
