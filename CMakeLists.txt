@@ -21,6 +21,18 @@ option(VKSPLINE_BUILD_APPS "Build the vkspline tool and the vkspline_coaster dem
 option(VKSPLINE_BUILD_EXAMPLES "Build examples/ against the in-tree targets" ${PROJECT_IS_TOP_LEVEL})
 option(VKSPLINE_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(VKSPLINE_WERROR "Treat warnings in our own code as errors" ${PROJECT_IS_TOP_LEVEL})
+# libFuzzer binaries of tests/fuzz (scripts/fuzz.sh builds them in build/fuzz): clang only, and
+# everything, the engine included, is instrumented for coverage and built with ASan + UBSan.
+option(VKSPLINE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(VKSPLINE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VKSPLINE_BUILD_FUZZERS needs clang (libFuzzer), not "
+            "${CMAKE_CXX_COMPILER_ID}: configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM).
 add_library(vkspline_warnings INTERFACE)
@@ -66,6 +78,8 @@ if(VKSPLINE_BUILD_APPS)
 endif()
 if(VKSPLINE_BUILD_TESTS)
   add_subdirectory(tests)
+elseif(VKSPLINE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(VKSPLINE_BUILD_BENCH)
   add_subdirectory(bench)

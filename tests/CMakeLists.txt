@@ -19,6 +19,9 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME core_has_no_vulkan_includes
          COMMAND sh -c "! grep -rnE '#include *[<\"](vulkan|volk|GLFW)' '${PROJECT_SOURCE_DIR}/engine/core'")
 
+# The fuzz targets' replays over their corpus and reproducers (and the libFuzzer binaries).
+add_subdirectory(fuzz)
+
 if(TARGET vkspline)
   add_subdirectory(cli)
 endif()

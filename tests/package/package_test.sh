@@ -114,7 +114,7 @@ case $test_name in
     # Only the libraries and the consumer's own targets: no tests, benchmarks, tools or demo.
     targets=$(ninja -C "$dir" -t targets all 2>/dev/null | cut -d: -f1)
     grep -qx 'vkspline_gpu\|.*libvkspline_gpu.a' <<<"$targets" || fail "no vkspline_gpu in the subproject build"
-    for unwanted in gpu_tests core_tests coaster_tests vkspline_bench vkspline vkspline_coaster; do
+    for unwanted in gpu_tests core_tests coaster_tests fuzz_replay_sp vkspline_bench vkspline vkspline_coaster; do
       grep -qx "$unwanted" <<<"$targets" && fail "a subproject build has the target $unwanted"
     done
     grep -q 'add_test\|gtest' "$dir/vkspline/CTestTestfile.cmake" 2>/dev/null && fail "a subproject build adds vkspline's tests"
