@@ -104,7 +104,37 @@ std::optional<std::string> knot_values_error(std::span<const double> knots) {
              indexed("knots", i - 1) + " = " + number(knots[i - 1]) + ": knots must not decrease";
     }
   }
+  // Every ratio of the evaluation divides by a difference of knots: one that overflows makes
+  // them 0 or NaN, a curve that is NaN at its end. Non-decreasing, the widest is the last less
+  // the first.
+  if (!knots.empty() && !std::isfinite(knots.back() - knots.front())) {
+    return indexed("knots", 0) + " = " + number(knots.front()) + " and " +
+           indexed("knots", knots.size() - 1) + " = " + number(knots.back()) +
+           " differ by more than the largest double: the knot differences the curve divides by "
+           "would overflow";
+  }
   return std::nullopt;
+}
+
+// The open knot vector of make_periodic_nurbs for p and the closed curve's knots tau_0 .. tau_n:
+//   u_(p+i) = tau_(i mod n) + T floor(i / n) for i = -p .. n + p,
+// which repeats with period T = tau_n - tau_0, so that with the wrapped points N_i+n(t + T) =
+// N_i(t) and the curve is periodic. Rounding in tau +- T could break the order by an ulp where
+// knots repeat at the seam; the running min/max restores it.
+std::vector<double> periodic_knot_vector(std::size_t p, std::span<const double> knots) {
+  const std::size_t n = knots.size() - 1;
+  const double period = knots[n] - knots[0];
+  std::vector<double> u(n + 2 * p + 1);
+  for (std::size_t i = 0; i <= n; ++i) u[p + i] = knots[i];
+  for (std::size_t j = 1; j <= p; ++j) {
+    const std::size_t back = (j - 1) / n + 1;  // periods to step back
+    const std::size_t index = back * n - j;    // tau index in [0, n)
+    u[p - j] = std::min(knots[index] - static_cast<double>(back) * period, u[p - j + 1]);
+    const std::size_t ahead = j / n;
+    u[p + n + j] =
+        std::max(knots[j % n] + static_cast<double>(ahead + 1) * period, u[p + n + j - 1]);
+  }
+  return u;
 }
 
 }  // namespace
@@ -208,6 +238,19 @@ std::optional<std::string> periodic_knots_error(int degree, std::size_t point_co
              " times around the loop" + (seam ? " (at the seam, counting both ends)" : "") +
              "; a degree-" + std::to_string(degree) + " closed curve allows at most " +
              std::to_string(p) + ": more breaks the curve apart";
+    }
+  }
+  // The curve's own knot vector extends the loop by p knots each side, a period or more away;
+  // its differences must not overflow either (knot_values_error). Only for a valid degree,
+  // which make_periodic_nurbs checks first.
+  if (degree >= 1 && degree <= kMaxNurbsDegree) {
+    const std::vector<double> u = periodic_knot_vector(p, knots);
+    if (!std::isfinite(u.back() - u.front())) {
+      return "the period " + indexed("knots", n) + " - " + indexed("knots", 0) + " = " +
+             number(knots.back() - knots.front()) +
+             " is too large: the curve extends its knots by " + std::to_string(p) +
+             " beyond each end of the loop (tau +- the period), and those " +
+             "span more than the largest double";
     }
   }
   return std::nullopt;
@@ -348,22 +391,8 @@ NurbsCurve make_periodic_nurbs(int degree, std::vector<Vec3> points, std::vector
   }
   if (auto error = periodic_knots_error(degree, n, knots)) throw SplineError(*error);
 
-  // u_(p+i) = tau_(i mod n) + T floor(i / n) for i = -p .. n + p: the knot vector repeats
-  // with period T, which with the wrapped points makes N_i+n(t + T) = N_i(t) and so the
-  // curve periodic. Rounding in tau +- T could break the order by an ulp where knots
-  // repeat at the seam; the running min/max restores it.
   const std::size_t p = as_size(degree);
-  const double period = knots[n] - knots[0];
-  std::vector<double> u(n + 2 * p + 1);
-  for (std::size_t i = 0; i <= n; ++i) u[p + i] = knots[i];
-  for (std::size_t j = 1; j <= p; ++j) {
-    const std::size_t back = (j - 1) / n + 1;  // periods to step back
-    const std::size_t index = back * n - j;    // tau index in [0, n)
-    u[p - j] = std::min(knots[index] - static_cast<double>(back) * period, u[p - j + 1]);
-    const std::size_t ahead = j / n;
-    u[p + n + j] =
-        std::max(knots[j % n] + static_cast<double>(ahead + 1) * period, u[p + n + j - 1]);
-  }
+  std::vector<double> u = periodic_knot_vector(p, knots);
   std::vector<Vec3> wrapped(n + p);
   std::vector<double> wrapped_weights(n + p);
   for (std::size_t i = 0; i < n + p; ++i) {

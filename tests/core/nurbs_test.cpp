@@ -939,6 +939,31 @@ TEST(Nurbs, invalid_input_throws_spline_error_naming_the_problem) {
   EXPECT_NO_THROW(vks::make_periodic_nurbs(2, five, {}, {0, 0, 1, 2, 3, 4}));  // seam 2 = p
 }
 
+// Found by the nurbs fuzz target (tests/fuzz/regressions/nurbs): finite knots whose difference
+// overflows were accepted, and every ratio of de Boor's algorithm, (t - u_i) / (u_j - u_i), was
+// then 0 or NaN: the curve was NaN at its end.
+TEST(Nurbs, knots_whose_differences_overflow_are_refused) {
+  const std::vector<Vec3> three = line_points(3);
+  EXPECT_SPLINE_ERROR(NurbsCurve(2, three, {}, {-1e308, -1e308, -1e308, 1e308, 1e308, 1e308}),
+                      "knots[0] = -1e+308 and knots[5] = 1e+308 differ by more than the largest "
+                      "double");
+  EXPECT_SPLINE_ERROR(NurbsCurve(2, three, {}, {-1e308, -1e308, 0, 1e308, 1e308, 1e308}),
+                      "differ by more than the largest double");
+  // A closed curve's own knots reach a period or more beyond the loop's: those overflow here,
+  // though tau_n - tau_0 = 1.5e308 does not.
+  EXPECT_SPLINE_ERROR(vks::make_periodic_nurbs(2, three, {}, {0, 0.5e308, 1e308, 1.5e308}),
+                      "the period knots[3] - knots[0] = 1.5e+308 is too large");
+  // Wide but representable ranges still make finite curves.
+  const NurbsCurve wide(2, three, {}, {0, 0, 0, 1e308, 1e308, 1e308});
+  const NurbsCurve closed = vks::make_periodic_nurbs(2, three, {}, {0, 1e307, 2e307, 3e307});
+  for (const NurbsCurve* curve : {&wide, &closed}) {
+    for (const double t : {curve->t_min(), 0.5 * curve->t_max(), curve->t_max()}) {
+      const Vec3 p = curve->position(t);
+      EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << t;
+    }
+  }
+}
+
 TEST(Nurbs, evaluation_clamps_to_the_range_and_rejects_nan) {
   const NurbsCurve curve = circle9();
   EXPECT_EQ(curve.position(-1.0), curve.position(0.0));

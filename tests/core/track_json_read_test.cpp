@@ -231,6 +231,11 @@ TEST(TrackJsonRead, json_nurbs_rejects_bad_degree_knots_and_weights_at_their_lin
                      "closed curve with 4 control points needs 5 knots");
   EXPECT_TRACK_ERROR(nurbs("\"closed\": true, \"degree\": 1, \"knots\": [0, 0, 1, 2, 2]"), "t.json",
                      3, "at the seam", "at most 1");
+  // Finite knots whose differences overflow (found by the nurbs fuzz target).
+  EXPECT_TRACK_ERROR(nurbs("\"degree\": 1, \"knots\": [-1e308, -1e308, 0, 0,\n 1e308, 1e308]"),
+                     "t.json", 3, "differ by more than the largest double");
+  EXPECT_TRACK_ERROR(nurbs("\"closed\": true, \"knots\": [0, 5e307, 1e308, 1.5e308, 1.7e308]"),
+                     "t.json", 3, "the period", "is too large");
   EXPECT_TRACK_ERROR(
       json_of(track_with_curve(
           "{\"basis\": \"nurbs\", \"closed\": true,\n\"points\": [[0,0,0], [1,0,0]]}")),

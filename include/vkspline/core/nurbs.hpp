@@ -47,12 +47,14 @@ std::optional<std::string> nurbs_degree_error(int degree, std::size_t point_coun
 std::optional<std::string> weights_error(std::span<const double> weights, std::size_t point_count);
 // An open (non-periodic) knot vector: n + p + 1 finite, non-decreasing values whose range
 // [u_p, u_n] is not empty, no value more than p + 1 times and none more than p times inside
-// (u_p, u_n) (there the curve would fall apart). Precondition: the degree is valid.
+// (u_p, u_n) (there the curve would fall apart), the last less the first a finite double (the
+// evaluation divides by knot differences). Precondition: the degree is valid.
 std::optional<std::string> knots_error(int degree, std::size_t point_count,
                                        std::span<const double> knots);
 // The knots of a closed curve of n points (see make_periodic_nurbs): n + 1 finite,
 // non-decreasing values tau_0 .. tau_n with tau_n > tau_0, no knot (counting tau_0 and tau_n
-// as one, the seam) more than p times.
+// as one, the seam) more than p times, and (for a valid degree) the curve's own knots, the loop's
+// extended by p knots each side a period or more away, spanning a finite double.
 std::optional<std::string> periodic_knots_error(int degree, std::size_t point_count,
                                                 std::span<const double> knots);
 

@@ -33,7 +33,9 @@
 //        the loop (the last minus the first is the period) or "periodic" (the default,
 //        tau_i = i). Knots are finite and non-decreasing, the range [u_p, u_n] is not empty,
 //        no knot repeats more than p + 1 times, nor more than p times inside the range
-//        (around a closed curve's loop, where tau_0 and tau_n are the same knot);
+//        (around a closed curve's loop, where tau_0 and tau_n are the same knot), and no two
+//        knots differ by more than the largest double (for a closed curve, nor its knots
+//        extended a period beyond the loop; see core/nurbs.hpp);
 //      - "weights": one positive number per point (default all 1);
 //      - no "tension" (a NURBS has none).
 //    For the other kinds "degree" must be 3 (they are cubic), and "knots" (an array of
