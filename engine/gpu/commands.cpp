@@ -3,7 +3,6 @@
 #include <cstdint>
 #include <limits>
 #include <utility>
-#include <vector>
 
 #include "gpu/detail/vulkan_functions.hpp"
 #include "vkspline/gpu/context.hpp"
@@ -101,13 +100,23 @@ void compute_barrier(VkCommandBuffer commands) {
                  VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
 }
 
-bool queue_draws(const Context& context) {
-  std::uint32_t families = 0;
-  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, nullptr);
-  std::vector<VkQueueFamilyProperties> properties(families);
-  vkGetPhysicalDeviceQueueFamilyProperties(context.physical_device(), &families, properties.data());
-  return context.queue_family() < families &&
-         (properties[context.queue_family()].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
+void before_writing_target(VkCommandBuffer commands, bool draws) {
+  VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  if (draws) stages |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT;
+  memory_barrier(commands, stages, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+}
+
+void make_visible_to_draws(VkCommandBuffer commands, bool draws) {
+  VkPipelineStageFlags stages =
+      VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  VkAccessFlags access = VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
+  if (draws) {
+    stages |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT;
+    access |= VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+  }
+  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, stages,
+                 access);
 }
 
 }  // namespace vks::gpu

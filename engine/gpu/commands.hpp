@@ -45,9 +45,14 @@ UniqueSemaphore make_semaphore(VkDevice device);
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,
                     VkAccessFlags src_access, VkPipelineStageFlags dst_stage,
                     VkAccessFlags dst_access);
-// Whether the context's queue family draws (VK_QUEUE_GRAPHICS_BIT): only then may a barrier
-// name the vertex stages.
-bool queue_draws(const Context& context);
+// The barriers of the passes that write a buffer the caller draws from (Subdivider::record,
+// subdivide_resident, Evaluator::record). `draws`: the queue family draws (Context::queue_draws),
+// the only case where a barrier may name the vertex stages.
+// Before: earlier compute, vertex-input and indirect-draw uses of the target finish first.
+void before_writing_target(VkCommandBuffer commands, bool draws);
+// After: the compute writes visible to indirect-draw, compute, vertex-input and vertex-shader
+// reads.
+void make_visible_to_draws(VkCommandBuffer commands, bool draws);
 // One compute pass's writes before the next pass's reads and writes.
 void compute_barrier(VkCommandBuffer commands);
 

@@ -396,24 +396,27 @@ void Context::choose_physical_device(const ContextOptions& options) {
 
 // The first family that computes; for a window, the first that computes, draws and presents.
 void Context::choose_queue_family(const ContextOptions& options) {
-  queue_family_ = *compute_family(physical_device_, nullptr);
-  if (!options.can_present) return;
   std::uint32_t count = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, nullptr);
   std::vector<VkQueueFamilyProperties> families(count);
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &count, families.data());
-  constexpr VkQueueFlags kNeeded = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    if ((families[i].queueFlags & kNeeded) == kNeeded &&
-        options.can_present(instance_, physical_device_, i)) {
-      queue_family_ = i;
-      return;
+  queue_family_ = *compute_family(physical_device_, nullptr);
+  if (options.can_present) {
+    constexpr VkQueueFlags kNeeded = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
+    std::uint32_t i = 0;
+    while (i < count && !((families[i].queueFlags & kNeeded) == kNeeded &&
+                          options.can_present(instance_, physical_device_, i))) {
+      ++i;
     }
+    if (i == count) {
+      throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
+                          "Vulkan device " + std::to_string(info_.index) + " (" + info_.name +
+                              ") has no queue family that computes, draws and presents to "
+                              "this window (pick another with --device)");
+    }
+    queue_family_ = i;
   }
-  throw NoDeviceError(VK_ERROR_FEATURE_NOT_PRESENT,
-                      "Vulkan device " + std::to_string(info_.index) + " (" + info_.name +
-                          ") has no queue family that computes, draws and presents to "
-                          "this window (pick another with --device)");
+  queue_draws_ = (families[queue_family_].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
 }
 
 void Context::open_device(const ContextOptions& options) {
@@ -510,6 +513,7 @@ void Context::wrap(const ExternalDevice& external) {
   limits_ = limits;
   vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_);
   info_.compute_timestamps = properties[queue_family_].timestampValidBits > 0;
+  queue_draws_ = (properties[queue_family_].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
   selection_ = "the application's device (" + info_.name + ", " + device_type_name(info_.type) +
                "), queue family " + std::to_string(queue_family_);
 }

@@ -219,11 +219,7 @@ RecordedSamples Evaluator::record(VkCommandBuffer commands, const CurveSource& s
   RecordedSamples out;
   out.state_ = std::make_unique<RecordedSamples::State>(*context_);
   out.grid_ = p.grid;
-  const bool draws = queue_draws(*context_);
-  VkPipelineStageFlags before = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-  if (draws) before |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT;
-  memory_barrier(commands, before, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  before_writing_target(commands, context_->queue_draws());
   // The solve (a Natural curve) is recorded, not run: its cache is not kept (~GatherSource).
   GatherSource gather(source, pipelines_->natural);
   const VkBuffer buffer = gather.record(commands, out.state_->descriptors);
@@ -234,14 +230,7 @@ RecordedSamples Evaluator::record(VkCommandBuffer commands, const CurveSource& s
   const layout::EvaluatePush push = p.push_for(chunk);
   pipeline.bind(commands, set, &push);
   vkCmdDispatch(commands, Plan::group_count(chunk), 1, 1);
-  VkPipelineStageFlags after = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-  VkAccessFlags reads = VK_ACCESS_SHADER_READ_BIT;
-  if (draws) {
-    after |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT;
-    reads |= VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
-  }
-  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, after,
-                 reads);
+  make_visible_to_draws(commands, context_->queue_draws());
   return out;
 }
 

@@ -96,21 +96,6 @@ Counted count(Context& context, const SubdivisionPlan& plan, SubdivisionPipeline
   return out;
 }
 
-// Everything a draw of a resident polyline can touch, made visible to it. The vertex stages
-// are named only where the queue can run them (a compute-only queue family may not use them
-// in a barrier).
-void resident_barrier(VkCommandBuffer commands, bool graphics_queue) {
-  VkPipelineStageFlags stages =
-      VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-  VkAccessFlags access = VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
-  if (graphics_queue) {
-    stages |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT;
-    access |= VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
-  }
-  memory_barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, stages,
-                 access);
-}
-
 }  // namespace
 
 Subdivider::Subdivider(Context& context, const SubdividerOptions& options) : context_(&context) {
@@ -122,7 +107,6 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options) : con
   if (chunk_vertices_ >= kQuadVertices) chunk_vertices_ -= chunk_vertices_ % kQuadVertices;
   chunk_vertices_ = std::max<std::uint64_t>(chunk_vertices_, 1);
   direct_readback_ = gpu::direct_readback(context, options.force_staged_readback);
-  graphics_queue_ = queue_draws(context);
   pipelines_ = std::make_unique<SubdivisionPipelines>(context, run);
 }
 
@@ -196,7 +180,7 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
     if (summary != nullptr) *summary = counted.summary;
     submitter.submit([&](VkCommandBuffer cb) {
       record_emit(cb, *counted.run, out.vertices_.get(), 0, capacity);
-      resident_barrier(cb, graphics_queue_);
+      make_visible_to_draws(cb, context_->queue_draws());
     });
     out.header_ = std::get<RecursiveRun>(*counted.run).take_header();
   } else {
@@ -206,7 +190,7 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
     submitter.submit([&](VkCommandBuffer cb) {
       run.record_counts(cb, gather);
       run.record_indirect_emit(cb, out.vertices_.get(), capacity);
-      resident_barrier(cb, graphics_queue_);
+      make_visible_to_draws(cb, context_->queue_draws());
     });
     const layout::SubdivideHeader header = read_header(run.header());
     check_errors(header, plan);
@@ -255,11 +239,7 @@ VkDeviceSize Subdivider::vertex_buffer_bytes(std::uint64_t capacity) {
 RecordedPolyline Subdivider::record(VkCommandBuffer commands, const CurveSource& source,
                                     const SubdivisionOptions& options,
                                     const PolylineTarget& target) {
-  SubdivisionPlan plan = plan_subdivision(*context_, source, options);
-  if (plan.closed && target.close_loop) {  // the final-vertex entry, as an open curve has
-    plan.params.final_vertex = 1;
-    plan.entries = plan.segments + 1;
-  }
+  const SubdivisionPlan plan = plan_subdivision(*context_, source, options, target.close_loop);
   if (!plan.bounded) {
     throw_bad_input(
         "Subdivider::record takes the bounded modes (MaxLength, Flatness, ScreenFlatness): "
@@ -272,17 +252,12 @@ RecordedPolyline Subdivider::record(VkCommandBuffer commands, const CurveSource&
   RecordedPolyline out;
   out.state_ =
       std::make_unique<RecordedPolyline::State>(*context_, plan, *pipelines_, target.capacity);
-  // Earlier reads (a draw, a compute pass) and writes of the target finish first.
-  VkPipelineStageFlags before = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-  if (graphics_queue_)
-    before |= VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT;
-  memory_barrier(commands, before, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                 VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  before_writing_target(commands, context_->queue_draws());
   // The solve (a Natural curve) is recorded, not run: its cache is not kept (~GatherSource).
   GatherSource gather(source, pipelines_->natural());
   out.state_->run.record_counts(commands, gather);
   out.state_->run.record_indirect_emit(commands, target.vertices, target.capacity);
-  resident_barrier(commands, graphics_queue_);
+  make_visible_to_draws(commands, context_->queue_draws());
   return out;
 }
 

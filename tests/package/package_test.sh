@@ -57,8 +57,7 @@ case $test_name in
         fail "core_only's JSON of $t does not load"
       cmp -s "$work/cpu.csv" "$work/again.csv" || fail "core_only's JSON of $t samples differently"
       # sample_curve: the GPU rows, within the derived float32 bound of the CPU's.
-      env VKSPLINE_VULKAN_LIBRARY="${VKSPLINE_VULKAN_LIBRARY:-}" "$work/examples/sample_curve" "$t" 8 \
-        >"$work/gpu.csv" 2>"$work/gpu.err"
+      "$work/examples/sample_curve" "$t" 8 >"$work/gpu.csv" 2>"$work/gpu.err"
       rc=$?
       if ((rc == 1)) && grep -q 'mesa-vulkan-drivers' "$work/gpu.err"; then no_device "$(cat "$work/gpu.err")"; fi
       ((rc == 0)) || fail "sample_curve $t: exit $rc: $(cat "$work/gpu.err")"
@@ -101,7 +100,8 @@ case $test_name in
       cmake -S "$source_dir/tests/package/version_check" -B "$work/version_$request" \
             -DCMAKE_PREFIX_PATH="$prefix" -DVKSPLINE_REQUEST="$request" >"$work/v.log" 2>&1 &&
         fail "find_package(vkspline $request) accepted version $version"
-      grep -q 'not compatible\|version' "$work/v.log" || fail "refusal of $request says: $(tail -5 "$work/v.log")"
+      grep -q "compatible with requested version \"$request\"" "$work/v.log" ||
+        fail "refusal of $request says: $(tail -5 "$work/v.log")"
     done
     echo "version $version: accepts $major.$minor and $major, refuses $((major + 1)).0 and $major.$((minor + 1))"
     ;;

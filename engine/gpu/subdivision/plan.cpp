@@ -33,7 +33,7 @@ void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Cont
       p.segments * kSpeedBoundPieces * sizeof(float) <= context.limits().maxStorageBufferRange;
   layout::SubdivideParams& q = p.params;
   q.segment_count = static_cast<std::uint32_t>(p.segments);
-  q.final_vertex = p.closed ? 0u : 1u;
+  q.final_vertex = static_cast<std::uint32_t>(p.final_entry());
   q.max_depth = options.max_depth;
   q.capacity = VKS_SCAN_SATURATED;
   write_mode_params(q, mode_params(options));
@@ -42,7 +42,7 @@ void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Cont
 }  // namespace
 
 SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& source,
-                                 const SubdivisionOptions& options) {
+                                 const SubdivisionOptions& options, bool closing_vertex) {
   source.check_context(context);
   validate(options);  // the CPU reference's checks, so both sides refuse the same options
   const ModeInfo& mode = mode_info(options.mode);
@@ -62,7 +62,7 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
   p.bounded = mode.bounded;
   p.closed = source.closed();
   p.segments = source.segment_count();
-  p.entries = p.segments + (p.closed ? 0 : 1);
+  p.entries = p.segments + (p.closed && !closing_vertex ? 0 : 1);
   p.max_vertices = options.max_vertices;
   if (p.entries * sizeof(std::uint32_t) > context.limits().maxStorageBufferRange) {
     throw_limit("a curve of " + std::to_string(p.segments) +

@@ -34,9 +34,10 @@ struct SubdivisionPlan {
 // Refuses what the CPU reference refuses (vks::validate), and what the GPU cannot do: a
 // Recursive depth over Subdivider::kMaxDepth, Recursive pieces, a length or tolerance float32
 // rounds to 0 or infinity (Error(BadInput)); counts beyond one storage buffer
-// (Error(LimitExceeded)).
+// (Error(LimitExceeded)). `closing_vertex`: a closed curve's polyline ends with the closing
+// vertex (segment S-1, u = 1) as an open curve's does (Subdivider::record's close_loop).
 SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& source,
-                                 const SubdivisionOptions& options);
+                                 const SubdivisionOptions& options, bool closing_vertex = false);
 
 // The bounded emit passes write four vertices at a time (80 bytes as five uvec4 stores:
 // subdivide_emit.comp), the last quad of an output into the buffer's padding. So every buffer

@@ -144,6 +144,8 @@ class Context {
   const VkPhysicalDeviceFeatures& enabled_features() const { return features_; }
   // Whether the device and instance are the application's (ExternalDevice).
   bool external() const { return external_; }
+  // Whether the queue's family draws (VK_QUEUE_GRAPHICS_BIT) as well as computes.
+  bool queue_draws() const { return queue_draws_; }
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_; }
 
   // Validation messages (warnings and errors; the loader's own "Loader Message"s excluded)
@@ -180,6 +182,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   VkPhysicalDeviceFeatures features_{};
   bool external_ = false;
+  bool queue_draws_ = false;
   std::atomic<std::uint64_t> bytes_uploaded_{0};
 
   // The constructor's steps, in order; each leaves what it made for destroy().

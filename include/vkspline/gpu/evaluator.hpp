@@ -120,10 +120,11 @@ class Evaluator {
   // (begun, outside a render pass, from a pool of context.queue_family()): every row, in
   // sample()'s order and with sample()'s values, into target.rows, in one dispatch (a Natural
   // curve's tangent solve before it). Nothing is submitted, waited for or read back. Barriers
-  // recorded: first, from the compute stage (and vertex input where the queue draws) to the
-  // compute stage, so earlier uses of target.rows on the queue finish before it is written;
-  // last, from the compute stage's writes to the compute and (where the queue draws)
-  // vertex-input stages' reads. A host read needs the caller's own barrier to the host stage.
+  // recorded, as Subdivider::record's: first, from the compute stage (and vertex input and
+  // indirect draw where the queue draws) to the compute stage, so earlier uses of target.rows
+  // on the queue finish before it is written; last, from the compute stage's writes to the
+  // indirect-draw and compute (and, where the queue draws, vertex-input and vertex-shader)
+  // stages' reads. A host read needs the caller's own barrier to the host stage.
   // The resident data must stay alive, and unused by other calls, until the commands
   // complete; a Natural curve's tangent cache is not trusted afterwards. Throws as sample(),
   // and Error(BadInput) for a null command buffer or target, Error(LimitExceeded) when

@@ -213,7 +213,6 @@ class Subdivider {
   Context* context_;
   std::uint64_t chunk_vertices_ = 0;
   bool direct_readback_ = false;
-  bool graphics_queue_ = false;
   std::unique_ptr<SubdivisionPipelines> pipelines_;
 };
 
