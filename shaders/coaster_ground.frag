@@ -9,7 +9,7 @@ layout(location = 0) in vec3 world_position;
 layout(location = 0) out vec4 out_colour;
 
 const float kTile = 5.0;   // m
-const float kGrid = 50.0;  // m between survey lines
+const float kGrid = VKS_GROUND_PATTERN_PERIOD;  // m between survey lines
 const vec3 kGrassA = vec3(0.13, 0.27, 0.06);
 const vec3 kGrassB = vec3(0.17, 0.33, 0.08);
 const vec3 kLine = vec3(0.34, 0.36, 0.28);

@@ -83,17 +83,28 @@ void sample_gpu(gpu::Context& context, const std::vector<ReferenceCurve>& curves
   const auto per_segment = static_cast<std::uint32_t>(options.per_segment);
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ReferenceCurve& curve = curves[c];
-    const gpu::SampleGrid grid{curve.segment_count(), per_segment, curve.closed};
     const ResidentTrackCurve resident(context, curve);
-    evaluator.sample(resident.source(), per_segment,
-                     [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
-                       for (std::size_t i = 0; i < rows.size(); ++i) {
-                         const std::uint64_t row = first + i;
-                         writer.row(c, grid.segment_of(row), grid.u_of(row), rows[i].position,
-                                    rows[i].derivative);
-                       }
-                       progress.update(writer.rows());
-                     });
+    // A curve too long for one buffer comes in windows of segments (gpu_session.hpp).
+    for (std::size_t w = 0; w < resident.source_count(); ++w) {
+      const gpu::CurveSource& source = resident.source(w);
+      const gpu::SampleGrid grid{source.segment_count(), per_segment, source.closed()};
+      const std::size_t first_segment = resident.first_segment(w);
+      // The window's final row (u = 1) is the curve's only if it ends the open curve.
+      const std::uint64_t rows_kept = grid.row_count() - (resident.keeps_end(w) ? 0 : 1);
+      // The rows are relative to the curve's origin: added back in double (at the world
+      // origin nothing is added, and the rows print as the float32 values they are).
+      const Vec3 origin = source.origin();
+      evaluator.sample(source, per_segment,
+                       [&](std::span<const gpu::GpuSample> rows, std::uint64_t first) {
+                         for (std::size_t i = 0; i < rows.size(); ++i) {
+                           const std::uint64_t row = first + i;
+                           if (row >= rows_kept) break;
+                           writer.row(c, first_segment + grid.segment_of(row), grid.u_of(row),
+                                      origin, rows[i].position, rows[i].derivative);
+                         }
+                         progress.update(writer.rows());
+                       });
+    }
   }
   check_validation(context);
 }

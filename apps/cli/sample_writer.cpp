@@ -15,11 +15,12 @@ constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 static_assert(std::endian::native == std::endian::little,
               "the binary sample format is little-endian; add a byte swap for this target");
 
-// One CSV line: curve, segment, u, then the values; each number the shortest round-trip
-// decimal. The longest line (nine numbers of at most 24 characters) fits with room to spare.
-template <typename T>
+// One CSV line: curve, segment, u, then the values and the more values; each number the
+// shortest round-trip decimal of its type. The longest line (nine numbers of at most 24
+// characters) fits with room to spare.
+template <typename T, typename U = T>
 void put_csv_line(BufferedOutput& out, std::size_t curve, std::size_t segment, double u,
-                  std::span<const T> values) {
+                  std::span<const T> values, std::span<const U> more = {}) {
   char line[512];
   char* const end = line + sizeof(line) - 1;  // one byte kept for the newline
   char* p = std::to_chars(line, end, curve).ptr;
@@ -31,6 +32,7 @@ void put_csv_line(BufferedOutput& out, std::size_t curve, std::size_t segment, d
   field(segment);
   field(u);
   for (T value : values) field(value);
+  for (U value : more) field(value);
   *p++ = '\n';
   out.put(line, static_cast<std::size_t>(p - line));
 }
@@ -99,7 +101,7 @@ void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const V
                                static_cast<float>(p.z)};
     const float derivative[3] = {static_cast<float>(d.x), static_cast<float>(d.y),
                                  static_cast<float>(d.z)};
-    row(curve, segment, u, position, derivative);
+    row(curve, segment, u, Vec3(0.0), position, derivative);
     return;
   }
   const double values[6] = {p.x, p.y, p.z, d.x, d.y, d.z};
@@ -107,8 +109,25 @@ void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const V
   ++rows_;
 }
 
-void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const float p[3],
-                       const float d[3]) {
+void SampleWriter::row(std::size_t curve, std::size_t segment, double u, const Vec3& origin,
+                       const float p[3], const float d[3]) {
+  if (origin != Vec3(0.0)) {
+    const Vec3 world = origin + Vec3(p[0], p[1], p[2]);
+    const double position[3] = {world.x, world.y, world.z};
+    if (format_ == SampleFormat::Csv) {
+      put_csv_line<double, float>(out_, curve, segment, u, position, std::span(d, 3));
+    } else {
+      const float values[6] = {static_cast<float>(world.x),
+                               static_cast<float>(world.y),
+                               static_cast<float>(world.z),
+                               d[0],
+                               d[1],
+                               d[2]};
+      out_.put(reinterpret_cast<const char*>(values), sizeof(values));
+    }
+    ++rows_;
+    return;
+  }
   const float values[6] = {p[0], p[1], p[2], d[0], d[1], d[2]};
   if (format_ == SampleFormat::Csv) {
     put_csv_line<float>(out_, curve, segment, u, values);
@@ -129,7 +148,12 @@ void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const V
   ++rows_;
 }
 
-void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const float p[3]) {
+void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const Vec3& origin,
+                       const float p[3]) {
+  if (origin != Vec3(0.0)) {
+    row(curve, segment, u, origin + Vec3(p[0], p[1], p[2]));
+    return;
+  }
   put_csv_line<float>(out_, curve, segment, u, std::span<const float>(p, 3));
   ++rows_;
 }

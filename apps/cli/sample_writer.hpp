@@ -52,9 +52,11 @@ class SampleWriter {
 
   void row(std::size_t curve, std::size_t segment, double u, const Vec3& position,
            const Vec3& derivative);
-  // The same row from float32 values (GPU output): printed as floats, not widened noise.
-  void row(std::size_t curve, std::size_t segment, double u, const float position[3],
-           const float derivative[3]);
+  // The same row from float32 values (GPU output) relative to `origin`: at the world origin
+  // printed as floats, not widened noise; elsewhere the position is origin + position in
+  // double (printed as a double: the float alone would lose the precision the origin kept).
+  void row(std::size_t curve, std::size_t segment, double u, const Vec3& origin,
+           const float position[3], const float derivative[3]);
   void finish() { out_.finish(); }
   std::uint64_t rows() const { return rows_; }
 
@@ -68,7 +70,9 @@ class VertexWriter {
  public:
   explicit VertexWriter(const std::string& path);
   void row(std::size_t curve, std::size_t segment, double u, const Vec3& position);
-  void row(std::size_t curve, std::size_t segment, double u, const float position[3]);
+  // A GPU vertex relative to `origin`, printed as SampleWriter prints its rows.
+  void row(std::size_t curve, std::size_t segment, double u, const Vec3& origin,
+           const float position[3]);
   void finish() { out_.finish(); }
   std::uint64_t rows() const { return rows_; }
 

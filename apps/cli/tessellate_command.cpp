@@ -112,15 +112,24 @@ Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const Tessellat
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ResidentTrackCurve resident(*context, curves[c]);
-    const gpu::GpuSubdivisionSummary summary =
-        subdivider.subdivide(resident.source(), subdivision,
-                             [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
-                               VertexWriter& writer = out.get();
-                               for (const gpu::GpuVertex& v : vertices) {
-                                 writer.row(c, v.segment, shortest(v.u), v.position);
-                               }
-                             });
-    totals.at_depth_limit += summary.segments_at_depth_limit;
+    // A curve too long for one buffer comes in windows of segments (gpu_session.hpp).
+    for (std::size_t w = 0; w < resident.source_count(); ++w) {
+      const gpu::CurveSource& source = resident.source(w);
+      const Vec3 origin = source.origin();  // the vertices are relative to it
+      const std::uint32_t first_segment = static_cast<std::uint32_t>(resident.first_segment(w));
+      const bool keeps_end = resident.keeps_end(w);
+      const gpu::GpuSubdivisionSummary summary = subdivider.subdivide(
+          source, subdivision, [&](std::span<const gpu::GpuVertex> vertices, std::uint64_t) {
+            VertexWriter& writer = out.get();
+            for (const gpu::GpuVertex& v : vertices) {
+              // The window's final vertex (u = 1 of its last segment) is the next window's
+              // first; only the open curve's own end keeps it.
+              if (!keeps_end && v.u == 1.0f && v.segment + 1 == source.segment_count()) continue;
+              writer.row(c, first_segment + v.segment, shortest(v.u), origin, v.position);
+            }
+          });
+      totals.at_depth_limit += summary.segments_at_depth_limit;
+    }
   }
   check_validation(*context);
   return totals;
@@ -142,12 +151,19 @@ Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const Tessella
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ResidentTrackCurve resident(*context, curves[c]);
-    const gpu::CurveCapture capture = tessellator.capture_curve(resident.source(), subdivision);
-    VertexWriter& writer = out.get();
-    for (const gpu::TessVertex& v : capture.polyline()) {
-      writer.row(c, v.segment, shortest(v.u), v.position);
+    for (std::size_t w = 0; w < resident.source_count(); ++w) {
+      const gpu::CurveCapture capture = tessellator.capture_curve(resident.source(w), subdivision);
+      const std::size_t first_segment = resident.first_segment(w);
+      const std::vector<gpu::TessVertex> polyline = capture.polyline();
+      // As the compute path: a window's final vertex only where it ends the open curve.
+      const std::size_t kept = polyline.size() - (resident.keeps_end(w) ? 0 : 1);
+      VertexWriter& writer = out.get();
+      for (std::size_t i = 0; i < kept; ++i) {
+        const gpu::TessVertex& v = polyline[i];
+        writer.row(c, first_segment + v.segment, shortest(v.u), capture.origin, v.position);
+      }
+      totals.clamped += capture.clamped_segments;
     }
-    totals.clamped += capture.clamped_segments;
   }
   check_validation(*context);
   return totals;

@@ -6,6 +6,7 @@
 #include <glm/matrix.hpp>
 
 #include "scene.hpp"
+#include "vkspline/core/local_origin.hpp"
 
 namespace vks::coaster {
 namespace {
@@ -73,15 +74,20 @@ glm::dmat4 view_projection(const CameraPose& pose, double aspect) {
 }
 
 layout::FrameUniforms frame_uniforms(const Scene& scene, const CameraPose& pose, double aspect,
-                                     double time) {
-  const glm::dmat4 view_proj = view_projection(pose, aspect);
+                                     double time, const Vec3& origin) {
+  // Everything the shaders see is relative to the mesh's origin, computed here in double and
+  // rounded once: the camera, the eye, the ground. At the world origin nothing changes.
+  const glm::dmat4 view_proj = relative_to_origin(view_projection(pose, aspect), origin);
+  const Vec3 eye = pose.eye - origin;
+  const Vec3 centre = scene.centre() - origin;
   layout::FrameUniforms u{};
   u.view_proj = glm::mat4(view_proj);
   u.inv_view_proj = glm::mat4(glm::inverse(view_proj));
-  u.eye = glm::vec4(glm::vec3(pose.eye), static_cast<float>(time));
+  u.eye = glm::vec4(glm::vec3(eye), static_cast<float>(time));
   u.sun = glm::vec4(glm::vec3(kSun), 0.0f);
-  u.ground = glm::vec4(static_cast<float>(scene.ground_z()), static_cast<float>(kGroundExtent),
-                       static_cast<float>(scene.centre().x), static_cast<float>(scene.centre().y));
+  u.ground =
+      glm::vec4(static_cast<float>(scene.ground_z() - origin.z), static_cast<float>(kGroundExtent),
+                static_cast<float>(centre.x), static_cast<float>(centre.y));
   return u;
 }
 

@@ -39,7 +39,8 @@ CameraPose orbit_pose(const Scene& scene, const OrbitCamera& orbit);
 glm::dmat4 view_projection(const CameraPose& pose, double aspect);
 
 // The uniforms of one frame: the camera, the sun, the ground.
+// The frame's uniforms for a mesh whose positions are relative to `origin` (TrackMesh::origin).
 layout::FrameUniforms frame_uniforms(const Scene& scene, const CameraPose& pose, double aspect,
-                                     double time);
+                                     double time, const Vec3& origin);
 
 }  // namespace vks::coaster

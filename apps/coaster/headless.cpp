@@ -135,7 +135,8 @@ int run_headless(const CoasterOptions& options, Scene& scene) {
     gpu::Context context(context_options(options, counter));
     require_graphics_queue(context);
     std::cout << "vulkan: " << context.selection() << "\n";
-    const gpu::ResidentCurve curve(context, scene.points());
+    const gpu::ResidentCurve curve(context, scene.points(),
+                                   {.origin = track_origin(scene.points())});
     TrackMesh mesh(context);
     mesh.build(curve, scene);
     std::cout << describe(mesh) << "\n";

@@ -160,7 +160,7 @@ void append(std::vector<DrawRange>& draws, std::uint32_t first, std::uint32_t co
 FrameRequest prepare_frame(const Scene& scene, const TrackMesh& mesh, const CameraPose& pose,
                            double aspect, double time) {
   FrameRequest request;
-  request.uniforms = frame_uniforms(scene, pose, aspect, time);
+  request.uniforms = frame_uniforms(scene, pose, aspect, time, mesh.origin());
   const auto planes = frustum_planes(view_projection(pose, aspect));
   std::vector<const TrackChunk*> visible;
   for (const TrackChunk& chunk : scene.chunks()) {

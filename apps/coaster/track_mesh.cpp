@@ -1,6 +1,7 @@
 #include "track_mesh.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "scene.hpp"
 #include "spirv/coaster_track_comp.h"
 #include "vkspline/core/error.hpp"
+#include "vkspline/core/local_origin.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/resident_curve.hpp"
 #include "vkspline/shaders/spline_layout.h"
@@ -77,6 +79,12 @@ void dispatch_passes(VkCommandBuffer commands, const gpu::ComputePipeline& pipel
 
 }  // namespace
 
+Vec3 track_origin(std::span<const Vec3> points) {
+  const Vec3 o = local_origin(points);
+  const double period = VKS_GROUND_PATTERN_PERIOD;
+  return Vec3(period * std::round(o.x / period), period * std::round(o.y / period), o.z);
+}
+
 TrackMesh::TrackMesh(gpu::Context& context)
     : context_(&context),
       pipeline_(context, kCoasterTrackComp, VKS_TRACK_BINDING_COUNT, sizeof(layout::TrackPush)),
@@ -88,6 +96,7 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   }
   const CurveSpec& spec = scene.spec();
   const SampleRanges& r = scene.ranges();
+  origin_ = curve.origin();
   const MeshSize size = mesh_size(r, *context_);
 
   const auto& table = scene.samples();
@@ -110,7 +119,7 @@ void TrackMesh::build(const gpu::ResidentCurve& curve, const Scene& scene) {
   gpu::write_curve_constants(push, gpu::curve_constants(spec, curve.point_count()));
   const bool natural = spec.basis == BasisType::Natural;
   push.ring_count = r.ring_count;
-  push.ground_z = static_cast<float>(scene.ground_z());
+  push.ground_z = static_cast<float>(scene.ground_z() - origin_.z);
 
   tie_index_base_ = static_cast<std::uint32_t>(size.ring_quads) * VKS_TUBE_RING_INDICES;
   support_index_base_ = tie_index_base_ + r.tie_count * VKS_TIE_INDICES;

@@ -5,10 +5,12 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <span>
 
 #include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
 #include "vkspline/core/spline.hpp"
+#include "vkspline/core/vec.hpp"
 #include "vkspline/gpu/buffer.hpp"
 
 namespace vks::gpu {
@@ -19,6 +21,11 @@ class ResidentCurve;
 namespace vks::coaster {
 
 class Scene;
+
+// The origin the coaster holds a track's points relative to: vks::local_origin, its x and y
+// rounded to a multiple of the ground pattern's period (VKS_GROUND_PATTERN_PERIOD), so that
+// the ground, drawn relative to it too, looks the same wherever the track is.
+Vec3 track_origin(std::span<const Vec3> points);
 
 class TrackMesh {
  public:
@@ -40,6 +47,8 @@ class TrackMesh {
   std::uint32_t support_index_base() const { return support_index_base_; }
   // Bytes the last build uploaded (the sample table), for the "nothing per frame" account.
   std::uint64_t uploaded_bytes() const { return uploaded_bytes_; }
+  // The resident curve's origin: the mesh's positions are relative to it (frame_uniforms).
+  const Vec3& origin() const { return origin_; }
 
  private:
   gpu::Context* context_;
@@ -53,6 +62,7 @@ class TrackMesh {
   std::uint32_t tie_index_base_ = 0;
   std::uint32_t support_index_base_ = 0;
   std::uint64_t uploaded_bytes_ = 0;
+  Vec3 origin_{0.0};
 };
 
 }  // namespace vks::coaster

@@ -204,7 +204,7 @@ void run_on_device(const CoasterOptions& options, Scene& scene, GlfwWindow& wind
   gpu::Context context(device_options);
   std::cout << "vulkan: " << context.selection() << "\n";
   Swapchain swapchain(context, window, options.vsync);
-  const gpu::ResidentCurve curve(context, scene.points());
+  const gpu::ResidentCurve curve(context, scene.points(), {.origin = track_origin(scene.points())});
   TrackMesh mesh(context);
   mesh.build(curve, scene);
   std::cout << describe(mesh) << "\n";

@@ -12,6 +12,7 @@ add_library(vkspline_core STATIC
   fast_eval.cpp
   json_lines.cpp
   lagrange.cpp
+  local_origin.cpp
   nurbs.cpp
   rational_subdivision.cpp
   reference.cpp

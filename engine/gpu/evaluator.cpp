@@ -121,6 +121,7 @@ Evaluator::Plan Evaluator::plan(const CurveSource& source,
   p.grid.segments = source.segment_count();
   p.grid.samples_per_segment = samples_per_segment;
   p.grid.closed = source.closed();
+  p.grid.origin = source.origin();
   p.runs_per_segment = (samples_per_segment + run_ - 1) / run_;
   p.total_runs = p.grid.segments * p.runs_per_segment;
   const std::uint64_t max_groups = context_->limits().maxComputeWorkGroupCount[0];

@@ -60,8 +60,10 @@ VkBuffer NaturalSolver::prepare(VkCommandBuffer commands, const ResidentCurve& c
   if (bytes > context_->limits().maxStorageBufferRange) {
     throw_limit("a natural curve of " + std::to_string(n) + " points needs a " +
                 std::to_string(bytes) +
-                "-byte tangent buffer, more than this "
-                "device's maxStorageBufferRange");
+                "-byte tangent buffer, more than this device's maxStorageBufferRange of " +
+                std::to_string(context_->limits().maxStorageBufferRange) +
+                ": a natural spline is global and cannot be split; evaluate it on the CPU, "
+                "or choose a basis with local support (catmull-rom, bspline)");
   }
   if (cache.source.size() != bytes) {
     cache.source =

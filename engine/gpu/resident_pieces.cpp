@@ -29,7 +29,8 @@ void check_fits(const Context& context, VkDeviceSize bytes, const std::string& w
   if (bytes > context.limits().maxStorageBufferRange) {
     throw_limit(what + " need " + std::to_string(bytes) +
                 " bytes, more than this device's maxStorageBufferRange of " +
-                std::to_string(context.limits().maxStorageBufferRange));
+                std::to_string(context.limits().maxStorageBufferRange) +
+                ": split the curve into several, or evaluate it on the CPU");
   }
 }
 
@@ -68,7 +69,8 @@ Buffer make_pieces_buffer(Context& context, std::size_t pieces, int degree) {
 
 }  // namespace
 
-ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, bool closed) {
+ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, bool closed,
+                                     std::optional<Vec3> origin) {
   ResidentPieces out;
   out.context_ = &context;
   out.degree_ = curve.degree();
@@ -76,10 +78,17 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
   out.rational_ = curve.rational();
   const int p = curve.degree();
 
+  out.origin_ = origin ? *origin : local_origin(curve.points());
+  const Vec3 o = out.origin_;
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z)) {
+    throw SplineError("the local origin of resident pieces must be finite");
+  }
   const std::span<const Vec4> homogeneous = curve.homogeneous();
   std::vector<glm::vec4> points(homogeneous.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i] = glm::vec4(homogeneous[i]);
+    // w (P - o) = w P - w o: with o = 0 exactly the curve's own homogeneous point.
+    const Vec4& h = homogeneous[i];
+    points[i] = glm::vec4(Vec4(Vec3(h) - h.w * o, h.w));
     const glm::vec4& q = points[i];
     if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !std::isfinite(q.w) ||
         !(q.w > 0.0f)) {
@@ -137,9 +146,16 @@ ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double a
   }
   const std::size_t n = points.point_count();
   if (auto error = point_count_error(BasisType::CatmullRom, n, closed)) throw SplineError(*error);
+  if (points.roles() != PointRoles::Positions && points.origin() != Vec3(0.0)) {
+    throw SplineError(
+        "Catmull-Rom pieces need every entry a position, but these points are held as Hermite "
+        "pairs relative to a local origin: upload them with ResidentOptions::roles = "
+        "PointRoles::Positions");
+  }
   Context& context = points.context();
   ResidentPieces out;
   out.context_ = &context;
+  out.origin_ = points.origin();
   out.degree_ = 3;
   out.closed_ = closed;
   out.piece_count_ = closed ? n : n - 3;

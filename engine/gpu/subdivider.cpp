@@ -139,6 +139,7 @@ GpuSubdivisionSummary Subdivider::subdivide(const CurveSource& source,
                 c * chunk_vertices_);
       });
   gather.keep();
+  counted.summary.origin = source.origin();
   return counted.summary;
 }
 
@@ -169,6 +170,7 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
   ResidentPolyline out;
   out.context_ = context_;
   out.capacity_ = capacity;
+  out.origin_ = source.origin();
   out.vertices_ = Buffer(*context_, padded_vertices(capacity) * sizeof(GpuVertex),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
@@ -177,7 +179,10 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
   Submitter submitter(*context_, false);
   if (!plan.bounded) {
     Counted counted = count(*context_, plan, *pipelines_, gather, submitter, capacity);
-    if (summary != nullptr) *summary = counted.summary;
+    if (summary != nullptr) {
+      *summary = counted.summary;
+      summary->origin = source.origin();
+    }
     submitter.submit([&](VkCommandBuffer cb) {
       record_emit(cb, *counted.run, out.vertices_.get(), 0, capacity);
       make_visible_to_draws(cb, context_->queue_draws());
@@ -198,7 +203,8 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
       // Reported, not thrown: the draw is already truncated to the capacity.
       *summary = {.vertex_count = header.total,
                   .segments = plan.segments,
-                  .segments_behind_camera = header.segments_behind_camera};
+                  .segments_behind_camera = header.segments_behind_camera,
+                  .origin = source.origin()};
     }
     out.header_ = run.take_header();
   }
@@ -210,16 +216,21 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
 
 struct RecordedPolyline::State {
   State(Context& context, const SubdivisionPlan& p, SubdivisionPipelines& pipelines,
-        std::uint64_t capacity)
-      : plan(p), run(context, plan, pipelines, capacity, true) {}
+        std::uint64_t capacity, const Vec3& curve_origin)
+      : plan(p), run(context, plan, pipelines, capacity, true), origin(curve_origin) {}
   SubdivisionPlan plan;  // before the run, which points at it
   BoundedRun run;
+  Vec3 origin;
 };
 
 RecordedPolyline::RecordedPolyline() = default;
 RecordedPolyline::~RecordedPolyline() = default;
 RecordedPolyline::RecordedPolyline(RecordedPolyline&&) noexcept = default;
 RecordedPolyline& RecordedPolyline::operator=(RecordedPolyline&&) noexcept = default;
+
+Vec3 RecordedPolyline::origin() const {
+  return state_ ? state_->origin : Vec3(0.0);
+}
 
 VkBuffer RecordedPolyline::indirect_buffer() const {
   return state_ ? state_->run.header().get() : VK_NULL_HANDLE;
@@ -250,8 +261,8 @@ RecordedPolyline Subdivider::record(VkCommandBuffer commands, const CurveSource&
   }
   check_capacity(*context_, target.capacity);
   RecordedPolyline out;
-  out.state_ =
-      std::make_unique<RecordedPolyline::State>(*context_, plan, *pipelines_, target.capacity);
+  out.state_ = std::make_unique<RecordedPolyline::State>(*context_, plan, *pipelines_,
+                                                         target.capacity, source.origin());
   before_writing_target(commands, context_->queue_draws());
   // The solve (a Natural curve) is recorded, not run: its cache is not kept (~GatherSource).
   GatherSource gather(source, pipelines_->natural());

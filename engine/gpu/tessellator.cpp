@@ -23,6 +23,7 @@
 #include "gpu/tessellation/plan.hpp"
 #include "vkspline/core/basis.hpp"
 #include "vkspline/core/error.hpp"
+#include "vkspline/core/local_origin.hpp"
 #include "vkspline/gpu/buffer.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/error.hpp"
@@ -566,8 +567,9 @@ namespace {
 
 // `raw`'s records as Capture's vertices, with what every capture reports of its draws.
 template <typename Capture, typename Raw>
-Capture typed_capture(Raw& raw, bool closed) {
+Capture typed_capture(Raw& raw, bool closed, const Vec3& origin) {
   Capture out;
+  out.origin = origin;
   out.vertices.resize(raw.records.size() / sizeof(out.vertices[0]));
   std::memcpy(out.vertices.data(), raw.records.data(), raw.records.size());
   out.counts = std::move(raw.counts);
@@ -592,7 +594,7 @@ CurveCapture Tessellator::capture_curve(const CurveSource& source,
   Prepared prepared(*context_, p, source, pipelines_->natural, true);
   Captured raw = capture(prepared, p, sizeof(TessVertex));
   prepared.gather.keep();
-  CurveCapture out = typed_capture<CurveCapture>(raw, p.closed);
+  CurveCapture out = typed_capture<CurveCapture>(raw, p.closed, source.origin());
   out.first = std::move(raw.first_slot);
   return out;
 }
@@ -603,7 +605,7 @@ TubeCapture Tessellator::capture_tube(const CurveSource& source, const Subdivisi
   Prepared prepared(*context_, p, source, pipelines_->natural, true);
   Captured raw = capture(prepared, p, sizeof(TubeVertex));
   prepared.gather.keep();
-  TubeCapture out = typed_capture<TubeCapture>(raw, p.closed);
+  TubeCapture out = typed_capture<TubeCapture>(raw, p.closed, source.origin());
   out.ring = p.ring;
   for (std::uint64_t slot : raw.first_slot) out.first.push_back(slot * p.ring);
   out.profile = p.profile;
@@ -686,7 +688,12 @@ RenderedFrame Tessellator::render(const CurveSource& source, const SubdivisionOp
     throw_bad_input("the render target must be 1..8192 pixels on each side");
   }
   TessPlan p = plan(source, options, tube);
-  p.params.view_projection = glm::mat4(view.view_projection);
+  // The positions are relative to the source's origin: the camera is composed with it in
+  // double and rounded once (at the origin: the caller's matrix, untouched).
+  const Vec3& origin = source.origin();
+  p.params.view_projection =
+      glm::mat4(origin == Vec3(0.0) ? view.view_projection
+                                    : relative_to_origin(view.view_projection, origin));
   p.params.color = glm::vec4(view.color);
   Context& context = *context_;
   Prepared prepared(context, p, source, pipelines_->natural, false);

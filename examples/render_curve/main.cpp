@@ -406,7 +406,8 @@ int main(int argc, char** argv) try {
     pass_begin.pClearValues = &clear;
     vkCmdBeginRenderPass(cb, &pass_begin, VK_SUBPASS_CONTENTS_INLINE);
     vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    const glm::mat4 matrix(view_projection);
+    // The vertices are relative to the curve's origin: fold it into the matrix in double.
+    const glm::mat4 matrix(vks::relative_to_origin(view_projection, polyline.origin()));
     vkCmdPushConstants(cb, layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(matrix), &matrix);
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cb, 0, 1, &vertices.buffer, &offset);

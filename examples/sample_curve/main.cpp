@@ -22,14 +22,17 @@ int main(int argc, char** argv) try {
   for (std::size_t c = 0; c < track.curves.size(); ++c) {
     const auto* cubic = track.curves[c].as<vks::UniformCubic>();  // NURBS: gpu::ResidentPieces
     if (cubic == nullptr) continue;
-    const vks::gpu::ResidentCurve points(context, track.curves[c].points);  // uploaded once
+    // Uploaded once, relative to the curve's own origin (0 near the world origin).
+    const vks::gpu::ResidentCurve points(context, track.curves[c].points,
+                                         {.roles = vks::point_roles(cubic->spec.basis)});
     const vks::gpu::CurveSource source(points, cubic->spec);
     const vks::gpu::SampleGrid grid{source.segment_count(), n, cubic->spec.closed};
     evaluator.sample(source, n, [&](auto rows, std::uint64_t row) {
       for (const vks::gpu::GpuSample& s : rows) {
         std::printf("%zu,%llu", c, static_cast<unsigned long long>(grid.segment_of(row)));
         field(grid.u_of(row++));
-        for (float v : s.position) field(v);
+        const vks::Vec3 p = vks::gpu::world_position(s, source.origin());  // in double
+        for (int i = 0; i < 3; ++i) field(p[i]);
         for (float v : s.derivative) field(v);
         std::putchar('\n');
       }

@@ -9,6 +9,7 @@
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/fast_eval.hpp"
 #include "vkspline/core/lagrange.hpp"
+#include "vkspline/core/local_origin.hpp"
 #include "vkspline/core/nurbs.hpp"
 #include "vkspline/core/rational_subdivision.hpp"
 #include "vkspline/core/reference.hpp"

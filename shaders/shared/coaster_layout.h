@@ -42,6 +42,10 @@ using namespace vks::glsl;  // uint, uvec4, vec4, mat4 as GLSL names them
 #define VKS_SUPPORT_RADIUS 0.16
 #define VKS_SUPPORT_SIDES 12
 #define VKS_SUPPORT_SPACING 7.5
+// The ground's pattern repeats every this many metres (its survey lines; the checker's two
+// 5 m tiles divide it): the track's local origin is a multiple of it, so the pattern stays
+// where it is in the world whatever the origin.
+#define VKS_GROUND_PATTERN_PERIOD 50.0
 // The rider's eye above the rails' centre line, along N.
 #define VKS_EYE_HEIGHT 1.15
 

@@ -37,7 +37,9 @@ foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_on
              gpu_failure_midway_leaves_the_previous_file
              tess_backend_gives_the_compute_vertices
              gpu_backend_samples_nurbs_and_parameterized_catmull_rom
-             gpu_tessellates_nurbs_and_parameterized_catmull_rom)
+             gpu_tessellates_nurbs_and_parameterized_catmull_rom
+             gpu_keeps_its_precision_far_from_the_origin
+             gpu_splits_curves_longer_than_a_buffer)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

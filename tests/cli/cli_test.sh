@@ -228,6 +228,82 @@ case $test_name in
              END { printf "gpu: worst | |p| - 1 | = %.3g\n", w; exit !(w < 5e-7) }' "$work/g.csv" ||
       fail "GPU nurbs circle samples leave the circle"
     ;;
+  gpu_splits_curves_longer_than_a_buffer)
+    # A curve with more points than one storage buffer holds is made resident in windows of
+    # segments (forced small here): the same rows and vertices, byte for byte, as one buffer.
+    need_device
+    track=$source_dir/tracks/showcase.json
+    checked=0
+    for basis in catmull-rom bspline bezier hermite; do
+      for closed in --open --closed; do
+        "$vkspline" sample "$track" --basis $basis $closed -n 3 --out "$work/c.csv" \
+          2>/dev/null || continue  # a count this basis does not take
+        "$vkspline" sample "$track" --basis $basis $closed -n 3 --backend gpu --validation \
+          --out "$work/one.csv" 2>"$work/err" || fail "gpu $basis $closed: $(cat "$work/err")"
+        VKSPLINE_TEST_MAX_RESIDENT_POINTS=11 "$vkspline" sample "$track" --basis $basis \
+          $closed -n 3 --backend gpu --validation --out "$work/split.csv" 2>"$work/err" ||
+          fail "split gpu $basis $closed: $(cat "$work/err")"
+        cmp -s "$work/one.csv" "$work/split.csv" || fail "sample $basis $closed: split rows differ"
+        for backend in gpu tess; do
+          for mode in "--max-length 0.7" "--tolerance 0.01"; do
+            # shellcheck disable=SC2086
+            "$vkspline" tessellate "$track" --basis $basis $closed $mode --backend $backend \
+              --out "$work/one.csv" 2>"$work/err" || fail "$backend $basis $mode: $(cat "$work/err")"
+            # shellcheck disable=SC2086
+            VKSPLINE_TEST_MAX_RESIDENT_POINTS=11 "$vkspline" tessellate "$track" --basis $basis \
+              $closed $mode --backend $backend --validation --out "$work/split.csv" \
+              2>"$work/err" || fail "split $backend $basis $mode: $(cat "$work/err")"
+            cmp -s "$work/one.csv" "$work/split.csv" ||
+              fail "tessellate $backend $basis $closed $mode: split vertices differ"
+          done
+        done
+        checked=$((checked + 1))
+      done
+    done
+    echo "split: $checked curves give the same rows and vertices in windows of 11 points"
+    ((checked >= 5)) || fail "only $checked readings of the showcase checked"
+    ;;
+  gpu_keeps_its_precision_far_from_the_origin)
+    # Tracks moved by (1e6, 2e6, 0), as georeferenced coordinates are: the GPU works relative
+    # to each curve's origin and the CLI adds it back in double, so the rows stay within the
+    # bound of the curve's own size (rows_check), and within 1e-6 of its size of the CPU's
+    # (float32 at the world coordinates: 1/16 at 1e6, 0.31 off on goodRide).
+    need_device
+    for name in showcase hermite_wave nurbs_circle centripetal_zigzag; do
+      python3 - "$source_dir/tracks/$name.json" "$work/far_$name.json" <<'PY' || fail "moving $name"
+import json, sys
+track = json.load(open(sys.argv[1]))
+for curve in track["curves"]:
+    hermite = curve.get("basis") == "hermite"  # p0, t0, p1, t1, ...: tangents stay
+    for i, p in enumerate(curve["points"]):
+        if not (hermite and i % 2):
+            p[0] += 1e6
+            p[1] += 2e6
+json.dump(track, open(sys.argv[2], "w"))
+PY
+      track=$work/far_$name.json
+      "$vkspline" sample "$track" -n 9 --out "$work/c.csv" 2>/dev/null || fail "cpu $name"
+      "$vkspline" sample "$track" -n 9 --backend gpu --validation --out "$work/g.csv" \
+        2>"$work/err" || fail "gpu $name: $(cat "$work/err")"
+      same_samples "far $name" "$track" -n 9
+      python3 - "$work/c.csv" "$work/g.csv" <<'PY' || fail "far $name: GPU rows far from the CPU's"
+import csv, sys
+cpu = [[float(v) for v in r[3:6]] for r in list(csv.reader(open(sys.argv[1])))[1:]]
+gpu = [[float(v) for v in r[3:6]] for r in list(csv.reader(open(sys.argv[2])))[1:]]
+size = max(max(p[i] for p in cpu) - min(p[i] for p in cpu) for i in range(3))
+worst = max(abs(a - b) for p, q in zip(cpu, gpu) for a, b in zip(p, q))
+print("far: worst |gpu - cpu| = %.3g (%.3g of the size %.3g)" % (worst, worst / size, size))
+sys.exit(0 if len(cpu) == len(gpu) and worst <= 1e-6 * size else 1)
+PY
+      if [[ $name != hermite_wave ]]; then
+        "$vkspline" tessellate "$track" --max-length 0.2 --out "$work/c.csv" 2>/dev/null ||
+          fail "cpu tessellate $name"
+        "$vkspline" tessellate "$track" --max-length 0.2 --backend gpu --validation \
+          --out "$work/g.csv" 2>"$work/err" || fail "gpu tessellate $name: $(cat "$work/err")"
+        same_vertices "far $name --max-length 0.2" "$track" --max-length 0.2
+      fi
+    done
+    ;;
   gpu_tessellates_nurbs_and_parameterized_catmull_rom)
     # The GPU subdivider on pieces: the CPU reference's vertex count, rows, u and positions
     # (within the pieces' derived bound); the tessellation-shader backend refuses such

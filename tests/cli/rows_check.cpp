@@ -40,8 +40,10 @@
 #include <vector>
 
 #include "error_bound.hpp"
+#include "local_frame.hpp"
 #include "pieces_bound.hpp"
 #include "track_selection.hpp"
+#include "vkspline/core/local_origin.hpp"
 
 namespace {
 
@@ -78,26 +80,37 @@ std::vector<Row> read_csv(const std::string& path) {
   return rows;
 }
 
-// A curve of the track with the bound of its GPU evaluation.
+// A curve of the track with the bound of its GPU evaluation, which works relative to the
+// curve's local origin (vks::local_origin, as gpu::ResidentCurve and ResidentPieces choose
+// it): a uniform cubic's bound in world coordinates (error_bound.hpp section 7), the pieces'
+// in the local frame (`origin` is subtracted from both rows before they are compared).
 struct BoundedCurve {
   const ReferenceCurve* curve;
   std::optional<ErrorBound> uniform;
   std::optional<PiecesBound> pieces;
+  Vec3 origin{0.0};
 };
 
 std::vector<BoundedCurve> bounded(const std::vector<ReferenceCurve>& curves) {
+  using vks::gpu_test::local_nurbs;
+  using vks::gpu_test::local_points;
   std::vector<BoundedCurve> out;
   for (const ReferenceCurve& c : curves) {
     BoundedCurve b{&c, std::nullopt, std::nullopt};
     switch (c.kind) {
       case ReferenceCurve::Kind::Uniform:
-        b.uniform.emplace(*c.spline);
+        b.origin = vks::local_origin(c.spline->points(), vks::point_roles(c.spline->spec().basis));
+        b.uniform.emplace(*c.spline, b.origin);
         break;
       case ReferenceCurve::Kind::Nurbs:
-        b.pieces = PiecesBound::nurbs(*c.nurbs);
+        b.origin = vks::local_origin(c.nurbs->points());
+        b.pieces = PiecesBound::nurbs(local_nurbs(*c.nurbs, b.origin));
         break;
       case ReferenceCurve::Kind::CatmullRomAlpha:
-        b.pieces = PiecesBound::catmull_rom(c.control_points, c.alpha, c.closed);
+        b.origin = vks::local_origin(c.control_points);
+        b.pieces = PiecesBound::catmull_rom(
+            local_points(c.control_points, vks::PointRoles::Positions, b.origin), c.alpha,
+            c.closed);
         break;
     }
     out.push_back(std::move(b));
@@ -202,18 +215,20 @@ int check_samples(const std::vector<Row>& cpu, const std::vector<Row>& gpu, cons
     }
     const BoundedCurve& b = curves[c.curve];
     Vec3 position_bound, derivative_bound;
+    Vec3 shift(0.0);  // the pieces are compared in their local frame
     if (b.uniform) {
       const vks::gpu_test::SampleBound s = b.uniform->at(c.segment, c.u);
       position_bound = s.position;
       derivative_bound = s.derivative;
     } else {
+      shift = b.origin;
       const auto j = static_cast<std::uint32_t>(std::lround(c.u * a.per_segment));
       const PiecesBound::Sample s =
           b.pieces->at(c.segment, j, static_cast<std::uint32_t>(a.per_segment));
       position_bound = s.position_bound;
       derivative_bound = s.derivative_bound;
     }
-    worst.add(units(vec_at(g, 0), vec_at(c, 0), position_bound), r, "position");
+    worst.add(units(vec_at(g, 0) - shift, vec_at(c, 0) - shift, position_bound), r, "position");
     worst.add(units(vec_at(g, 3), vec_at(c, 3), derivative_bound), r, "derivative");
   }
   return worst.report(gpu.size());
@@ -242,7 +257,7 @@ int check_vertices(const std::vector<Row>& cpu, const std::vector<Row>& gpu, con
       bound = b.uniform->at(c.segment, u).position;
     } else {
       const PiecesBound::Sample s = b.pieces->at_parameter(c.segment, u_float);
-      want = s.position;
+      want = s.position + b.origin;  // the local reference, moved back (in double)
       bound = s.position_bound;
     }
     worst.add(units(vec_at(g, 0), want, bound), r, "position");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -98,7 +100,7 @@ struct Rig {
 
   Rig(vks::gpu::Context& context, const SceneOptions& options, VkExtent2D extent = kExtent)
       : scene(options),
-        curve(context, scene.points()),
+        curve(context, scene.points(), {.origin = track_origin(scene.points())}),
         mesh(context),
         target(context, extent),
         renderer(context, target.render_pass(), 1) {
@@ -207,12 +209,13 @@ struct CpuFrame {
   Vec3 p, t, n, b;
   double position_error = 0.0;
   double dir = 0.0;
+  double local = 0.0;  // |p - origin|: the magnitude the GPU's float sums act on
 };
 
 constexpr double kUnit = 0x1p-24;
 
 CpuFrame cpu_frame(const Scene& scene, const vks::gpu_test::ErrorBound& bound,
-                   const layout::TrackSample& sample) {
+                   const layout::TrackSample& sample, const Vec3& origin) {
   CpuFrame f;
   const vks::CurvePoint c = scene.path().at(sample.segment + static_cast<double>(sample.u));
   const vks::gpu_test::SampleBound e = bound.at(sample.segment, sample.u);
@@ -223,6 +226,7 @@ CpuFrame cpu_frame(const Scene& scene, const vks::gpu_test::ErrorBound& bound,
   f.n = glm::normalize(m);
   f.b = glm::cross(f.t, f.n);
   f.position_error = glm::length(e.position);
+  f.local = glm::length(f.p - origin);
   const double dt = 2.0 * glm::length(e.derivative) / glm::length(c.d1) + 16.0 * kUnit;
   const double dn = 2.0 * (2.0 * dt + 6.0 * kUnit) / glm::length(m) + 16.0 * kUnit;
   f.dir = dt + dn + 4.0 * kUnit;
@@ -232,8 +236,7 @@ CpuFrame cpu_frame(const Scene& scene, const vks::gpu_test::ErrorBound& bound,
 // The bound on a GPU vertex at offset o (in the frame, |o| its length) from the sample's point:
 // the point's error, the frame's turned by |o|, and the final sums' roundings.
 double vertex_bound(const CpuFrame& f, double offset) {
-  return f.position_error + offset * f.dir +
-         8.0 * kUnit * std::sqrt(3.0) * (glm::length(f.p) + offset);
+  return f.position_error + offset * f.dir + 8.0 * kUnit * std::sqrt(3.0) * (f.local + offset);
 }
 
 // cos and sin on a Vulkan device: absolute error 2^-11 (the specification's precision table),
@@ -342,15 +345,20 @@ TEST_F(CoasterTest, frames_upload_nothing_but_uniforms_after_loading) {
   EXPECT_EQ(rig.renderer.uniform_bytes() - uniforms, 5 * sizeof(layout::FrameUniforms));
 }
 
-TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
-  // Every vertex of every ring of the two rails and the spine where the design puts it: at
-  // its tube's radius from the tube's centre (the rails kHalfGauge either side, the spine
-  // kSpineDrop below), at angle 2 pi j / kRingSides from the binormal, on the CPU's curve and
-  // frame, within the GPU's float32 bound; its normal the ring's direction.
-  Rig rig(context(), showcase(), VkExtent2D{64, 36});
-  const std::vector<layout::TrackVertex> vertices = read_vertices(context(), rig.mesh);
+namespace {
+
+// Every vertex of every ring of the two rails and the spine where the design puts it: at its
+// tube's radius from the tube's centre (the rails kHalfGauge either side, the spine kSpineDrop
+// below), at angle 2 pi j / kRingSides from the binormal, on the CPU's curve and frame, within
+// the GPU's float32 bound; its normal the ring's direction. The mesh is relative to its
+// origin (TrackMesh::origin), added back here in double.
+void check_rails(vks::gpu::Context& context, const SceneOptions& options, const std::string& name) {
+  Rig rig(context, options, VkExtent2D{64, 36});
+  const Vec3 origin = rig.mesh.origin();
+  EXPECT_EQ(origin, rig.curve.origin());
+  const std::vector<layout::TrackVertex> vertices = read_vertices(context, rig.mesh);
   const vks::Spline spline(rig.scene.points(), rig.scene.spec());
-  const vks::gpu_test::ErrorBound bound(spline);
+  const vks::gpu_test::ErrorBound bound(spline, origin);
   const auto& samples = rig.scene.samples();
   const SampleRanges& r = rig.scene.ranges();
   ASSERT_EQ(VKS_RING_SIDES, kRingSides);
@@ -364,7 +372,7 @@ TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
   double worst = 0.0, worst_metres = 0.0;
   std::size_t wrong = 0;
   for (std::uint32_t i = 0; i < r.ring_count; ++i) {
-    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.ring_first + i]);
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.ring_first + i], origin);
     for (int tube = 0; tube < 3; ++tube) {
       const auto& shape = tubes[tube];
       const Vec3 centre = f.p + shape.side * f.b - shape.drop * f.n;
@@ -375,7 +383,7 @@ TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
         const Vec3 dir = std::cos(angle) * f.b + std::sin(angle) * f.n;
         const double allowed = vertex_bound(f, offset) + 2.0 * shape.radius * kTrigError;
         const double error =
-            glm::length(Vec3(glm::vec3(v.position)) - (centre + shape.radius * dir));
+            glm::length(origin + Vec3(glm::vec3(v.position)) - (centre + shape.radius * dir));
         const double normal_error = glm::length(Vec3(glm::vec3(v.normal)) - dir);
         worst = std::max(worst, error / allowed);
         worst_metres = std::max(worst_metres, error);
@@ -390,9 +398,59 @@ TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
       }
     }
   }
-  EXPECT_EQ(wrong, 0u);
-  std::cout << "[ rails    ] " << r.ring_count << " rings: worst vertex " << worst_metres
-            << " m from the design, " << worst << " of its float32 bound\n";
+  EXPECT_EQ(wrong, 0u) << name;
+  // Independently of the bound: the design within a millimetre (float32 at 1e6 is good to
+  // 6 cm, at 1e7 to 1 m).
+  EXPECT_LT(worst_metres, 1e-3) << name;
+  std::cout << "[ rails    ] " << name << ": " << r.ring_count << " rings: worst vertex "
+            << worst_metres << " m from the design, " << worst << " of its float32 bound\n";
+}
+
+// The showcase's points moved by `offset`, as a course file with the showcase's settings.
+SceneOptions moved_showcase(const Vec3& offset, const fs::path& folder) {
+  const vks::Track track = vks::load_track(kShowcase);
+  const vks::Curve& curve = track.curves.at(0);
+  fs::create_directories(folder);
+  const fs::path file = folder / "moved.sp";
+  std::FILE* out = std::fopen(file.c_str(), "w");
+  if (out == nullptr) throw std::runtime_error("cannot write " + file.string());
+  std::fprintf(out, "%zu\n", curve.points.size());
+  for (const Vec3& p : curve.points) {
+    std::fprintf(out, "%.17g %.17g %.17g\n", p.x + offset.x, p.y + offset.y, p.z + offset.z);
+  }
+  std::fclose(out);
+  SceneOptions options;
+  options.track = file;
+  const vks::CurveSpec spec = curve.uniform_spec();
+  options.basis = spec.basis;
+  options.tension = spec.tension;
+  options.closed = spec.closed;
+  options.scale = 1.0;
+  return options;
+}
+
+}  // namespace
+
+TEST_F(CoasterTest, gpu_built_rails_follow_the_cpu_curve_and_its_frame) {
+  check_rails(context(), showcase(), "showcase");
+}
+
+TEST_F(CoasterTest, gpu_built_rails_keep_their_precision_far_from_the_origin) {
+  // The same track moved by 1e6 and 1e7 (large-world or georeferenced coordinates): the GPU
+  // builds the mesh relative to the track's origin, so every vertex stays within the bound of
+  // the track's own extent, as at the origin. (Evaluated at the world coordinates in float32,
+  // a vertex near 1e6 would be off by up to 1/16 m.)
+  const fs::path folder = fs::path(::testing::TempDir()) / "vkspline_coaster_far";
+  for (const Vec3& offset : {Vec3(1e6, 2e6, 0.0), Vec3(-1e7, 1e7, 0.0)}) {
+    const SceneOptions options = moved_showcase(offset, folder);
+    Rig rig(context(), options, VkExtent2D{64, 36});
+    // The origin the coaster chose keeps the ground's pattern in place: a multiple of it.
+    EXPECT_EQ(std::fmod(rig.mesh.origin().x, VKS_GROUND_PATTERN_PERIOD), 0.0);
+    EXPECT_EQ(std::fmod(rig.mesh.origin().y, VKS_GROUND_PATTERN_PERIOD), 0.0);
+    EXPECT_LT(glm::length(rig.mesh.origin() - offset), 1e3);
+    check_rails(context(), options, "showcase moved by " + std::to_string(offset.x));
+  }
+  fs::remove_all(folder);
 }
 
 TEST_F(CoasterTest, gpu_built_ties_and_supports_have_the_designed_size_on_the_cpu_frame) {
@@ -403,9 +461,10 @@ TEST_F(CoasterTest, gpu_built_ties_and_supports_have_the_designed_size_on_the_cp
   // faces. Every support is a ring of kSupportRadius round the point kSpineDrop below the
   // rails' centre line, each rim vertex above its twin on the ground.
   Rig rig(context(), showcase(), VkExtent2D{64, 36});
+  const Vec3 origin = rig.mesh.origin();
   const std::vector<layout::TrackVertex> vertices = read_vertices(context(), rig.mesh);
   const vks::Spline spline(rig.scene.points(), rig.scene.spec());
-  const vks::gpu_test::ErrorBound bound(spline);
+  const vks::gpu_test::ErrorBound bound(spline, origin);
   const auto& samples = rig.scene.samples();
   const SampleRanges& r = rig.scene.ranges();
   ASSERT_GT(r.tie_count, 0u);
@@ -425,7 +484,7 @@ TEST_F(CoasterTest, gpu_built_ties_and_supports_have_the_designed_size_on_the_cp
                 {0.5 * (kTieDrop + kSpineDrop),
                  Vec3(kPostHalfWidth, kPostHalfDepth, 0.5 * (kSpineDrop - kTieDrop))}};
   for (std::uint32_t i = 0; i < r.tie_count; ++i) {
-    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.tie_first + i]);
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.tie_first + i], origin);
     for (int box = 0; box < 2; ++box) {
       const Vec3 centre = f.p - boxes[box].drop * f.n;
       const Vec3 h = boxes[box].half;
@@ -453,19 +512,19 @@ TEST_F(CoasterTest, gpu_built_ties_and_supports_have_the_designed_size_on_the_cp
     }
   }
   for (std::uint32_t i = 0; i < r.support_count; ++i) {
-    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.support_first + i]);
+    const CpuFrame f = cpu_frame(rig.scene, bound, samples[r.support_first + i], origin);
     const Vec3 top = f.p - kSpineDrop * f.n;
     const double allowed = vertex_bound(f, kSpineDrop + kSupportRadius) +
                            2.0 * kSupportRadius * kTrigError +
-                           kUnit * std::abs(rig.scene.ground_z());
+                           kUnit * std::abs(rig.scene.ground_z() - origin.z);
     for (int j = 0; j < kSupportSides; ++j) {
       const double angle = 2.0 * std::numbers::pi * j / kSupportSides;
       const Vec3 rim = top + kSupportRadius * Vec3(std::cos(angle), std::sin(angle), 0.0);
-      const Vec3 foot(rim.x, rim.y, rig.scene.ground_z());
+      const Vec3 foot(rim.x, rim.y, rig.scene.ground_z());  // world: add the origin below
       const auto& up = vertices[support_vertex + i * 2 * kSupportSides + 2 * j];
       const auto& down = vertices[support_vertex + i * 2 * kSupportSides + 2 * j + 1];
-      const double error = std::max(glm::length(Vec3(glm::vec3(up.position)) - rim),
-                                    glm::length(Vec3(glm::vec3(down.position)) - foot));
+      const double error = std::max(glm::length(origin + Vec3(glm::vec3(up.position)) - rim),
+                                    glm::length(origin + Vec3(glm::vec3(down.position)) - foot));
       worst = std::max(worst, error / allowed);
       check(error <= allowed && up.position.w == VKS_MATERIAL_SUPPORT,
             "support " + std::to_string(i) + " side " + std::to_string(j) + ": " +

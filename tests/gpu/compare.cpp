@@ -36,6 +36,7 @@ void Accuracy::merge(const Accuracy& other) {
   position_ulps = std::max(position_ulps, other.position_ulps);
   derivative_ulps = std::max(derivative_ulps, other.derivative_ulps);
   position_scale_ulps = std::max(position_scale_ulps, other.position_scale_ulps);
+  position_error = std::max(position_error, other.position_error);
   derivative_scale_ulps = std::max(derivative_scale_ulps, other.derivative_scale_ulps);
   samples += other.samples;
   if (violations == 0 && other.violations > 0) first_violation = other.first_violation;
@@ -57,8 +58,8 @@ Accuracy compare_with_reference(gpu::Context& context, gpu::Evaluator& evaluator
                                 std::uint32_t samples_per_segment, const std::string& label) {
   const Spline spline(std::vector<Vec3>(points.begin(), points.end()), spec);
   const ReferenceEvaluator reference(spline);
-  const ErrorBound bound(spline);
-  const gpu::ResidentCurve curve(context, points);
+  const gpu::ResidentCurve curve(context, points, {.roles = point_roles(spec.basis)});
+  const ErrorBound bound(spline, curve.origin());
 
   Accuracy accuracy;
   std::uint64_t expected_row = 0;
@@ -74,7 +75,8 @@ Accuracy compare_with_reference(gpu::Context& context, gpu::Evaluator& evaluator
           const double t = layout.u_of(row);
           const CurvePoint want = reference.at(k, t);
           const SampleBound limit = bound.at(k, t);
-          const Vec3 got_p(rows[i].position[0], rows[i].position[1], rows[i].position[2]);
+          // World coordinates: the row is relative to the curve's origin.
+          const Vec3 got_p = gpu::world_position(rows[i], curve.origin());
           const Vec3 got_d(rows[i].derivative[0], rows[i].derivative[1], rows[i].derivative[2]);
           const Vec3 err_p = glm::abs(got_p - want.position);
           const Vec3 err_d = glm::abs(got_d - want.d1);
@@ -90,6 +92,7 @@ Accuracy compare_with_reference(gpu::Context& context, gpu::Evaluator& evaluator
           const double max_err_p = std::max({err_p.x, err_p.y, err_p.z});
           const double max_err_d = std::max({err_d.x, err_d.y, err_d.z});
           accuracy.position_bound_units = std::max(accuracy.position_bound_units, units_p);
+          accuracy.position_error = std::max(accuracy.position_error, max_err_p);
           accuracy.derivative_bound_units = std::max(accuracy.derivative_bound_units, units_d);
           if (mag_p > 0.0)
             accuracy.position_ulps = std::max(accuracy.position_ulps, max_err_p / float_ulp(mag_p));
@@ -120,6 +123,7 @@ Accuracy compare_with_reference(gpu::Context& context, gpu::Evaluator& evaluator
       });
   EXPECT_EQ(expected_row, grid.row_count()) << label;
   EXPECT_EQ(grid.segments, spline.segment_count()) << label;
+  EXPECT_EQ(grid.origin, curve.origin()) << label;
   return accuracy;
 }
 

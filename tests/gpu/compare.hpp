@@ -22,6 +22,7 @@ struct Accuracy {
   // unlike ulps of the value, these stay meaningful where the value cancels to near zero.
   double position_scale_ulps = 0.0;
   double derivative_scale_ulps = 0.0;
+  double position_error = 0.0;  // the worst absolute error of a coordinate (world units)
   std::uint64_t samples = 0;
   std::uint64_t violations = 0;  // samples with a coordinate outside its bound
   std::string first_violation;

@@ -11,6 +11,7 @@ constexpr double gamma(int k) {
   return k * kUnit / (1.0 - k * kUnit);
 }
 constexpr double kReferenceSlack = 0x1p-40;
+constexpr double kWorldSlack = 0x1p-48;
 constexpr double kUnderflow = 0x1p-120;
 // What the windowed solve may cost against the full one, relative to the largest tangent:
 // the requirement "the window answer equals the full solve to float precision", stated here
@@ -106,11 +107,14 @@ std::vector<Vec3> natural_tangent_bound(std::span<const Vec3> p, std::span<const
   return bound;
 }
 
-ErrorBound::ErrorBound(const Spline& spline)
-    : spline_(&spline), basis_(basis_matrix(spline.spec().basis, spline.spec().tension)) {
+ErrorBound::ErrorBound(const Spline& spline, const Vec3& origin)
+    : spline_(&spline),
+      origin_(origin),
+      basis_(basis_matrix(spline.spec().basis, spline.spec().tension)) {
   if (spline.spec().basis == BasisType::Natural) {
-    tangent_bound_ =
-        natural_tangent_bound(spline.points(), spline.natural_tangents(), spline.spec().closed);
+    std::vector<Vec3> local(spline.points().begin(), spline.points().end());
+    for (Vec3& p : local) p -= origin;
+    tangent_bound_ = natural_tangent_bound(local, spline.natural_tangents(), spline.spec().closed);
     for (const Vec3& d : spline.natural_tangents()) {
       max_tangent_ = std::max({max_tangent_, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
     }
@@ -127,6 +131,9 @@ SampleBound ErrorBound::at(std::size_t segment, double t) const {
     e[3] = tangent_bound_[(segment + 1) % n] + reference;
   }
   const double powers[4] = {t * t * t, t * t, t, 1.0};
+  // Rows 2 and 3 of Hermite's and Natural's geometry are tangents: the origin leaves them.
+  const BasisType basis = spline_->spec().basis;
+  const bool tangent_rows = basis == BasisType::Hermite || basis == BasisType::Natural;
   SampleBound out;
   Vec3 scale_p(0.0), scale_d(0.0);
   for (int r = 0; r < 4; ++r) {
@@ -137,12 +144,13 @@ SampleBound ErrorBound::at(std::size_t segment, double t) const {
       if (i < 3) dw += (3 - i) * b * powers[i + 1];
       m += b;
     }
-    const Vec3 magnitude = glm::abs(g[r]) + e[r];
-    scale_p += w * glm::abs(g[r]);
-    scale_d += dw * glm::abs(g[r]);
-    out.position += gamma(18) * w * magnitude + w * e[r] + kReferenceSlack * m * glm::abs(g[r]);
-    out.derivative +=
-        gamma(15) * dw * magnitude + dw * e[r] + kReferenceSlack * 3.0 * m * glm::abs(g[r]);
+    const Vec3 local = glm::abs(g[r] - (tangent_rows && r >= 2 ? Vec3(0.0) : origin_));
+    const Vec3 magnitude = local + e[r];
+    const Vec3 reference = kReferenceSlack * m * local + kWorldSlack * m * glm::abs(g[r]);
+    scale_p += w * local;
+    scale_d += dw * local;
+    out.position += gamma(18) * w * magnitude + w * e[r] + reference;
+    out.derivative += gamma(15) * dw * magnitude + dw * e[r] + 3.0 * reference;
   }
   out.position_scale = std::max({scale_p.x, scale_p.y, scale_p.z});
   out.derivative_scale = std::max({scale_d.x, scale_d.y, scale_d.z});

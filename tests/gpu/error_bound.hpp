@@ -47,8 +47,16 @@
 //    T the truncation the test allows: 2^-40 max |x| (error_bound.cpp's
 //    kTruncationTolerance), a requirement fixed in the test, not the shader's own window.
 // 6. The double reference (de Casteljau on the exact Bezier form, Sherman-Morrison tangents)
-//    has its own error of order 2^-53; 2^-40 sum_r M_r |G_r| (M_r = sum_i |B_ir|) and
-//    2^-40 max|D| cover it, and 2^-120 covers the flushed float denormals.
+//    has its own error of order 2^-53; 2^-40 sum_r M_r |G_r - o_r| (M_r = sum_i |B_ir|) and
+//    2^-40 max|D| cover it, 2^-48 sum_r M_r |G_r| its rounding of world coordinates (and the
+//    double addition of the origin to the GPU's result), and 2^-120 the flushed float
+//    denormals.
+// 7. The local origin (core/local_origin.hpp). The GPU holds positions as G_r - o (computed
+//    in double: exact, or off by 2^-53 of the extent) and returns p - o; everything above
+//    holds with G_r replaced by G_r - o_r, where o_r = o for the rows that are positions and
+//    0 for the tangent rows (Hermite's and Natural's rows 2 and 3), and the Natural tangents'
+//    rhs from the local points. So the bound scales with the curve's extent, not with its
+//    distance from the world origin.
 #pragma once
 
 #include <cstddef>
@@ -74,11 +82,13 @@ std::vector<Vec3> natural_tangent_bound(std::span<const Vec3> points,
 
 class ErrorBound {
  public:
-  explicit ErrorBound(const Spline& spline);
+  // `origin`: the one the GPU evaluated relative to (gpu::ResidentCurve::origin()).
+  explicit ErrorBound(const Spline& spline, const Vec3& origin = Vec3(0.0));
   SampleBound at(std::size_t segment, double t) const;
 
  private:
   const Spline* spline_;
+  Vec3 origin_;
   glm::dmat4 basis_;
   std::vector<Vec3> tangent_bound_;  // Natural only
   double max_tangent_ = 0.0;

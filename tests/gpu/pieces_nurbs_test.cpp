@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "local_frame.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_check.hpp"
 #include "pieces_fixture.hpp"
@@ -33,7 +34,8 @@ TEST_F(PiecesTest, nurbs_pieces_and_samples_within_the_derived_bound) {
               make_case(degree, kind, weights, 12 + static_cast<std::size_t>(degree), seed++);
           const gpu::ResidentPieces resident =
               gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
-          const PiecesBound bound = PiecesBound::nurbs(c.curve);
+          // In the GPU's frame: the pieces are relative to the curve's origin.
+          const PiecesBound bound = PiecesBound::nurbs(local_nurbs(c.curve, resident.origin()));
           const PiecesReport w = check_pieces(evaluator(), resident, bound, 33, c.label);
           by_degree[degree].merge(w);
           by_weights[weights_name(weights)].merge(w);

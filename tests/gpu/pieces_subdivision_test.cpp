@@ -15,6 +15,7 @@
 
 #include "expect_error.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
+#include "local_frame.hpp"
 #include "mode_examples.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_bound.hpp"
@@ -66,7 +67,8 @@ TEST_F(PiecesTest, every_bounded_mode_of_the_table_runs_on_pieces_like_the_cpu) 
   gpu::Subdivider subdivider(context());
   const NurbsCase c = make_case(3, Knots::NonUniform, Weights::Mild, 12, 77);
   const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
-  const std::vector<BezierPiece> exact = bezier_pieces(c.curve);
+  // In the GPU's frame: the pieces are relative to the curve's origin.
+  const std::vector<BezierPiece> exact = bezier_pieces(local_nurbs(c.curve, resident.origin()));
   for (const gpu::ModeInfo& info : gpu::kSubdivisionModes) {
     const std::string name = vks::testing::mode_spelling(info.mode);
     const SubdivisionOptions options = vks::testing::example_options(info.mode, 10.0);
@@ -76,7 +78,8 @@ TEST_F(PiecesTest, every_bounded_mode_of_the_table_runs_on_pieces_like_the_cpu) 
       continue;
     }
     const Subdivision cpu = subdivide_pieces(exact, c.closed, options);
-    const std::vector<gpu::GpuVertex> vertices = gpu::subdivide_all(subdivider, resident, options);
+    const std::vector<gpu::GpuVertex> vertices =
+        gpu::subdivide_all(subdivider, resident, world_options(options, resident.origin()));
     std::vector<std::uint32_t> counts(exact.size(), 0);
     for (std::size_t v = 0; v + (c.closed ? 0 : 1) < vertices.size(); ++v) {
       ASSERT_LT(vertices[v].segment, counts.size()) << name;
@@ -107,12 +110,14 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             make_case(degree, kind, weights, 10 + static_cast<std::size_t>(degree), seed++);
         const gpu::ResidentPieces resident =
             gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
-        const std::vector<BezierPiece> exact = bezier_pieces(c.curve);
+        // Everything in the GPU's frame: relative to the curve's origin.
+        const NurbsCurve local = local_nurbs(c.curve, resident.origin());
+        const std::vector<BezierPiece> exact = bezier_pieces(local);
         const std::vector<glm::vec4> gpu_points = resident.read_pieces();
-        const PiecesBound bound = PiecesBound::nurbs(c.curve);
+        const PiecesBound bound = PiecesBound::nurbs(local);
         Vec3 center(0.0);
-        for (const Vec3& p : c.curve.points()) center += p;
-        center /= static_cast<double>(c.curve.point_count());
+        for (const Vec3& p : local.points()) center += p;
+        center /= static_cast<double>(local.point_count());
 
         for (SubdivisionMode mode : {SubdivisionMode::MaxLength, SubdivisionMode::Flatness,
                                      SubdivisionMode::ScreenFlatness}) {
@@ -146,8 +151,8 @@ TEST_F(PiecesTest, subdivision_matches_the_cpu_reference_and_keeps_its_guarantee
             continue;
           }
           gpu::GpuSubdivisionSummary summary;
-          const std::vector<gpu::GpuVertex> vertices =
-              gpu::subdivide_all(subdivider, resident, options, &summary);
+          const std::vector<gpu::GpuVertex> vertices = gpu::subdivide_all(
+              subdivider, resident, world_options(options, resident.origin()), &summary);
           ASSERT_EQ(vertices.size(), summary.vertex_count) << label;
           // Per-piece counts of the GPU output.
           std::vector<std::uint32_t> counts(exact.size(), 0);

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
+#include "local_frame.hpp"
 #include "subdivider_fixture.hpp"
 #include "subdivision_comparison.hpp"
 
@@ -44,10 +45,12 @@ TEST_F(SubdividerTest, degenerate_segments_give_correct_minimal_output) {
       const RunResult r = run_gpu(subdivider(), curve, spec, options);
       ASSERT_GE(r.vertices.size(), 2u) << shape.name;
       EXPECT_EQ(r.vertices.back().u, 1.0f) << shape.name;
+      // In the GPU's frame: relative to the curve's origin.
+      const Spline local = local_spline(spline, curve.origin());
       const SubdivisionReport rep =
           mode == SubdivisionMode::Recursive
-              ? compare_recursive(spline, options, r.vertices, r.summary, shape.name)
-              : compare_bounded(spline, options, r.vertices, shape.name);
+              ? compare_recursive(local, options, r.vertices, r.summary, shape.name)
+              : compare_bounded(local, options, r.vertices, shape.name);
       EXPECT_TRUE(rep.passed()) << rep.first_failure;
       if (extent == 0.0) {
         EXPECT_EQ(r.vertices.size(), 2u) << shape.name << ": a point is one line";

@@ -1,6 +1,7 @@
 #include "subdivider_fixture.hpp"
 
 #include "gpu/detail/subdivision_modes.hpp"
+#include "local_frame.hpp"
 #include "random_points.hpp"
 #include "subdivision_comparison.hpp"
 
@@ -23,9 +24,14 @@ Checked SubdividerTest::run_and_compare(const gpu::ResidentCurve& curve, const S
                                         const SubdivisionOptions& options,
                                         const std::string& label) {
   Checked out{.run = run_gpu(subdivider(), curve, spline.spec(), options)};
-  out.report = gpu::mode_info(options.mode).bounded
-                   ? compare_bounded(spline, options, out.run.vertices, label)
-                   : compare_recursive(spline, options, out.run.vertices, out.run.summary, label);
+  EXPECT_EQ(out.run.summary.origin, curve.origin()) << label;
+  // The comparisons rerun the GPU's float arithmetic: in its frame, relative to the origin.
+  const Spline local = local_spline(spline, curve.origin());
+  const SubdivisionOptions local_modes = local_options(options, curve.origin());
+  out.report =
+      gpu::mode_info(options.mode).bounded
+          ? compare_bounded(local, local_modes, out.run.vertices, label)
+          : compare_recursive(local, local_modes, out.run.vertices, out.run.summary, label);
   EXPECT_TRUE(out.report.passed()) << out.report.first_failure;
   return out;
 }
@@ -35,7 +41,7 @@ void SubdividerTest::for_each_sweep_curve(std::uint32_t seed, const SweepVisit& 
     for (double extent : {1e-3, 1.0, 1e5}) {
       const auto points = vks::testing::random_points(c.n, extent, seed);
       const Spline spline(points, {c.basis, 0.5, c.closed});
-      const gpu::ResidentCurve curve(context(), points);
+      const gpu::ResidentCurve curve(context(), points, {.roles = point_roles(c.basis)});
       visit(c, extent, spline, curve);
     }
   }

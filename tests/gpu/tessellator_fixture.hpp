@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gpu_fixture.hpp"
+#include "local_frame.hpp"
 #include "tess_capture_check.hpp"
 #include "vkspline/core/spline.hpp"
 #include "vkspline/core/subdivision.hpp"
@@ -44,10 +45,13 @@ class TessellatorTest : public GpuTest {
                                   const SubdivisionOptions& options, const std::string& label,
                                   gpu::Tessellator* with = nullptr) {
     const Spline spline(points, spec);
-    const gpu::ResidentCurve curve(context(), points);
+    const gpu::ResidentCurve curve(context(), points, {.roles = point_roles(spec.basis)});
     const gpu::CurveCapture capture =
         (with ? *with : tessellator()).capture_curve({curve, spec}, options);
-    const CaptureReport report = check_capture(spline, capture, options, label);
+    EXPECT_EQ(capture.origin, curve.origin()) << label;
+    // The check reruns the GPU's float arithmetic: in its frame, relative to the origin.
+    const CaptureReport report = check_capture(local_spline(spline, curve.origin()), capture,
+                                               local_options(options, curve.origin()), label);
     EXPECT_EQ(report.violations, 0u) << report.first_violation;
     EXPECT_EQ(capture.clamped_segments, 0u) << label;
     return report;

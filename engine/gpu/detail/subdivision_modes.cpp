@@ -4,6 +4,7 @@
 
 #include "gpu/detail/float_params.hpp"
 #include "vkspline/core/error.hpp"
+#include "vkspline/core/local_origin.hpp"
 
 namespace vks::gpu {
 
@@ -14,7 +15,7 @@ const ModeInfo& mode_info(SubdivisionMode mode) {
   throw_bad_input("unknown subdivision mode " + std::to_string(static_cast<int>(mode)));
 }
 
-ModeParams mode_params(const SubdivisionOptions& options) {
+ModeParams mode_params(const SubdivisionOptions& options, const Vec3& origin) {
   ModeParams p;
   p.code = mode_info(options.mode).code;
   switch (options.mode) {
@@ -32,10 +33,13 @@ ModeParams mode_params(const SubdivisionOptions& options) {
       p.min_w = finite_float32(s.min_w, "min_w");
       p.half_width = positive_float32(0.5 * s.viewport_width, "half the viewport width");
       p.half_height = positive_float32(0.5 * s.viewport_height, "half the viewport height");
+      // At the world origin exactly the caller's matrix (no arithmetic, the same floats).
+      const glm::dmat4 camera =
+          origin == Vec3(0.0) ? s.view_projection : relative_to_origin(s.view_projection, origin);
       for (int col = 0; col < 4; ++col) {
         for (int row = 0; row < 4; ++row) {
           p.view_projection[col][row] =
-              finite_float32(s.view_projection[col][row], "the view-projection matrix");
+              finite_float32(camera[col][row], "the view-projection matrix");
         }
       }
       break;

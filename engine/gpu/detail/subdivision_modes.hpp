@@ -8,6 +8,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "vkspline/core/subdivision.hpp"
+#include "vkspline/core/vec.hpp"
 #include "vkspline/shaders/spline_layout.h"
 
 namespace vks::gpu {
@@ -64,10 +65,12 @@ struct ModeParams {
   glm::mat4 view_projection{1.0f};  // ScreenFlatness: the camera
 };
 
-// Throws Error(BadInput) for an unknown mode or a value float32 cannot hold (a length or
-// tolerance that rounds to 0 or infinity, a non-finite camera). Call vks::validate first: it
-// refuses what the CPU reference refuses, with the same messages.
-ModeParams mode_params(const SubdivisionOptions& options);
+// `origin`: the source's (CurveSource::origin), which the passes' positions are relative to:
+// ScreenFlatness's camera becomes relative_to_origin(view_projection, origin), composed in
+// double and rounded once. Throws Error(BadInput) for an unknown mode or a value float32
+// cannot hold (a length or tolerance that rounds to 0 or infinity, a non-finite camera). Call
+// vks::validate first: it refuses what the CPU reference refuses, with the same messages.
+ModeParams mode_params(const SubdivisionOptions& options, const Vec3& origin);
 
 // Copies `m` into a parameter block (layout::SubdivideParams or layout::TessParams: the same
 // field names).

@@ -27,7 +27,8 @@ void check_gather_permutation(const layout::SubdivideParams& params, BasisType b
   }
 }
 
-void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context) {
+void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context,
+               const Vec3& origin) {
   p.stored_tables =
       options.mode == SubdivisionMode::MaxLength &&
       p.segments * kSpeedBoundPieces * sizeof(float) <= context.limits().maxStorageBufferRange;
@@ -36,7 +37,7 @@ void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Cont
   q.final_vertex = static_cast<std::uint32_t>(p.final_entry());
   q.max_depth = options.max_depth;
   q.capacity = VKS_SCAN_SATURATED;
-  write_mode_params(q, mode_params(options));
+  write_mode_params(q, mode_params(options, origin));
 }
 
 }  // namespace
@@ -75,7 +76,7 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
   } else {
     check_gather_permutation(p.params, source.spec().basis);
   }
-  fill_mode(p, options, context);
+  fill_mode(p, options, context, source.origin());
   return p;
 }
 

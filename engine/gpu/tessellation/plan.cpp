@@ -30,8 +30,8 @@ void check_source(const Context& context, const CurveSource& source,
 }
 
 // The mode and its parameters, as gpu::Subdivider's (mode_params), so both paths count alike.
-void fill_mode(layout::TessParams& t, const SubdivisionOptions& options) {
-  write_mode_params(t, mode_params(options));
+void fill_mode(layout::TessParams& t, const SubdivisionOptions& options, const Vec3& origin) {
+  write_mode_params(t, mode_params(options, origin));
   t.view_projection = glm::mat4(1.0f);
 }
 
@@ -144,7 +144,7 @@ TessPlan plan_tessellation(const Context& context, const CurveSource& source,
         std::clamp(limits.max_patch_vertices / (limits.max_level + 1), 1u, limits.max_level);
   }
   t.piece_steps = limits.max_level;
-  fill_mode(t, options);
+  fill_mode(t, options, source.origin());
   if (tube) fill_tube(p, *tube, spec.basis, limits);
   return p;
 }

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "vkspline/core/spline.hpp"
+#include "vkspline/core/vec.hpp"
 
 namespace vks::gpu {
 
@@ -27,7 +28,8 @@ struct TimingAccess;  // the benchmarks' timing hooks (gpu/detail/timing.hpp): p
 class CurveSource {
  public:
   // A uniform cubic. Throws SplineError when the point count does not suit spec's basis (and
-  // closed flag) or the tension is not finite.
+  // closed flag), the tension is not finite, or the points were uploaded away from the world
+  // origin with other roles than the basis reads (ResidentOptions::roles: point_roles(basis)).
   CurveSource(const ResidentCurve& curve, const CurveSpec& spec);
   // Pieces (NURBS, parameterized Catmull-Rom). Throws SplineError when there are none.
   CurveSource(const ResidentPieces& pieces);  // NOLINT(google-explicit-constructor): by design
@@ -43,6 +45,9 @@ class CurveSource {
   // Segments (the pieces of pieces), at least 1.
   std::uint64_t segment_count() const { return segments_; }
   bool closed() const;
+  // Every position a pass reads or writes is relative to it (core/local_origin.hpp): add it,
+  // in double, for world coordinates, or draw with relative_to_origin(view_projection, it).
+  const Vec3& origin() const;
   // A Natural uniform cubic: its gather source (the tangents) is solved on the GPU first.
   bool natural() const { return !is_pieces() && spec_.basis == BasisType::Natural; }
 

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "vkspline/core/vec.hpp"
 #include "vkspline/gpu/curve_source.hpp"
 #include "vkspline/shaders/spline_layout.h"
 
@@ -23,11 +24,14 @@ using GpuSample = layout::GpuSample;
 
 // Where each row of an evaluation lies, the same rows as the CPU CSV: segment-major, sample
 // j of segment k at u = j/N for j = 0..N-1, plus for an open curve a last row (segment S-1,
-// u = 1).
+// u = 1); and the origin the rows' positions are relative to.
 struct SampleGrid {
   std::uint64_t segments = 0;
   std::uint32_t samples_per_segment = 0;
   bool closed = false;
+  // The source's origin(): a row's world position is origin + position, added in double
+  // (world_position). Derivatives need nothing: a translation leaves them alone.
+  Vec3 origin{0.0};
 
   std::uint64_t row_count() const { return segments * samples_per_segment + (closed ? 0 : 1); }
   std::uint64_t segment_of(std::uint64_t row) const {
@@ -41,8 +45,15 @@ struct SampleGrid {
   }
 };
 
-// Receives rows [first_row, first_row + rows.size()) of an evaluation, in order. The span
-// points into mapped device memory and is valid only during the call.
+// A row's position in world coordinates: origin (SampleGrid::origin, CurveSource::origin)
+// plus the float32 position, in double.
+inline Vec3 world_position(const GpuSample& row, const Vec3& origin) {
+  return origin + Vec3(row.position[0], row.position[1], row.position[2]);
+}
+
+// Receives rows [first_row, first_row + rows.size()) of an evaluation, in order, positions
+// relative to the source's origin(). The span points into mapped device memory and is valid
+// only during the call.
 using SampleCallback =
     std::function<void(std::span<const GpuSample> rows, std::uint64_t first_row)>;
 

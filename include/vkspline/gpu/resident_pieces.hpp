@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <glm/vec4.hpp>
+#include <optional>
 #include <vector>
 
 #include "vkspline/core/nurbs.hpp"
@@ -22,7 +23,8 @@ class ResidentCurve;
 
 class ResidentPieces {
  public:
-  // A NURBS: uploads its homogeneous points (float32 (w x, w y, w z, w)), its knots as float
+  // A NURBS: uploads its homogeneous points relative to the origin (float32 (w (P - o), w),
+  // o = `origin`, or by default vks::local_origin of the control points), its knots as float
   // pairs (hi, lo) and the knot index of each non-empty span, once, then computes the pieces
   // (nurbs_pieces.comp) and waits. `closed`: a periodic curve (make_periodic_nurbs), whose
   // samples have no final u = 1 row. Costs three uploads (points, knots, spans: three
@@ -31,20 +33,24 @@ class ResidentPieces {
   // SplineError for a homogeneous coordinate that is not a finite float32 or a weight that
   // float32 rounds to 0, Error(LimitExceeded) when a buffer would pass
   // maxStorageBufferRange, and VulkanError.
-  static ResidentPieces nurbs(Context& context, const NurbsCurve& curve, bool closed);
+  static ResidentPieces nurbs(Context& context, const NurbsCurve& curve, bool closed,
+                              std::optional<Vec3> origin = std::nullopt);
 
   // Catmull-Rom with knot intervals |p_i+1 - p_i|^alpha (catmull_rom_param.hpp), from points
   // already resident: nothing is uploaded; the pieces (cubic, w = 1) are computed on the GPU
   // (catmull_rom_pieces.comp): a compute pipeline built for the call, the pieces buffer
-  // (64 bytes a piece) and one submission and wait. alpha in (0, 1]; open curves need 4
-  // points, closed 3. Throws SplineError otherwise, Error(LimitExceeded) when the pieces would
-  // pass maxStorageBufferRange, and VulkanError.
+  // (64 bytes a piece) and one submission and wait. The pieces share the points' origin().
+  // alpha in (0, 1]; open curves need 4 points, closed 3. Throws SplineError otherwise, or
+  // for points held as Hermite pairs away from the origin (ResidentOptions::roles),
+  // Error(LimitExceeded) when the pieces would pass maxStorageBufferRange, and VulkanError.
   static ResidentPieces catmull_rom(const ResidentCurve& points, double alpha, bool closed);
 
   Context& context() const { return *context_; }
   int degree() const { return degree_; }
   std::size_t piece_count() const { return piece_count_; }
   bool closed() const { return closed_; }
+  // The pieces' points are relative to it, and so are the passes' positions.
+  const Vec3& origin() const { return origin_; }
   // False when every weight is the same (a polynomial curve: NurbsCurve::rational()).
   bool rational() const { return rational_; }
   // vec4[piece_count * (degree + 1)]: Q_kj at k (degree + 1) + j, device-local.
@@ -63,6 +69,7 @@ class ResidentPieces {
   std::size_t piece_count_ = 0;
   bool closed_ = false;
   bool rational_ = false;
+  Vec3 origin_{0.0};
   Buffer sources_[3];  // NURBS: points, knots, spans (kept: they are the curve)
   Buffer pieces_;
   std::uint64_t uploaded_bytes_ = 0;

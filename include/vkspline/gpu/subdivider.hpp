@@ -33,10 +33,19 @@ struct GpuSubdivisionSummary {
   std::size_t segments_at_depth_limit = 0;  // Recursive (as Subdivision's)
   std::size_t segments_behind_camera = 0;   // ScreenFlatness (as Subdivision's)
   std::uint32_t levels = 0;                 // Recursive: breadth-first levels tested
+  // The source's origin(): every vertex position is relative to it (world_position adds it).
+  Vec3 origin{0.0};
 };
 
-// Receives vertices [first, first + vertices.size()) in order, chunk by chunk. The span
-// points into mapped device memory and is valid only during the call.
+// A vertex's position in world coordinates: origin (CurveSource::origin) plus the float32
+// position, in double.
+inline Vec3 world_position(const GpuVertex& vertex, const Vec3& origin) {
+  return origin + Vec3(vertex.position[0], vertex.position[1], vertex.position[2]);
+}
+
+// Receives vertices [first, first + vertices.size()) in order, chunk by chunk, positions
+// relative to the source's origin(). The span points into mapped device memory and is valid
+// only during the call.
 using VertexCallback =
     std::function<void(std::span<const GpuVertex> vertices, std::uint64_t first)>;
 
@@ -60,9 +69,12 @@ struct SubdividerOptions {
 // barrier made them visible to indirect reads, vertex input and shader reads of later
 // commands on the context's queue: vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, 0) with a
 // line strip and vertex_buffer() bound (stride sizeof(GpuVertex), position at offset
-// offsetof(GpuVertex, position), R32G32B32_SFLOAT) draws it.
+// offsetof(GpuVertex, position), R32G32B32_SFLOAT) draws it, with the camera made relative to
+// origin() (relative_to_origin, in double).
 class ResidentPolyline {
  public:
+  // The source's origin(): the vertices' positions are relative to it.
+  const Vec3& origin() const { return origin_; }
   VkBuffer vertex_buffer() const { return vertices_.get(); }
   VkBuffer indirect_buffer() const { return header_.get(); }
   std::uint64_t capacity() const { return capacity_; }
@@ -79,6 +91,7 @@ class ResidentPolyline {
   Buffer vertices_;
   Buffer header_;
   std::uint64_t capacity_ = 0;
+  Vec3 origin_{0.0};
 };
 
 // Where Subdivider::record writes the vertices: a buffer the application owns, made with
@@ -108,6 +121,8 @@ class RecordedPolyline {
 
   // vkCmdDrawIndirect(cb, indirect_buffer(), 0, 1, 0) (one draw: the stride is unused).
   VkBuffer indirect_buffer() const;
+  // The source's origin() ((0, 0, 0) for an empty recording).
+  Vec3 origin() const;
   // After the command buffer completed: the header (host-visible memory, no GPU work). Throws
   // Error(Internal) if a shader flagged an error (an unknown mode), Error(BadInput) for an
   // empty (default-made or moved-from) recording. header.total > capacity means the draw was

@@ -54,9 +54,10 @@ inline constexpr std::uint32_t kCpuPatchVertices = 512;
 
 // What a capture produced, segment by segment. Segment k's vertices are i = 0..n_k (n_k + 1
 // of them: the end vertex is kept so that neighbours can be compared), at
-// vertices[first[k] + i].
+// vertices[first[k] + i], positions relative to `origin` (the source's: add it in double).
 struct CurveCapture {
   std::vector<TessVertex> vertices;
+  Vec3 origin{0.0};
   std::vector<std::uint32_t> counts;  // n_k, lines per segment
   std::vector<std::uint64_t> first;   // index of segment k's i = 0 in vertices
   bool closed = false;
@@ -102,6 +103,7 @@ std::vector<glm::dvec4> tube_profile(const TubeOptions& tube);
 
 struct TubeCapture {
   std::vector<TubeVertex> vertices;   // segment k, ring i, around j at first[k] + i * ring + j
+  Vec3 origin{0.0};                   // the positions are relative to it (the source's)
   std::vector<std::uint32_t> counts;  // n_k, steps along the curve
   std::vector<std::uint64_t> first;
   std::uint32_t ring = 0;           // R + 1 records a ring (j = R repeats j = 0's point)
@@ -118,7 +120,9 @@ struct TubeCapture {
 
 // An offscreen frame: the curve (lines) or tube (lit triangles) over a cleared background.
 struct RenderOptions {
-  glm::dmat4 view_projection{1.0};  // clip = VP (x, 1); GLM column-major
+  // clip = VP (x, 1) for world positions x; GLM column-major. The positions are drawn
+  // relative to the source's origin with relative_to_origin(VP, origin), made in double.
+  glm::dmat4 view_projection{1.0};
   std::uint32_t width = 256;
   std::uint32_t height = 256;
   glm::dvec4 color{1.0, 0.8, 0.2, 1.0};
