@@ -33,10 +33,6 @@ VkCommandBuffer allocate_commands(VkDevice device, VkCommandPool pool) {
   return commands;
 }
 
-void wait_for(VkDevice device, VkFence fence) {
-  VKS_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
-}
-
 }  // namespace
 
 FrameRecorder::FrameRecorder(gpu::Context& context, std::uint32_t image_count)
@@ -57,12 +53,12 @@ FrameRecorder::~FrameRecorder() {
 std::optional<AcquiredFrame> FrameRecorder::begin(Swapchain& swapchain) {
   const auto index = static_cast<std::uint32_t>(submitted_ % kFramesInFlight);
   const Slot& slot = slots_[index];
-  wait_for(context_->device(), slot.done.get());
+  gpu::wait_for_fence(*context_, slot.done.get());  // within the context's fence timeout
   const std::optional<std::uint32_t> image = swapchain.acquire(slot.acquired.get());
   if (!image) return std::nullopt;
   // The image may still be drawn by the other slot's submission: wait for it.
   std::optional<std::uint32_t>& owner = image_owner_[*image];
-  if (owner && *owner != index) wait_for(context_->device(), slots_[*owner].done.get());
+  if (owner && *owner != index) gpu::wait_for_fence(*context_, slots_[*owner].done.get());
   owner = index;
   const VkFence done = slot.done.get();
   VKS_CHECK(vkResetFences(context_->device(), 1, &done));

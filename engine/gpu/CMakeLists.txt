@@ -28,8 +28,10 @@ add_library(vkspline_gpu STATIC
   # internal plumbing the passes share (not part of the public API)
   detail/vulkan_loader.cpp
   detail/chunk_stream.cpp
+  detail/fault_injection.cpp
   detail/float_params.cpp
   detail/gather_source.cpp
+  detail/stage.cpp
   detail/subdivision_modes.cpp
   detail/timestamps.cpp
   # gpu::Subdivider by role: planning, the pipeline cache, the bounded and recursive runs

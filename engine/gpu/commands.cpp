@@ -1,14 +1,64 @@
 #include "gpu/commands.hpp"
 
+#include <chrono>
 #include <cstdint>
-#include <limits>
+#include <optional>
+#include <string>
 #include <utility>
 
+#include "gpu/detail/fault_injection.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu {
+namespace {
+
+std::uint64_t timeout_ns(const Context& context) {
+  return static_cast<std::uint64_t>(context.fence_timeout().count());
+}
+
+// "60000 ms", or "1 ns" below a millisecond.
+std::string timeout_text(std::chrono::nanoseconds timeout) {
+  if (timeout < std::chrono::milliseconds(1)) return std::to_string(timeout.count()) + " ns";
+  return std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) +
+         " ms";
+}
+
+// The fence, within the context's timeout (or the fault injected instead).
+VkResult wait_within_timeout(const Context& context, VkFence fence,
+                             std::optional<detail::InjectedFault>& fault) {
+  fault = detail::injected_fault(detail::Fault::FenceWait);
+  if (fault) return fault->result;
+  return vkWaitForFences(context.device(), 1, &fence, VK_TRUE, timeout_ns(context));
+}
+
+// After a failed submission or wait: every submission on the queue complete, or the device
+// lost, before the error unwinds the caller's objects (the other slot of a double-buffered
+// pass, buffers a pass declared after its command buffer). A lost device returns at once;
+// there is no queue wait with a timeout, and a hung GPU holds this one until the driver's
+// hang detection reports the device lost.
+void settle_queue(const Context& context) noexcept {
+  vkQueueWaitIdle(context.queue());
+}
+
+}  // namespace
+
+void wait_for_fence(Context& context, VkFence fence) {
+  std::optional<detail::InjectedFault> fault;
+  const VkResult result = wait_within_timeout(context, fence, fault);
+  if (result == VK_SUCCESS) return;
+  settle_queue(context);
+  std::string details;
+  if (result == VK_TIMEOUT) {
+    details = "the GPU did not finish within the fence timeout of " +
+              timeout_text(context.fence_timeout()) +
+              ", which VKSPLINE_FENCE_TIMEOUT_MS sets; the device may be hung";
+  }
+  if (fault) details += (details.empty() ? "" : "; ") + fault->note;
+  detail::throw_call_failed(result, "vkWaitForFences", __FILE__, __LINE__, details);
+}
 
 UniqueFence make_fence(VkDevice device, bool signalled) {
   VkFenceCreateInfo create{};
@@ -47,10 +97,10 @@ CommandBuffer::CommandBuffer(CommandBuffer&& other) noexcept
 CommandBuffer::~CommandBuffer() {
   if (buffer_ == VK_NULL_HANDLE) return;
   if (pending_) {
-    // A destructor cannot throw; a lost device makes the wait return at once anyway.
-    VkFence fence = fence_.get();
-    vkWaitForFences(context_->device(), 1, &fence, VK_TRUE,
-                    std::numeric_limits<std::uint64_t>::max());
+    // Unwinding from an error elsewhere while this submission runs. A destructor cannot
+    // throw: where the fence does not signal in time, the queue (see settle_queue).
+    std::optional<detail::InjectedFault> fault;
+    if (wait_within_timeout(*context_, fence_.get(), fault) != VK_SUCCESS) settle_queue(*context_);
   }
   vkFreeCommandBuffers(context_->device(), context_->command_pool(), 1, &buffer_);
 }
@@ -72,16 +122,23 @@ void CommandBuffer::submit() {
   submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &buffer_;
-  VKS_CHECK(vkQueueSubmit(context_->queue(), 1, &submit, fence));
+  const std::optional<detail::InjectedFault> fault =
+      detail::injected_fault(detail::Fault::Submission);
+  const VkResult result =
+      fault ? fault->result : vkQueueSubmit(context_->queue(), 1, &submit, fence);
+  if (result != VK_SUCCESS) {
+    settle_queue(*context_);
+    detail::throw_call_failed(result, "vkQueueSubmit", __FILE__, __LINE__,
+                              fault ? fault->note : std::string());
+  }
   pending_ = true;
 }
 
 void CommandBuffer::wait() {
   if (!pending_) return;
-  VkFence fence = fence_.get();
-  VKS_CHECK(vkWaitForFences(context_->device(), 1, &fence, VK_TRUE,
-                            std::numeric_limits<std::uint64_t>::max()));
+  // Not pending afterwards even when the wait throws: wait_for_fence settled the queue.
   pending_ = false;
+  wait_for_fence(*context_, fence_.get());
 }
 
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags src_stage,

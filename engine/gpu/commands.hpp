@@ -9,10 +9,17 @@ namespace vks::gpu {
 
 class Context;
 
+// Waits for `fence` within context.fence_timeout(). Throws VulkanError naming the stage: VK_TIMEOUT
+// (DeviceLost) past the timeout, or the wait's error; before it throws, the queue is idle (or
+// the device lost), so nothing the caller frees while unwinding is still in use. Every wait of
+// the engine for its own submissions comes here (the injection point of `fence` faults).
+void wait_for_fence(Context& context, VkFence fence);
+
 class CommandBuffer {
  public:
   explicit CommandBuffer(Context& context);
-  // Waits for a pending submission first, so nothing it uses is freed while in flight.
+  // Waits for a pending submission first (within the fence timeout, else for the queue), so
+  // nothing it uses is freed while in flight.
   ~CommandBuffer();
   CommandBuffer(const CommandBuffer&) = delete;
   CommandBuffer& operator=(const CommandBuffer&) = delete;
@@ -22,9 +29,11 @@ class CommandBuffer {
   VkCommandBuffer get() const { return buffer_; }
   // Resets and begins recording (one-time submit). Waits for the previous submission.
   void begin();
-  // Ends recording and submits to the context's queue, signalling the fence.
+  // Ends recording and submits to the context's queue, signalling the fence. A failed
+  // vkQueueSubmit (the injection point of `submit` faults) throws VulkanError naming the stage,
+  // after waiting for the queue's earlier submissions.
   void submit();
-  // Blocks until the last submission has completed (no-op if none is pending).
+  // Blocks until the last submission has completed (no-op if none is pending): wait_for_fence.
   void wait();
   bool pending() const { return pending_; }
 

@@ -11,7 +11,9 @@
 #include <utility>
 
 #include "gpu/commands.hpp"
+#include "gpu/detail/fault_injection.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
+#include "vkspline/core/error.hpp"
 #include "vkspline/gpu/error.hpp"
 #include "vkspline/gpu/loader.hpp"
 #include "vkspline/shaders/spline_layout.h"
@@ -158,6 +160,22 @@ std::optional<std::uint32_t> device_from_environment() {
                             "' is not a device index (see `vkspline info` for the list)");
   }
   return value;
+}
+
+constexpr std::int64_t kMaxFenceTimeoutMs = 1'000'000'000;  // 11.6 days: no overflow in ns
+
+// VKSPLINE_FENCE_TIMEOUT_MS, if set.
+std::optional<std::chrono::milliseconds> fence_timeout_from_environment() {
+  const char* text = std::getenv("VKSPLINE_FENCE_TIMEOUT_MS");
+  if (text == nullptr || *text == '\0') return std::nullopt;
+  std::int64_t value = 0;
+  const char* end = text + std::strlen(text);
+  const auto [ptr, ec] = std::from_chars(text, end, value);
+  if (ec != std::errc() || ptr != end || value < 1 || value > kMaxFenceTimeoutMs) {
+    throw_bad_input("VKSPLINE_FENCE_TIMEOUT_MS must be a whole number of milliseconds in 1.." +
+                    std::to_string(kMaxFenceTimeoutMs) + ", got '" + std::string(text) + "'");
+  }
+  return std::chrono::milliseconds(value);
 }
 
 }  // namespace
@@ -311,6 +329,7 @@ Context::Context(const ContextOptions& options)
     : log_(std::make_unique<ValidationLog>()), validation_(options.validation) {
   log_->print = options.print_validation_messages;
   log_->hook = options.on_validation_message;
+  read_environment();
   load_vulkan();
   try {
     open_instance(options);
@@ -321,6 +340,20 @@ Context::Context(const ContextOptions& options)
     destroy();
     throw;
   }
+}
+
+// The testing aids and the fence timeout, before anything is made.
+void Context::read_environment() {
+  detail::arm_faults_from_environment();
+  if (const auto timeout = fence_timeout_from_environment()) fence_timeout_ = *timeout;
+}
+
+void Context::set_fence_timeout(std::chrono::nanoseconds timeout) {
+  if (timeout.count() < 1 || timeout > std::chrono::milliseconds(kMaxFenceTimeoutMs)) {
+    throw_bad_input("the fence timeout must be 1 ns to " + std::to_string(kMaxFenceTimeoutMs) +
+                    " ms, got " + std::to_string(timeout.count()) + " ns");
+  }
+  fence_timeout_ = timeout;
 }
 
 // The instance, with the validation layer (synchronization validation on) and the messenger
@@ -456,6 +489,7 @@ void Context::open_command_pool() {
 
 Context::Context(const ExternalDevice& external)
     : log_(std::make_unique<ValidationLog>()), validation_(false), external_(true) {
+  read_environment();
   load_vulkan();
   try {
     wrap(external);

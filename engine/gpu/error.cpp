@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "gpu/detail/stage.hpp"
+
 namespace vks::gpu {
 
 std::string result_name(VkResult result) {
@@ -63,6 +65,7 @@ ErrorCode error_code_of(VkResult result) {
     case VK_ERROR_FRAGMENTATION:
       return ErrorCode::OutOfDeviceMemory;
     case VK_ERROR_DEVICE_LOST:
+    case VK_TIMEOUT:  // a wait past the context's fence timeout: a hung device
       return ErrorCode::DeviceLost;
     case VK_ERROR_INCOMPATIBLE_DRIVER:
     case VK_ERROR_INITIALIZATION_FAILED:
@@ -76,10 +79,21 @@ ErrorCode error_code_of(VkResult result) {
 }
 
 void throw_vulkan_error(VkResult result, const char* call, const char* file, int line) {
-  const std::string message = result_name(result);
-  const std::string where = std::filesystem::path(file).filename().string();
-  throw VulkanError(result,
-                    message + " from " + call + " at " + where + ":" + std::to_string(line));
+  detail::throw_call_failed(result, call, file, line, {});
 }
+
+namespace detail {
+
+void throw_call_failed(VkResult result, const char* call, const char* file, int line,
+                       const std::string& details) {
+  const std::string stage = current_stage();
+  std::string message = stage.empty() ? std::string() : stage + ": ";
+  message += result_name(result) + " from " + call + " at " +
+             std::filesystem::path(file).filename().string() + ":" + std::to_string(line);
+  if (!details.empty()) message += " (" + details + ")";
+  throw VulkanError(result, message);
+}
+
+}  // namespace detail
 
 }  // namespace vks::gpu

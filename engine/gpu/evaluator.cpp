@@ -10,6 +10,7 @@
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/chunk_stream.hpp"
 #include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/timestamps.hpp"
 #include "gpu/detail/timing.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
@@ -157,6 +158,7 @@ const ComputePipeline& Evaluator::pipeline_for(const CurveSource& source, bool w
 
 SampleGrid Evaluator::sample(const CurveSource& source, std::uint32_t samples_per_segment,
                              const SampleCallback& consume) {
+  const detail::Stage stage("sampling");
   const Plan p = plan(source, samples_per_segment);
   const ComputePipeline& pipeline = pipeline_for(source, false);
   GatherSource gather(source, pipelines_->natural);

@@ -1,7 +1,10 @@
 #include "vkspline/gpu/memory.hpp"
 
+#include <optional>
 #include <string>
 
+#include "gpu/detail/fault_injection.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/error.hpp"
@@ -79,7 +82,16 @@ UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requi
   allocate.allocationSize = requirements.size;
   allocate.memoryTypeIndex = type.index;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  VKS_CHECK(vkAllocateMemory(context.device(), &allocate, nullptr, &memory));
+  const std::optional<detail::InjectedFault> fault =
+      detail::injected_fault(detail::Fault::Allocation);
+  const VkResult result =
+      fault ? fault->result : vkAllocateMemory(context.device(), &allocate, nullptr, &memory);
+  if (result != VK_SUCCESS) {
+    std::string details = std::to_string(requirements.size) + " bytes of " + use_name(use) +
+                          " memory, type " + std::to_string(type.index);
+    if (fault) details += "; " + fault->note;
+    detail::throw_call_failed(result, "vkAllocateMemory", __FILE__, __LINE__, details);
+  }
   if (flags_out != nullptr) *flags_out = type.flags;
   return UniqueMemory(context.device(), memory);
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gpu/commands.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/shader_binaries.hpp"
 #include "vkspline/core/error.hpp"
@@ -45,6 +46,7 @@ NaturalSolver::NaturalSolver(Context& context)
     : context_(&context),
       pipeline_(context, natural_tangents_spirv(), VKS_NATURAL_BINDING_COUNT,
                 sizeof(layout::NaturalPush)) {
+  const detail::Stage stage("uploading the natural tangent solver's pivot tables");
   const PivotTables tables = pivot_tables();
   pivots_ = upload_device_local(context, std::as_bytes(std::span(tables)),
                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu/detail/stage.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/gpu/context.hpp"
 
@@ -13,6 +14,7 @@ namespace vks::gpu {
 
 ResidentCurve::ResidentCurve(Context& context, std::span<const Vec3> points)
     : context_(&context), point_count_(points.size()) {
+  const detail::Stage stage("uploading control points");
   if (points.empty()) throw SplineError("a resident curve needs at least one control point");
   const VkDeviceSize bytes = points.size() * sizeof(glm::vec4);
   if (bytes > context.limits().maxStorageBufferRange) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "gpu/commands.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/pipeline.hpp"
 #include "spirv/catmull_rom_pieces_comp.h"
@@ -69,6 +70,7 @@ Buffer make_pieces_buffer(Context& context, std::size_t pieces, int degree) {
 }  // namespace
 
 ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, bool closed) {
+  const detail::Stage stage("building NURBS pieces");
   ResidentPieces out;
   out.context_ = &context;
   out.degree_ = curve.degree();
@@ -129,6 +131,7 @@ ResidentPieces ResidentPieces::nurbs(Context& context, const NurbsCurve& curve, 
 }
 
 ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double alpha, bool closed) {
+  const detail::Stage stage("building Catmull-Rom pieces");
   if (!(alpha > 0.0 && alpha <= 1.0)) {
     throw SplineError(
         "the GPU's parameterized Catmull-Rom takes alpha in (0, 1] (0 is the uniform "

@@ -15,6 +15,7 @@
 #include "gpu/commands.hpp"
 #include "gpu/detail/chunk_stream.hpp"
 #include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/timing.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "gpu/subdivision/bounded_run.hpp"
@@ -115,6 +116,7 @@ Subdivider::~Subdivider() = default;
 GpuSubdivisionSummary Subdivider::subdivide(const CurveSource& source,
                                             const SubdivisionOptions& options,
                                             const VertexCallback& consume) {
+  const detail::Stage stage("subdividing");
   const SubdivisionPlan plan = plan_subdivision(*context_, source, options);
   GatherSource gather(source, pipelines_->natural());
   Submitter submitter(*context_, false);
@@ -164,6 +166,7 @@ ResidentPolyline Subdivider::subdivide_resident(const CurveSource& source,
                                                 const SubdivisionOptions& options,
                                                 std::uint64_t capacity,
                                                 GpuSubdivisionSummary* summary) {
+  const detail::Stage stage("subdividing into a resident polyline");
   const SubdivisionPlan plan = plan_subdivision(*context_, source, options);
   check_capacity(*context_, capacity);
   ResidentPolyline out;

@@ -16,6 +16,7 @@
 #include "gpu/commands.hpp"
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/gather_source.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/timestamps.hpp"
 #include "gpu/graphics.hpp"
 #include "gpu/natural_solver.hpp"
@@ -316,6 +317,7 @@ Tessellator::Prepared::Prepared(Context& context, const TessPlan& plan, const Cu
 }
 
 Tessellator::Tessellator(Context& context, const TessellatorOptions& options) : context_(&context) {
+  const detail::Stage stage("creating the tessellator");
   check_support(context);
   const std::uint32_t device_level = context.limits().maxTessellationGenerationLevel;
   max_level_ = options.max_level == 0 ? device_level : std::min(options.max_level, device_level);
@@ -588,6 +590,7 @@ TessPlan Tessellator::plan(const CurveSource& source, const SubdivisionOptions& 
 
 CurveCapture Tessellator::capture_curve(const CurveSource& source,
                                         const SubdivisionOptions& options) {
+  const detail::Stage stage("capturing the tessellated curve");
   const TessPlan p = plan(source, options, nullptr);
   Prepared prepared(*context_, p, source, pipelines_->natural, true);
   Captured raw = capture(prepared, p, sizeof(TessVertex));
@@ -599,6 +602,7 @@ CurveCapture Tessellator::capture_curve(const CurveSource& source,
 
 TubeCapture Tessellator::capture_tube(const CurveSource& source, const SubdivisionOptions& options,
                                       const TubeOptions& tube) {
+  const detail::Stage stage("capturing the tessellated tube");
   const TessPlan p = plan(source, options, &tube);
   Prepared prepared(*context_, p, source, pipelines_->natural, true);
   Captured raw = capture(prepared, p, sizeof(TubeVertex));
@@ -685,6 +689,7 @@ RenderedFrame Tessellator::render(const CurveSource& source, const SubdivisionOp
   if (view.width == 0 || view.height == 0 || view.width > kMaxSide || view.height > kMaxSide) {
     throw_bad_input("the render target must be 1..8192 pixels on each side");
   }
+  const detail::Stage stage("rendering the tessellation");
   TessPlan p = plan(source, options, tube);
   p.params.view_projection = glm::mat4(view.view_projection);
   p.params.color = glm::vec4(view.color);

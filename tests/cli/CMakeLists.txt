@@ -35,6 +35,7 @@ endif()
 foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_one
              runs_cpu_commands_without_the_vulkan_loader
              gpu_failure_midway_leaves_the_previous_file
+             gpu_device_faults_end_cleanly
              tess_backend_gives_the_compute_vertices
              gpu_backend_samples_nurbs_and_parameterized_catmull_rom
              gpu_tessellates_nurbs_and_parameterized_catmull_rom)

@@ -353,6 +353,56 @@ case $test_name in
     [[ $(sha256sum <"$out") == "$good" ]] || fail "a failed GPU run replaced the previous file"
     (($(ls -A "$work" | grep -c '^\.out\.csv\.') == 0)) || fail "a temporary file is left: $(ls -A "$work")"
     ;;
+  gpu_device_faults_end_cleanly)
+    # Every allocation, submission and fence wait of a GPU run fails in turn
+    # (VKSPLINE_TEST_FAULT=KIND:N, README "Exit status"): each exits 1 with one line that names
+    # the stage and the injected call, the validation layer says nothing (its messages would be
+    # more lines), the previous file stays and no temporary file is left. The sweep ends at the
+    # first N past the run's last call of the kind, which must succeed.
+    track="$source_dir/tracks/showcase.json"
+    out="$work/out.csv"
+    need_device
+    frame='[a-z][a-zA-Z'"'"' -]*( [0-9]+ of [0-9]+)?'  # "sampling", "chunk 2 of 3"
+    stage_line="^error: $frame(, $frame)*: "'VK_[A-Z_]+ from vk[A-Za-z]+ at [a-z_]+\.cpp:[0-9]+ \(.*\)$'
+    for command in "sample $track -n 512 --backend gpu" "tessellate $track --tolerance 0.01 --backend gpu" \
+                   "tessellate $track --tolerance 0.01 --backend tess"; do
+      # shellcheck disable=SC2086
+      "$vkspline" $command --validation --out "$out" 2>"$work/err" || fail "'$command' without a fault: $(cat "$work/err")"
+      good=$(sha256sum <"$out")
+      for kind in alloc submit fence; do
+        n=1
+        while :; do
+          # shellcheck disable=SC2086
+          VKSPLINE_TEST_FAULT=$kind:$n timeout 120 "$vkspline" $command --validation --out "$out" >/dev/null 2>"$work/err"; rc=$?
+          ((rc == 0)) && break
+          ((rc == 1)) || fail "'$command' with $kind:$n exited $rc, expected 1: $(cat "$work/err")"
+          grep -v '^gpu: ' "$work/err" >"$work/lines"
+          (($(wc -l <"$work/lines") == 1)) || fail "'$command' with $kind:$n printed more than one line: $(cat "$work/err")"
+          grep -Eq "$stage_line" "$work/lines" || fail "'$command' with $kind:$n: no stage in: $(cat "$work/lines")"
+          grep -q "injected by VKSPLINE_TEST_FAULT at $kind call $n)" "$work/lines" || fail "not the injected call: $(cat "$work/lines")"
+          [[ $(sha256sum <"$out") == "$good" ]] || fail "'$command' with $kind:$n replaced the previous file"
+          (($(ls -A "$work" | grep -c '^\.out\.csv\.') == 0)) || fail "a temporary file is left: $(ls -A "$work")"
+          ((++n <= 100)) || fail "'$command': $kind faults never ran out"
+        done
+        ((n > 1)) || fail "'$command' makes no $kind call that can fail"
+        [[ $(sha256sum <"$out") == "$good" ]] || fail "'$command' past its last $kind call gave other rows"
+        echo "$command: $((n - 1)) $kind call(s), each failing cleanly"
+      done
+    done
+    # A device that stays hung: every wait from the second on times out, the cleanup's too.
+    VKSPLINE_TEST_FAULT=fence:2+ timeout 120 "$vkspline" sample "$track" -n 512 --backend gpu --validation \
+      --out "$out" >/dev/null 2>"$work/err"; rc=$?
+    ((rc == 1)) || fail "fence:2+ exited $rc: $(cat "$work/err")"
+    (($(grep -vc '^gpu: ' "$work/err") == 1)) || fail "fence:2+ printed: $(cat "$work/err")"
+    # Malformed testing aids are bad input: one line, status 2, no file touched.
+    for env in VKSPLINE_TEST_FAULT=alloc VKSPLINE_TEST_FAULT=oom:1 VKSPLINE_TEST_FAULT=fence:0 \
+               VKSPLINE_FENCE_TIMEOUT_MS=0 VKSPLINE_FENCE_TIMEOUT_MS=soon; do
+      env "$env" "$vkspline" sample "$track" --backend gpu --out "$out" >/dev/null 2>"$work/err"; rc=$?
+      ((rc == 2)) || fail "$env exited $rc, expected 2: $(cat "$work/err")"
+      (($(wc -l <"$work/err") == 1)) && grep -q "${env%%=*}" "$work/err" || fail "$env: $(cat "$work/err")"
+    done
+    [[ $(sha256sum <"$out") == "$good" ]] || fail "a refused run replaced the previous file"
+    ;;
   prints_its_version)
     "$vkspline" --version >"$work/v" 2>&1 || fail "--version exits non-zero"
     grep -qE '^vkspline [0-9]+\.[0-9]+\.[0-9]+$' "$work/v" || fail "--version printed: $(cat "$work/v")"

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gpu/commands.hpp"
+#include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
 #include "vkspline/gpu/buffer.hpp"
 #include "vkspline/gpu/context.hpp"
@@ -62,6 +63,7 @@ ChunkStream::ChunkStream(Context& context, VkDeviceSize slot_bytes, std::uint64_
 ChunkStream::~ChunkStream() = default;
 
 void ChunkStream::deliver(Slot& slot, const Deliver& to) {
+  const detail::Stage stage("reading back chunk", slot.chunk, chunks_);
   slot.commands.wait();
   const Buffer& host = direct_ ? slot.output : slot.readback;
   host.invalidate_for_host_reads();
@@ -71,31 +73,36 @@ void ChunkStream::deliver(Slot& slot, const Deliver& to) {
 void ChunkStream::run(const Record& record, const Deliver& deliver_to) {
   for (std::uint64_t c = 0; c < chunks_; ++c) {
     Slot& slot = *slots_[c % 2];  // its previous chunk (c - 2) was delivered last round
-    slot.commands.begin();
-    const VkCommandBuffer cb = slot.commands.get();
-    // Write-after-read: this slot's previous copy (or host read, which the fence ordered)
-    // is done before the pass writes again.
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         0, 0, nullptr, 0, nullptr, 0, nullptr);
-    slot.chunk = c;
-    slot.bytes = record(cb, slot.output.get(), c % 2, c);
-    if (direct_) {
-      memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-    } else {
-      memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-      if (slot.bytes > 0) {
-        const VkBufferCopy copy{0, 0, slot.bytes};
-        vkCmdCopyBuffer(cb, slot.output.get(), slot.readback.get(), 1, &copy);
-      }
-      memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-    }
-    slot.commands.submit();
+    record_and_submit(slot, record, c);
     if (c > 0) deliver(*slots_[(c - 1) % 2], deliver_to);
   }
   if (chunks_ > 0) deliver(*slots_[(chunks_ - 1) % 2], deliver_to);
+}
+
+void ChunkStream::record_and_submit(Slot& slot, const Record& record, std::uint64_t c) {
+  const detail::Stage stage("chunk", c, chunks_);
+  slot.commands.begin();
+  const VkCommandBuffer cb = slot.commands.get();
+  // Write-after-read: this slot's previous copy (or host read, which the fence ordered)
+  // is done before the pass writes again.
+  vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0,
+                       0, nullptr, 0, nullptr, 0, nullptr);
+  slot.chunk = c;
+  slot.bytes = record(cb, slot.output.get(), c % 2, c);
+  if (direct_) {
+    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  } else {
+    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+    if (slot.bytes > 0) {
+      const VkBufferCopy copy{0, 0, slot.bytes};
+      vkCmdCopyBuffer(cb, slot.output.get(), slot.readback.get(), 1, &copy);
+    }
+    memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+  }
+  slot.commands.submit();
 }
 
 }  // namespace vks::gpu

@@ -47,11 +47,13 @@ class ChunkStream {
   ChunkStream& operator=(const ChunkStream&) = delete;
 
   // Every chunk in order: chunk c is recorded and submitted, then chunk c - 1 delivered while
-  // the GPU computes c.
+  // the GPU computes c. Errors name the chunk ("chunk 2 of 3", "reading back chunk 2 of 3")
+  // inside the caller's stage (detail/stage.hpp).
   void run(const Record& record, const Deliver& deliver);
 
  private:
   struct Slot;
+  void record_and_submit(Slot& slot, const Record& record, std::uint64_t chunk);
   void deliver(Slot& slot, const Deliver& to);
   std::uint64_t chunks_ = 0;
   bool direct_ = false;

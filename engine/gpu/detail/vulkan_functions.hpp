@@ -89,6 +89,7 @@
   X(vkInvalidateMappedMemoryRanges)           \
   X(vkMapMemory)                              \
   X(vkQueueSubmit)                            \
+  X(vkQueueWaitIdle)                          \
   X(vkResetCommandBuffer)                     \
   X(vkResetFences)                            \
   X(vkUpdateDescriptorSets)                   \

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -101,6 +102,9 @@ std::string format_device_info(const DeviceInfo& info);
 // NoDeviceError when the loader or a driver is not installed, VulkanError for other failures.
 std::vector<DeviceInfo> describe_devices();
 
+// How long one wait for the GPU may take before the engine call gives up (Context::fence_timeout).
+inline constexpr std::chrono::milliseconds kDefaultFenceTimeout{60'000};
+
 class Context {
  public:
   // Loads Vulkan (loader.hpp), creates the instance, picks the device, creates the logical
@@ -108,14 +112,15 @@ class Context {
   // (no loader, no driver, no device, a bad index or VKSPLINE_DEVICE, an unusable device, no
   // family that can present; the message names the fix), VulkanError with
   // VK_ERROR_LAYER_NOT_PRESENT (DeviceUnavailable) when validation is asked for but the layer
-  // is not installed, or VulkanError for any other failure.
+  // is not installed, or VulkanError for any other failure; Error(BadInput) when
+  // VKSPLINE_FENCE_TIMEOUT_MS or VKSPLINE_TEST_FAULT is set but malformed.
   explicit Context(const ContextOptions& options = {});
   // Runs the engine on the application's instance, device and queue (not owned). Checks what
   // the engine needs and throws NoDeviceError naming what is missing: Vulkan 1.2 (instance and
   // device), a queue family that computes, a queue, the compute limits the passes' workgroups
   // use. Creates only a command pool (and the engine objects made later); validation is the
   // application's (its layer and messenger, if any, see the engine's calls too), so
-  // validation_enabled() is false.
+  // validation_enabled() is false. Reads the same environment variables as the other.
   explicit Context(const ExternalDevice& external);
   // The engine's own device: waits for it to be idle, then destroys the pool, the device and
   // the instance. An ExternalDevice's: destroys only the command pool, without waiting (every
@@ -161,8 +166,20 @@ class Context {
 
   // Records a command buffer with `record`, submits it to the queue and waits for it: one
   // command buffer and one fence made and freed per call. Throws VulkanError (DeviceLost when
-  // the device was lost while waiting).
+  // the device was lost, or the wait passed fence_timeout()).
   void submit_and_wait(const std::function<void(VkCommandBuffer)>& record);
+
+  // The longest the engine waits for one submission to complete. A wait that passes it ends
+  // the call with VulkanError(VK_TIMEOUT), ErrorCode::DeviceLost: a GPU that hangs ends the
+  // call instead of hanging it. The environment variable VKSPLINE_FENCE_TIMEOUT_MS (whole
+  // milliseconds, 1..1e9) if set, else kDefaultFenceTimeout (60 s, far above any one
+  // submission of the engine's on lavapipe); the setter overrides both. After a failed
+  // submission or wait the engine waits for the queue to go idle before it unwinds, so that
+  // nothing it frees is still in use: a lost device returns at once, and a GPU that neither
+  // finishes nor reports a loss holds that wait until the driver's hang detection resets it.
+  std::chrono::nanoseconds fence_timeout() const { return fence_timeout_; }
+  // 1 ns (a poll: the tests' real timeout) to 1e9 ms; throws Error(BadInput) outside.
+  void set_fence_timeout(std::chrono::nanoseconds timeout);
 
  private:
   struct ValidationLog;
@@ -184,6 +201,7 @@ class Context {
   bool external_ = false;
   bool queue_draws_ = false;
   std::atomic<std::uint64_t> bytes_uploaded_{0};
+  std::chrono::nanoseconds fence_timeout_ = kDefaultFenceTimeout;
 
   // The constructor's steps, in order; each leaves what it made for destroy().
   void open_instance(const ContextOptions& options);
@@ -191,6 +209,7 @@ class Context {
   void choose_queue_family(const ContextOptions& options);
   void open_device(const ContextOptions& options);
   void wrap(const ExternalDevice& external);
+  void read_environment();
   void open_command_pool();
   void destroy() noexcept;
 };

@@ -11,11 +11,13 @@
 namespace vks::gpu {
 
 // The engine's error code for a VkResult: OutOfDeviceMemory for the out-of-memory results,
-// DeviceLost, DeviceUnavailable for a missing driver, layer, extension or feature, else
-// DeviceError.
+// DeviceLost for VK_ERROR_DEVICE_LOST and for VK_TIMEOUT (a wait for the GPU that passed
+// Context::fence_timeout(): the device is taken as hung), DeviceUnavailable for a missing
+// driver, layer, extension or feature, else DeviceError.
 ErrorCode error_code_of(VkResult result);
 
-// An unexpected VkResult: what() names the result, the call and where it was made; code() is
+// An unexpected VkResult: what() names the stage of the engine call that failed where it
+// has one ("sampling, chunk 2 of 3: "), the result, the call and where it was made; code() is
 // error_code_of(result).
 class VulkanError : public Error {
  public:

@@ -29,7 +29,8 @@ MemoryTypeChoice choose_memory_type(const VkPhysicalDeviceMemoryProperties& memo
                                     std::uint32_t type_bits, MemoryUse use);
 
 // Allocates memory for `requirements` (the caller binds it): one vkAllocateMemory. Throws
-// VulkanError (OutOfDeviceMemory when the device or host is out of memory).
+// VulkanError (OutOfDeviceMemory when the device or host is out of memory) naming the stage,
+// the size and the use.
 UniqueMemory allocate_memory(Context& context, const VkMemoryRequirements& requirements,
                              MemoryUse use, VkMemoryPropertyFlags* flags_out);
 
