@@ -99,8 +99,14 @@ CommandBuffer::~CommandBuffer() {
   if (pending_) {
     // Unwinding from an error elsewhere while this submission runs. A destructor cannot
     // throw: where the fence does not signal in time, the queue (see settle_queue).
-    std::optional<detail::InjectedFault> fault;
-    if (wait_within_timeout(*context_, fence_.get(), fault) != VK_SUCCESS) settle_queue(*context_);
+    try {
+      std::optional<detail::InjectedFault> fault;
+      if (wait_within_timeout(*context_, fence_.get(), fault) != VK_SUCCESS) {
+        settle_queue(*context_);
+      }
+    } catch (...) {  // the injected fault's message could not be made
+      settle_queue(*context_);
+    }
   }
   vkFreeCommandBuffers(context_->device(), context_->command_pool(), 1, &buffer_);
 }

@@ -10,18 +10,26 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <regex>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "gpu/commands.hpp"
 #include "gpu/detail/fault_injection.hpp"
 #include "gpu_fixture.hpp"
 #include "nurbs_cases.hpp"
 #include "random_points.hpp"
+#include "vkspline/gpu/buffer.hpp"
 #include "vkspline/gpu/error.hpp"
 #include "vkspline/gpu/evaluator.hpp"
 #include "vkspline/gpu/resident_curve.hpp"
@@ -239,6 +247,31 @@ TEST(DeviceFaultSpec, parses_kind_call_and_persistence) {
   }
 }
 
+// docs/API.md ("Errors") names every stage a pass or the plumbing gives its errors.
+TEST(DeviceFaultDocs, api_md_lists_every_stage) {
+  const auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // Its lines joined: a stage's name may wrap.
+  const std::string api = std::regex_replace(
+      read(std::filesystem::path(VKS_SOURCE_DIR) / "docs" / "API.md"), std::regex("\\s+"), " ");
+  ASSERT_FALSE(api.empty());
+  const std::regex stage(R"re(detail::Stage [a-z_]+\("([^"]+)")re");
+  std::size_t stages = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(
+           std::filesystem::path(VKS_SOURCE_DIR) / "engine" / "gpu")) {
+    if (entry.path().extension() != ".cpp") continue;
+    const std::string source = read(entry.path());
+    for (std::sregex_iterator m(source.begin(), source.end(), stage), end; m != end; ++m) {
+      ++stages;
+      EXPECT_NE(api.find("`" + (*m)[1].str()), std::string::npos)
+          << entry.path().filename() << ": stage '" << (*m)[1] << "' is not in docs/API.md";
+    }
+  }
+  EXPECT_GE(stages, 10u);
+}
+
 class FenceTimeoutTest : public GpuTest {};
 
 TEST_F(FenceTimeoutTest, the_environment_sets_it_and_a_bad_value_is_refused) {
@@ -299,6 +332,88 @@ TEST_F(FenceTimeoutTest, a_wait_past_the_timeout_is_device_lost_and_ends_cleanly
   std::string text;
   for (const auto& m : messages) text += "\n  " + m;
   EXPECT_TRUE(messages.empty()) << messages.size() << " validation message(s):" << text;
+}
+
+// A validated context of its own, whose messages (those of its destruction included) the
+// test reads after it is gone.
+class OwnContext {
+ public:
+  OwnContext() {
+    gpu::ContextOptions options;
+    options.validation = true;
+    options.on_validation_message = [this](const std::string& m) { messages_.push_back(m); };
+    context_.emplace(options);
+  }
+  gpu::Context& get() { return *context_; }
+  // Destroys the context, then says what the layer reported.
+  std::string destroy_and_report() {
+    context_.reset();
+    std::string text;
+    for (const auto& m : messages_) text += "\n  " + m;
+    return messages_.empty() ? std::string()
+                             : std::to_string(messages_.size()) + " message(s):" + text;
+  }
+
+ private:
+  std::vector<std::string> messages_;
+  std::optional<gpu::Context> context_;
+};
+
+// The guarantee the passes' cleanup rests on, whatever order they declare their objects in:
+// when a submission or a wait fails, the queue is idle before the error leaves, so a buffer an
+// earlier submission used may go before that submission's command buffer.
+TEST_F(FenceTimeoutTest, a_failed_submission_or_wait_first_waits_for_the_queue) {
+  OwnContext own;
+  for (Fault kind : {Fault::Submission, Fault::FenceWait}) {
+    std::optional<gpu::Buffer> used(std::in_place, own.get(), VkDeviceSize{16} << 20,
+                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::DeviceLocal);
+    gpu::CommandBuffer earlier(own.get());
+    gpu::CommandBuffer failing(own.get());
+    earlier.begin();
+    vkCmdFillBuffer(earlier.get(), used->get(), 0, VK_WHOLE_SIZE, 0);
+    earlier.submit();
+    failing.begin();
+    {
+      const ScopedFault fault({kind, 1});
+      if (kind == Fault::Submission) {
+        EXPECT_THROW(failing.submit(), gpu::VulkanError);
+      } else {
+        failing.submit();
+        EXPECT_THROW(failing.wait(), gpu::VulkanError);
+      }
+    }
+    used.reset();  // before `earlier` waits for its fence
+  }
+  const std::string report = own.destroy_and_report();
+  EXPECT_TRUE(report.empty()) << report;
+}
+
+// An error of the caller's own (here the consumer's, as a failed write is) while the next
+// chunk computes: unwinding waits for that chunk before it frees its buffers, also when the
+// wait itself times out (the device hung from then on: fence faults from the second wait).
+TEST_F(FenceTimeoutTest, an_error_mid_stream_waits_for_the_chunk_in_flight) {
+  OwnContext own;
+  {
+    const gpu::ResidentCurve curve(own.get(), points());
+    gpu::Evaluator evaluator(own.get(), {.samples_per_invocation = 4,
+                                         .max_chunk_bytes = 100 * sizeof(gpu::GpuSample),
+                                         .force_staged_readback = false});
+    for (bool hung : {false, true}) {
+      std::optional<ScopedFault> fault;
+      if (hung) fault.emplace(FaultSpec{Fault::FenceWait, 2, true});
+      try {
+        evaluator.sample({curve, {BasisType::CatmullRom, 0.5, false}}, 64,
+                         [](std::span<const gpu::GpuSample>, std::uint64_t) {
+                           throw std::runtime_error("the consumer's own failure");
+                         });
+        ADD_FAILURE() << "the consumer's error was lost";
+      } catch (const std::runtime_error& error) {
+        EXPECT_STREQ(error.what(), "the consumer's own failure");
+      }
+    }
+  }
+  const std::string report = own.destroy_and_report();
+  EXPECT_TRUE(report.empty()) << report;
 }
 
 // What the fault tests rely on to see a leak: the layer names, at vkDestroyDevice, an object
