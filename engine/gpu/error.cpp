@@ -1,7 +1,5 @@
 #include "vkspline/gpu/error.hpp"
 
-#include <filesystem>
-
 #include "gpu/detail/stage.hpp"
 
 namespace vks::gpu {
@@ -81,19 +79,5 @@ ErrorCode error_code_of(VkResult result) {
 void throw_vulkan_error(VkResult result, const char* call, const char* file, int line) {
   detail::throw_call_failed(result, call, file, line, {});
 }
-
-namespace detail {
-
-void throw_call_failed(VkResult result, const char* call, const char* file, int line,
-                       const std::string& details) {
-  const std::string stage = current_stage();
-  std::string message = stage.empty() ? std::string() : stage + ": ";
-  message += result_name(result) + " from " + call + " at " +
-             std::filesystem::path(file).filename().string() + ":" + std::to_string(line);
-  if (!details.empty()) message += " (" + details + ")";
-  throw VulkanError(result, message);
-}
-
-}  // namespace detail
 
 }  // namespace vks::gpu

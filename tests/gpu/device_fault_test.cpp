@@ -106,6 +106,36 @@ const std::vector<Pass>& passes() {
                gpu::subdivide_all(*subdivider, {*curve, {BasisType::BSpline, 0.5, true}}, options));
          });
        }},
+      {"subdividing_resident", "subdividing into a resident polyline", nullptr,
+       [](gpu::Context& context) {
+         auto curve = std::make_shared<gpu::ResidentCurve>(context, points());
+         auto subdivider = std::make_shared<gpu::Subdivider>(context);
+         return std::function<std::string()>([curve, subdivider] {
+           SubdivisionOptions options;
+           options.mode = SubdivisionMode::Flatness;
+           options.tolerance = 1e-3;
+           gpu::GpuSubdivisionSummary summary;
+           subdivider->subdivide_resident({*curve, {BasisType::CatmullRom, 0.5, false}}, options,
+                                          4096, &summary);
+           return std::to_string(summary.vertex_count);
+         });
+       }},
+      {"tessellator_render", "rendering the tessellation", nullptr,
+       [](gpu::Context& context) {
+         auto curve = std::make_shared<gpu::ResidentCurve>(context, points());
+         auto tessellator = std::make_shared<gpu::Tessellator>(context);
+         return std::function<std::string()>([curve, tessellator] {
+           SubdivisionOptions options;
+           options.mode = SubdivisionMode::MaxLength;
+           options.length = 0.5;
+           gpu::RenderOptions view;
+           view.width = view.height = 32;
+           view.view_projection = glm::dmat4(0.1);
+           return bytes_of(
+               tessellator->render({*curve, {BasisType::CatmullRom, 0.5, false}}, options, view)
+                   .rgba);
+         });
+       }},
       {"tessellator_capture", "capturing the tessellated curve", nullptr,
        [](gpu::Context& context) {
          auto curve = std::make_shared<gpu::ResidentCurve>(context, points());
@@ -138,6 +168,31 @@ const std::vector<Pass>& passes() {
   return kPasses;
 }
 
+// A validated context of its own, whose messages (those of its destruction included) the
+// test reads after it is gone.
+class OwnContext {
+ public:
+  OwnContext() {
+    gpu::ContextOptions options;
+    options.validation = true;
+    options.on_validation_message = [this](const std::string& m) { messages_.push_back(m); };
+    context_.emplace(options);
+  }
+  gpu::Context& get() { return *context_; }
+  // Destroys the context, then says what the layer reported.
+  std::string destroy_and_report() {
+    context_.reset();
+    std::string text;
+    for (const auto& m : messages_) text += "\n  " + m;
+    return messages_.empty() ? std::string()
+                             : std::to_string(messages_.size()) + " message(s):" + text;
+  }
+
+ private:
+  std::vector<std::string> messages_;
+  std::optional<gpu::Context> context_;
+};
+
 ErrorCode expected_code(Fault kind) {
   return kind == Fault::Allocation ? ErrorCode::OutOfDeviceMemory : ErrorCode::DeviceLost;
 }
@@ -149,13 +204,9 @@ TEST_P(DeviceFaultTest, every_call_fails_in_turn_with_its_stage_and_releases_wha
   const Pass& pass = passes()[std::get<0>(GetParam())];
   const Fault kind = std::get<1>(GetParam());
   const std::string result = gpu::result_name(gpu::detail::fault_result(kind));
-  std::vector<std::string> messages;
+  OwnContext own;
   {
-    gpu::ContextOptions options;
-    options.validation = true;
-    options.on_validation_message = [&](const std::string& m) { messages.push_back(m); };
-    gpu::Context own(options);
-    const std::function<std::string()> run = pass.make(own);
+    const std::function<std::string()> run = pass.make(own.get());
 
     // The second run's calls: the first may build what later runs reuse (pipelines).
     run();
@@ -207,9 +258,8 @@ TEST_P(DeviceFaultTest, every_call_fails_in_turn_with_its_stage_and_releases_wha
     EXPECT_TRUE(named_inner) << "no fault named '" << pass.inner << "'";
     EXPECT_EQ(run(), first) << "the context gives another result after the faults";
   }
-  std::string text;
-  for (const auto& m : messages) text += "\n  " + m;
-  EXPECT_TRUE(messages.empty()) << messages.size() << " validation message(s):" << text;
+  const std::string report = own.destroy_and_report();
+  EXPECT_TRUE(report.empty()) << report;
 }
 
 std::string param_name(const ::testing::TestParamInfo<DeviceFaultTest::ParamType>& info) {
@@ -303,15 +353,11 @@ TEST_F(FenceTimeoutTest, the_environment_sets_it_and_a_bad_value_is_refused) {
 // million rows): DeviceLost naming the stage, and the cleanup waits for the work before it
 // frees what the work uses.
 TEST_F(FenceTimeoutTest, a_wait_past_the_timeout_is_device_lost_and_ends_cleanly) {
-  std::vector<std::string> messages;
+  OwnContext own;
   {
-    gpu::ContextOptions options;
-    options.validation = true;
-    options.on_validation_message = [&](const std::string& m) { messages.push_back(m); };
-    gpu::Context own(options);
-    const gpu::ResidentCurve curve(own, vks::testing::random_points(200, 5.0, 3));
-    gpu::Evaluator evaluator(own);
-    own.set_fence_timeout(std::chrono::nanoseconds(1));
+    const gpu::ResidentCurve curve(own.get(), vks::testing::random_points(200, 5.0, 3));
+    gpu::Evaluator evaluator(own.get());
+    own.get().set_fence_timeout(std::chrono::nanoseconds(1));
     try {
       evaluator.sample({curve, {BasisType::CatmullRom, 0.5, false}}, 1u << 14,
                        [](std::span<const gpu::GpuSample>, std::uint64_t) {});
@@ -325,39 +371,13 @@ TEST_F(FenceTimeoutTest, a_wait_past_the_timeout_is_device_lost_and_ends_cleanly
           << what;
       EXPECT_EQ(what.find("injected"), std::string::npos) << what;
     }
-    own.set_fence_timeout(gpu::kDefaultFenceTimeout);
+    own.get().set_fence_timeout(gpu::kDefaultFenceTimeout);
     EXPECT_EQ(gpu::sample_all(evaluator, {curve, {BasisType::CatmullRom, 0.5, false}}, 4).size(),
               197u * 4 + 1);
   }
-  std::string text;
-  for (const auto& m : messages) text += "\n  " + m;
-  EXPECT_TRUE(messages.empty()) << messages.size() << " validation message(s):" << text;
+  const std::string report = own.destroy_and_report();
+  EXPECT_TRUE(report.empty()) << report;
 }
-
-// A validated context of its own, whose messages (those of its destruction included) the
-// test reads after it is gone.
-class OwnContext {
- public:
-  OwnContext() {
-    gpu::ContextOptions options;
-    options.validation = true;
-    options.on_validation_message = [this](const std::string& m) { messages_.push_back(m); };
-    context_.emplace(options);
-  }
-  gpu::Context& get() { return *context_; }
-  // Destroys the context, then says what the layer reported.
-  std::string destroy_and_report() {
-    context_.reset();
-    std::string text;
-    for (const auto& m : messages_) text += "\n  " + m;
-    return messages_.empty() ? std::string()
-                             : std::to_string(messages_.size()) + " message(s):" + text;
-  }
-
- private:
-  std::vector<std::string> messages_;
-  std::optional<gpu::Context> context_;
-};
 
 // The guarantee the passes' cleanup rests on, whatever order they declare their objects in:
 // when a submission or a wait fails, the queue is idle before the error leaves, so a buffer an

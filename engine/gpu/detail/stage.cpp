@@ -1,6 +1,9 @@
 #include "gpu/detail/stage.hpp"
 
 #include <array>
+#include <filesystem>
+
+#include "vkspline/gpu/error.hpp"
 
 namespace vks::gpu::detail {
 namespace {
@@ -46,6 +49,16 @@ std::string current_stage() {
     }
   }
   return out;
+}
+
+void throw_call_failed(VkResult result, const char* call, const char* file, int line,
+                       const std::string& details) {
+  const std::string stage = current_stage();
+  std::string message = stage.empty() ? std::string() : stage + ": ";
+  message += result_name(result) + " from " + call + " at " +
+             std::filesystem::path(file).filename().string() + ":" + std::to_string(line);
+  if (!details.empty()) message += " (" + details + ")";
+  throw VulkanError(result, message);
 }
 
 }  // namespace vks::gpu::detail
