@@ -1,6 +1,6 @@
 #include "vkspline/gpu/error.hpp"
 
-#include <filesystem>
+#include "gpu/detail/stage.hpp"
 
 namespace vks::gpu {
 
@@ -63,6 +63,7 @@ ErrorCode error_code_of(VkResult result) {
     case VK_ERROR_FRAGMENTATION:
       return ErrorCode::OutOfDeviceMemory;
     case VK_ERROR_DEVICE_LOST:
+    case VK_TIMEOUT:  // a wait past the context's fence timeout: a hung device
       return ErrorCode::DeviceLost;
     case VK_ERROR_INCOMPATIBLE_DRIVER:
     case VK_ERROR_INITIALIZATION_FAILED:
@@ -76,10 +77,7 @@ ErrorCode error_code_of(VkResult result) {
 }
 
 void throw_vulkan_error(VkResult result, const char* call, const char* file, int line) {
-  const std::string message = result_name(result);
-  const std::string where = std::filesystem::path(file).filename().string();
-  throw VulkanError(result,
-                    message + " from " + call + " at " + where + ":" + std::to_string(line));
+  detail::throw_call_failed(result, call, file, line, {});
 }
 
 }  // namespace vks::gpu
