@@ -41,3 +41,7 @@ target_compile_definitions(vkspline_bench PRIVATE
   VKS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   VKS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${VKSPLINE_BUILD_TYPE_UPPER}}"
   VKS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+# vkspline_track_load: load speed and peak memory of track files (scripts/scale.sh).
+add_executable(vkspline_track_load track_load.cpp)
+target_link_libraries(vkspline_track_load PRIVATE vkspline::core vkspline_warnings)

@@ -8,7 +8,9 @@ set(VKSPLINE_USC_TRACKS "${PROJECT_SOURCE_DIR}/../shared/tracks-usc" CACHE PATH
 # Core tests: every tests/core/*.cpp is one file of properties.
 file(GLOB VKSPLINE_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(core_tests ${VKSPLINE_CORE_TEST_SOURCES})
-target_link_libraries(core_tests PRIVATE vkspline::core vkspline_internal GTest::gtest_main vkspline_warnings)
+# nlohmann-json: the JSON reader's DOM tests compare with nlohmann's own parse.
+target_link_libraries(core_tests PRIVATE vkspline::core vkspline_internal GTest::gtest_main vkspline_warnings
+                      nlohmann_json::nlohmann_json)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(core_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -21,6 +21,7 @@ add_library(vkspline_core STATIC
   subdivision.cpp
   track.cpp
   track_classic.cpp
+  track_json_dom.cpp
   track_json_reader.cpp
   track_json_writer.cpp
   track_schema.cpp

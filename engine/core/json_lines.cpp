@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <streambuf>
 #include <system_error>
 #include <utility>
 
@@ -34,23 +35,34 @@ std::string escape_pointer_token(std::string_view key) {
   return out;
 }
 
-// One walk over the text. Iterative, so that deep nesting cannot overflow the stack.
+// Reads a text in memory as a stream, without copying it.
+class MemoryBuffer : public std::streambuf {
+ public:
+  explicit MemoryBuffer(std::string_view text) {
+    // Only read (nothing here writes or puts back), so the const_cast never writes.
+    char* begin = const_cast<char*>(text.data());
+    setg(begin, begin, begin + text.size());
+  }
+};
+
+// One walk over the text, read forward once. Iterative, so that deep nesting cannot overflow
+// the stack.
 class JsonLines::Scanner {
  public:
-  Scanner(std::string_view text, JsonLines& out) : text_(text), out_(out) {}
+  Scanner(std::streambuf& text, JsonLines& out) : text_(text), out_(out) {}
 
   void run() {
     if (!value("")) return;
     while (!stack_.empty()) {
       skip_space();
       if (at_end()) return;
-      if (text_[pos_] == '}' || text_[pos_] == ']') {
+      if (peek() == '}' || peek() == ']') {
         stack_.pop_back();
-        ++pos_;
+        advance();
         continue;
       }
-      if (text_[pos_] == ',') {
-        ++pos_;
+      if (peek() == ',') {
+        advance();
         skip_space();
         if (at_end()) return;
       }
@@ -60,26 +72,38 @@ class JsonLines::Scanner {
   }
 
  private:
+  using Traits = std::streambuf::traits_type;
+
   struct Frame {
     bool object;
     std::string pointer;  // empty below kKeptDepth, where it is not needed
     std::size_t count = 0;
   };
 
-  bool at_end() const { return pos_ >= text_.size(); }
+  bool at_end() const { return Traits::eq_int_type(text_.sgetc(), Traits::eof()); }
+  char peek() const { return Traits::to_char_type(text_.sgetc()); }
+  void advance() { text_.sbumpc(); }
 
   void skip_space() {
-    for (; !at_end() && is_json_space(text_[pos_]); ++pos_) {
-      if (text_[pos_] == '\n') ++line_;
+    for (; !at_end() && is_json_space(peek()); advance()) {
+      if (peek() == '\n') ++line_;
     }
   }
 
-  // At the opening quote; returns the raw contents.
-  std::string_view skip_string() {
-    const std::size_t start = ++pos_;
-    while (!at_end() && text_[pos_] != '"') pos_ += text_[pos_] == '\\' ? 2 : 1;
-    const std::string_view contents = text_.substr(start, std::min(pos_, text_.size()) - start);
-    ++pos_;
+  // At the opening quote; returns the raw contents (escapes as written).
+  std::string skip_string() {
+    advance();
+    std::string contents;
+    while (!at_end() && peek() != '"') {
+      const char c = peek();
+      contents += c;
+      advance();
+      if (c == '\\' && !at_end()) {
+        contents += peek();
+        advance();
+      }
+    }
+    advance();
     return contents;
   }
 
@@ -89,11 +113,11 @@ class JsonLines::Scanner {
     Frame& top = stack_.back();
     const bool keep = stack_.size() <= kKeptDepth;
     if (top.object) {
-      if (text_[pos_] != '"') return false;
-      const std::string_view key = skip_string();
+      if (peek() != '"') return false;
+      const std::string key = skip_string();
       skip_space();
-      if (at_end() || text_[pos_] != ':') return false;
-      ++pos_;
+      if (at_end() || peek() != ':') return false;
+      advance();
       if (keep) child = top.pointer + "/" + escape_pointer_token(key);
     } else if (keep) {
       child = top.pointer + "/" + std::to_string(top.count);
@@ -112,30 +136,34 @@ class JsonLines::Scanner {
     } else if (depth == kKeptDepth + 1 && !stack_.back().object) {
       out_.elements_[stack_.back().pointer].push_back(line_);
     }
-    const char c = text_[pos_];
+    const char c = peek();
     if (c == '{' || c == '[') {
       stack_.push_back({c == '{', depth <= kKeptDepth ? std::move(pointer) : std::string()});
-      ++pos_;
+      advance();
     } else if (c == '"') {
       skip_string();
     } else {
-      while (!at_end() && !track_text::is_space(text_[pos_]) && text_[pos_] != ',' &&
-             text_[pos_] != ']' && text_[pos_] != '}') {
-        ++pos_;
+      while (!at_end() && !track_text::is_space(peek()) && peek() != ',' && peek() != ']' &&
+             peek() != '}') {
+        advance();
       }
     }
     return true;
   }
 
-  std::string_view text_;
+  std::streambuf& text_;
   JsonLines& out_;
   std::vector<Frame> stack_;
-  std::size_t pos_ = 0;
   std::size_t line_ = 1;
 };
 
 JsonLines::JsonLines(std::string_view text) {
-  Scanner(text, *this).run();
+  MemoryBuffer buffer(text);
+  Scanner(buffer, *this).run();
+}
+
+JsonLines::JsonLines(std::istream& in) {
+  if (in.rdbuf() != nullptr) Scanner(*in.rdbuf(), *this).run();
 }
 
 std::size_t JsonLines::line(std::string pointer) const {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -21,6 +22,9 @@ class JsonLines {
   // The text must be valid JSON (nlohmann accepted it); on anything else the walk stops,
   // leaving the values after that point at their parents' lines.
   explicit JsonLines(std::string_view text);
+  // The same walk over a stream, read once from where it stands to its end (a file: the text
+  // need not be in memory).
+  explicit JsonLines(std::istream& in);
 
   // The 1-based line where the value at `pointer` ("" the root, "/curves/0/points/3") starts.
   std::size_t line(std::string pointer) const;

@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <system_error>
 #include <utility>
 
+#include "core/track_json_dom.hpp"
 #include "core/track_text.hpp"
 #include "vkspline/core/repeated_points.hpp"
 #include "vkspline/core/track.hpp"
@@ -36,6 +38,8 @@ constexpr std::size_t kMaxListDepth = 8;
 // All the files one load may open through lists, so that a few small lists naming each other
 // many times cannot make the load exponential.
 constexpr std::size_t kMaxFilesPerLoad = 4096;
+// The read buffer of a streamed JSON file.
+constexpr std::size_t kStreamBufferBytes = std::size_t{1} << 20;
 
 // ---- Tokens -------------------------------------------------------------------------------
 
@@ -266,7 +270,9 @@ struct LoadContext {
   std::size_t files = 0;        // files opened so far
 };
 
-std::string read_file(const fs::path& path, const LoadOptions& options) {
+// What a track file must be before it is read: a regular file within the size limit. Returns
+// its size.
+std::uintmax_t check_file(const fs::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
@@ -287,6 +293,12 @@ std::string read_file(const fs::path& path, const LoadOptions& options) {
                      "the file is " + std::to_string(size) + " bytes, more than the limit of " +
                          std::to_string(options.max_file_bytes) + " (LoadOptions::max_file_bytes)");
   }
+  return size;
+}
+
+std::string read_file(const fs::path& path, const LoadOptions& options) {
+  const std::string file = path.string();
+  const std::uintmax_t size = check_file(path, options);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TrackError(file, 0, "cannot open the track file for reading");
   std::string text(static_cast<std::size_t>(size), '\0');
@@ -411,8 +423,20 @@ Track load_any(const fs::path& path, const LoadOptions& options, LoadContext& co
         file, 0,
         "the track lists name more than " + std::to_string(kMaxFilesPerLoad) + " files in all");
   }
-  const std::string text = read_file(path, options);
   const std::string extension = lower(path.extension().string());
+  if (extension == ".json") {
+    // Streamed: a large file's text is never in memory whole, only its points (a 1e7-point
+    // file needs about 320 MB instead of 2.2 GB). Invalid JSON is read again as text, whose
+    // reader says why and where.
+    check_file(path, options);
+    std::vector<char> buffer(kStreamBufferBytes);
+    std::ifstream in;
+    in.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    in.open(path, std::ios::binary);
+    if (!in) throw TrackError(file, 0, "cannot open the track file for reading");
+    if (std::optional<Track> track = read_json_track(in, file, options)) return std::move(*track);
+  }
+  const std::string text = read_file(path, options);
   if (extension == ".sp") {
     Track track;
     track.name = path.stem().string();

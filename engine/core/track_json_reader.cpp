@@ -1,16 +1,19 @@
-// The native JSON format's reader: nlohmann parses the text, then every value is checked
-// against the schema (core/track_schema.hpp) in a fixed order, each failure a TrackError at the
-// line of the value to change.
+// The native JSON format's reader: nlohmann parses the text (into a DOM whose points arrays are
+// kept compact, core/track_json_dom.hpp), then every value is checked against the schema
+// (core/track_schema.hpp) in a fixed order, each failure a TrackError at the line of the value
+// to change.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <istream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <utility>
 
 #include "core/json_lines.hpp"
+#include "core/track_json_dom.hpp"
 #include "core/track_text.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/repeated_points.hpp"
@@ -83,13 +86,16 @@ struct CurveAt {
   }
 };
 
-// Reads the schema out of nlohmann's DOM, naming the line of whatever is wrong.
+// Reads the schema out of the DOM, naming the line of whatever is wrong.
 class JsonTrackReader {
  public:
-  JsonTrackReader(std::string_view text, const std::string& file, const LoadOptions& options)
-      : file_(file), options_(options), lines_(text) {}
+  // `lines` and `dom` of the same text; read() takes the points out of `dom`.
+  JsonTrackReader(JsonLines lines, TrackDom& dom, const std::string& file,
+                  const LoadOptions& options)
+      : file_(file), options_(options), lines_(std::move(lines)), dom_(dom) {}
 
-  Track read(const Json& root) const {
+  Track read() const {
+    const Json& root = dom_.root;
     if (!root.is_object()) {
       fail("", std::string("expected a JSON object {\"format\": \"") + std::string(kTrackFormat) +
                    "\", ...} at the top, got " + std::string(type_name(root)));
@@ -342,34 +348,51 @@ class JsonTrackReader {
   }
 
   void read_points(const CurveAt& c, UpAxis up, Curve& curve) const {
-    if (find(c.object, schema::kPoints.name) == nullptr) {
-      fail(c.pointer, c.prefix + "missing \"points\": [[x, y, z], ...]");
-    }
+    const Json* value = find(c.object, schema::kPoints.name);
+    if (value == nullptr) fail(c.pointer, c.prefix + "missing \"points\": [[x, y, z], ...]");
     const std::string at = c.at(schema::kPoints);
-    const Json& points = array_at(c, schema::kPoints, "of [x, y, z]");
-    if (points.empty()) fail(at, c.prefix + "\"points\" is empty");
-    if (points.size() > options_.max_points) {
-      fail(at, c.prefix + "has " + std::to_string(points.size()) +
-                   " points, more than the limit of " + std::to_string(options_.max_points) +
-                   " (LoadOptions::max_points)");
+    PointArray* compact = dom_.points_of(*value);
+    if (compact == nullptr) (void)array_at(c, schema::kPoints, "of [x, y, z]");
+    const std::size_t size = compact != nullptr ? compact->size : value->size();
+    if (size == 0) fail(at, c.prefix + "\"points\" is empty");
+    if (size > options_.max_points) {
+      fail(at, c.prefix + "has " + std::to_string(size) + " points, more than the limit of " +
+                   std::to_string(options_.max_points) + " (LoadOptions::max_points)");
     }
-    curve.points.reserve(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const Json& point = points[k];
-      const std::string point_at = at + "/" + std::to_string(k);
-      const std::string where = c.prefix + "point " + std::to_string(k + 1);
-      if (!point.is_array() || point.size() != 3) {
-        fail(point_at, where + ": expected [x, y, z] (3 numbers), got " +
-                           (point.is_array() ? "an array of " + plural(point.size(), "value")
-                                             : describe(point)));
+    if (compact == nullptr) {  // an array nlohmann built (parse_track_dom makes none)
+      curve.points.reserve(size);
+      for (std::size_t k = 0; k < size; ++k) {
+        curve.points.push_back(to_z_up(read_point(c, (*value)[k], k), up));
       }
-      static constexpr std::array<const char*, 3> kAxes = {"x", "y", "z"};
-      Vec3 p{};
-      for (std::size_t axis = 0; axis < 3; ++axis) {
-        p[static_cast<int>(axis)] = number_at(point[axis], point_at, where + " " + kAxes[axis]);
-      }
-      curve.points.push_back(to_z_up(p, up));
+      return;
     }
+    // The elements before the first that is not 3 numbers are points; that one fails below.
+    curve.points = std::move(compact->front);
+    if (curve.points.size() < size && compact->first_other) {
+      curve.points.push_back(read_point(c, *compact->first_other, curve.points.size()));
+    }
+    if (curve.points.size() != size) {
+      fail(at, c.prefix + "internal error: " + std::to_string(curve.points.size()) + " of " +
+                   plural(size, "point") + " read");
+    }
+    for (Vec3& point : curve.points) point = to_z_up(point, up);
+  }
+
+  // Element k of "points", in the file's axes: [x, y, z], 3 numbers.
+  Vec3 read_point(const CurveAt& c, const Json& point, std::size_t k) const {
+    const std::string point_at = c.at(schema::kPoints) + "/" + std::to_string(k);
+    const std::string where = c.prefix + "point " + std::to_string(k + 1);
+    if (!point.is_array() || point.size() != 3) {
+      fail(point_at, where + ": expected [x, y, z] (3 numbers), got " +
+                         (point.is_array() ? "an array of " + plural(point.size(), "value")
+                                           : describe(point)));
+    }
+    static constexpr std::array<const char*, 3> kAxes = {"x", "y", "z"};
+    Vec3 p{};
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      p[static_cast<int>(axis)] = number_at(point[axis], point_at, where + " " + kAxes[axis]);
+    }
+    return p;
   }
 
   // "knots": a NURBS's, listed or by form (the default depends on "closed"); kept unused by
@@ -480,11 +503,13 @@ class JsonTrackReader {
   const std::string& file_;
   const LoadOptions& options_;
   JsonLines lines_;
+  TrackDom& dom_;
 };
 
-Json parse_or_throw(std::string_view text, const std::string& file) {
+TrackDom parse_or_throw(std::string_view text, const std::string& file,
+                        const LoadOptions& options) {
   try {
-    return Json::parse(text.data(), text.data() + text.size());
+    return parse_track_dom(text, options.max_points);
   } catch (const Json::parse_error& error) {
     // error.byte is the 1-based offset of the last character read.
     const std::size_t line = line_at(text, error.byte == 0 ? 0 : error.byte - 1);
@@ -514,8 +539,30 @@ Track parse_json_track(std::string_view text, const std::string& file, const Loa
                      "the file is empty: expected a JSON object {\"format\": \"" +
                          std::string(kTrackFormat) + "\", ...}");
   }
-  const Json root = parse_or_throw(text, file);
-  return JsonTrackReader(text, file, options).read(root);
+  TrackDom dom = parse_or_throw(text, file, options);
+  return JsonTrackReader(JsonLines(text), dom, file, options).read();
+}
+
+std::optional<Track> read_json_track(std::istream& in, const std::string& file,
+                                     const LoadOptions& options) {
+  // The BOM parse_json_track strips; the stream's positions count from after it.
+  const std::istream::pos_type start = in.tellg();
+  std::array<char, 3> head{};
+  in.read(head.data(), head.size());
+  const bool bom = in.gcount() == 3 && track_text::strip_bom({head.data(), 3}).empty();
+  in.clear();
+  in.seekg(bom ? start + std::streamoff(3) : start);
+  const std::istream::pos_type text_start = in.tellg();
+  TrackDom dom;
+  try {
+    dom = parse_track_dom(in, options.max_points);
+  } catch (const Json::exception&) {
+    return std::nullopt;
+  }
+  in.clear();
+  in.seekg(text_start);
+  if (!in) return std::nullopt;
+  return JsonTrackReader(JsonLines(in), dom, file, options).read();
 }
 
 }  // namespace vks
