@@ -3,8 +3,8 @@
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
-set(VKSPLINE_BENCH_SOURCES main.cpp bench_support.cpp cpu_paths.cpp cpu_subdivision.cpp
-    long_track.cpp)
+set(VKSPLINE_BENCH_SOURCES main.cpp atomic_out.cpp bench_support.cpp cpu_paths.cpp
+    cpu_subdivision.cpp long_track.cpp)
 if(TARGET vkspline_gpu)
   # device_memory.cpp counts the engine's vkAllocateMemory/vkFreeMemory calls.
   list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp gpu_pieces.cpp device_memory.cpp)
@@ -45,3 +45,10 @@ target_compile_definitions(vkspline_bench PRIVATE
 # vkspline_track_load: load speed and peak memory of track files (scripts/scale.sh).
 add_executable(vkspline_track_load track_load.cpp)
 target_link_libraries(vkspline_track_load PRIVATE vkspline::core vkspline_warnings)
+
+# The one test of the benchmark binary: its JSON output is written atomically (an interrupted or
+# failed run leaves the previous file whole). It runs CPU benchmarks only.
+if(VKSPLINE_BUILD_TESTS)
+  add_test(NAME bench_json_out_is_atomic
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/bench_out_test.sh $<TARGET_FILE:vkspline_bench>)
+endif()

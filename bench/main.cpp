@@ -4,15 +4,22 @@
 //   --list-plan  print the sizes and bases of the chosen mode and exit
 // Example: vkspline_bench --quick --benchmark_out=out/bench/bench.json
 //          --benchmark_out_format=json
+// --benchmark_out=FILE is written to a temporary file beside FILE and renamed over it when
+// every run has finished (atomic_out.hpp): an interrupted or failed run leaves the previous
+// FILE as it was.
 #include <benchmark/benchmark.h>
 
 #include <cstring>
+#include <exception>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "atomic_out.hpp"
 #include "bench_support.hpp"
+#include "core/atomic_file.hpp"
 #include "long_track.hpp"
 
 namespace {
@@ -36,8 +43,17 @@ bool take_flag(int& argc, char** argv, const char* flag) {
 
 int main(int argc, char** argv) {
   using namespace vks::bench;
+  // Ctrl-C or SIGTERM (a timeout) removes the temporary JSON before the process ends.
+  vks::install_interrupt_cleanup();
   const bool quick = take_flag(argc, argv, "--quick");
   const bool list_plan = take_flag(argc, argv, "--list-plan");
+  std::unique_ptr<BenchmarkOut> out;
+  try {
+    out = std::make_unique<BenchmarkOut>(argc, argv);
+  } catch (const std::exception& error) {
+    std::cerr << "vkspline_bench: " << error.what() << "\n";
+    return 1;
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
@@ -92,5 +108,11 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   release_cpu_curve();
   stop_gpu();
+  try {
+    out->commit();
+  } catch (const std::exception& error) {
+    std::cerr << "vkspline_bench: " << error.what() << "\n";
+    return 1;
+  }
   return 0;
 }

@@ -18,6 +18,7 @@ import json
 import math
 import os
 import sys
+import tempfile
 from collections import defaultdict
 
 # The paths the charts know, in drawing order; unknown paths found in the JSON are drawn
@@ -161,7 +162,7 @@ def plot_all(context, runs, out_dir):
 
     def save(fig, name):
         path = os.path.join(out_dir, name)
-        fig.savefig(path, dpi=80)
+        write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=80), binary=True)
         plt.close(fig)
         written.append(path)
 
@@ -614,6 +615,27 @@ def markdown(context, runs, errors):
     return "\n".join(lines)
 
 
+def write_atomically(path, write, binary=False):
+    """Calls write(f) on a temporary file beside path, renamed over path once written and
+    synced: a failure midway leaves path as it was (the tools' atomic-write rule)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, temporary = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".")
+    try:
+        with os.fdopen(fd, "wb" if binary else "w") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        # mkstemp makes the file 0600: give it what a plain create would.
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(temporary, 0o666 & ~mask)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("json", help="vkspline_bench --benchmark_out file (JSON)")
@@ -628,8 +650,7 @@ def main():
     text = markdown(context, runs, errors)
     print(text)
     if args.markdown:
-        with open(args.markdown, "w") as f:
-            f.write(text + "\n")
+        write_atomically(args.markdown, lambda f: f.write(text + "\n"))
     if not args.no_plots:
         for path in plot_all(context, runs, args.out):
             size = os.path.getsize(path)

@@ -105,8 +105,10 @@ run() {
   # The dry run only proves the plumbing: the anchor size of the GPU and fast CPU paths, and
   # one adaptive pair, tessellation run and CPU subdivision on the carried track.
   [[ "$dry" == 1 ]] && filter=(--benchmark_filter='^((gpu_evaluate|gpu_write_only|cpu_fast|cpu_memset)/[a-z-]+/100000x128/(iter|min)|(gpu_adaptive_flatness|gpu_tessellation|cpu_subdivide_flatness)/catmull-rom/100000x1/good_ride/(max_length/)?iter)')
-  # Google Benchmark writes the JSON as runs finish; the limits (220 s + 50 s) keep the call
-  # inside five minutes even if the device is slower than expected.
+  # The limits (220 s + 50 s) keep the call inside five minutes even if the device is slower
+  # than expected. vkspline_bench writes the JSON through a temporary file renamed into place
+  # when every run has finished, so a run cut short by its limit leaves no bench.json (only
+  # bench.txt, the console's copy), never a truncated one.
   set +e
   timeout 220 "$kit/vkspline_bench" --quick "${filter[@]}" \
     --benchmark_out="$OUT/bench.json" --benchmark_out_format=json 2>&1 | tee "$OUT/bench.txt"
@@ -131,13 +133,18 @@ run() {
   done
   if [[ -n "$python" && -s "$OUT/bench.json" && -s "$scratch/large.json" ]]; then
     "$python" - "$OUT/bench.json" "$scratch/large.json" <<'PY' ||
-import json, sys
+import json, os, sys
 with open(sys.argv[1]) as f:
     runs = json.load(f)
 with open(sys.argv[2]) as f:
     runs["benchmarks"] += json.load(f)["benchmarks"]
-with open(sys.argv[1], "w") as f:
+# Written beside and renamed over, as every output: a failure leaves the first run's file.
+temporary = os.path.join(os.path.dirname(sys.argv[1]), ".bench.json.merge")
+with open(temporary, "w") as f:
     json.dump(runs, f, indent=1)
+    f.flush()
+    os.fsync(f.fileno())
+os.replace(temporary, sys.argv[1])
 PY
       echo "could not merge the 1e5 x 64 runs (a JSON cut short?)" | tee -a "$OUT/device.txt"
   fi

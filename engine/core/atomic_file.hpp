@@ -24,6 +24,9 @@ class AtomicFile {
 
   std::FILE* file() const { return file_; }
   const std::string& path() const { return path_; }
+  // The temporary file's path, for a writer that opens it by name (Google Benchmark's
+  // --benchmark_out); empty when the destination is written in place.
+  const std::string& temporary_path() const { return temporary_; }
   // Flushes, syncs and closes the file, then renames it over the destination (keeping the
   // destination's permissions if it existed, else 0666 less the umask). Throws
   // std::runtime_error (the temporary file removed) on a write, sync or rename error.
