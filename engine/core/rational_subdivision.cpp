@@ -21,7 +21,11 @@ using Points = std::array<T, kMaxPoints>;
 
 // ceil(x) as a count of at least 1, refusing values no count can hold (as subdivision.cpp).
 std::uint32_t count_from(double x) {
-  if (!(x < 4.0e9)) throw_limit("a segment needs more than 4e9 lines");
+  if (!(x < 4.0e9)) {
+    throw_limit(
+        "a segment needs more than 4e9 lines (a 32-bit count); use a larger length or "
+        "tolerance");
+  }
   return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
 }
 

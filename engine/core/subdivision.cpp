@@ -20,7 +20,11 @@ struct BudgetExhausted {};
 
 // ceil(x) as a count of at least 1, refusing values no count can hold.
 std::uint32_t count_from(double x) {
-  if (!(x < 4.0e9)) throw_limit("a segment needs more than 4e9 lines");
+  if (!(x < 4.0e9)) {
+    throw_limit(
+        "a segment needs more than 4e9 lines (a 32-bit count); use a larger length or "
+        "tolerance");
+  }
   return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(x)));
 }
 
@@ -184,7 +188,8 @@ void validate(const SubdivisionOptions& options) {
     throw_bad_input("unknown subdivision mode " + std::to_string(static_cast<int>(options.mode)));
   }
   if (options.mode == SubdivisionMode::Recursive && options.max_depth > 40) {
-    throw_bad_input("the recursion depth limit must be at most 40");
+    throw_bad_input("the recursion depth limit must be at most 40 (2^40 lines a segment), got " +
+                    std::to_string(options.max_depth));
   }
 }
 
@@ -223,7 +228,8 @@ Subdivision subdivide_segments(const SubdivisionSource& source, bool closed,
     total += n;
     if (total > options.max_vertices) {
       throw_limit("the subdivision would emit more than " + std::to_string(options.max_vertices) +
-                  " vertices; use a larger length or tolerance");
+                  " vertices (SubdivisionOptions::max_vertices); use a larger length or "
+                  "tolerance");
     }
   }
 

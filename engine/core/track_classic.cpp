@@ -184,7 +184,9 @@ std::size_t read_sp_header(Lines& lines, Curve& curve, const LoadOptions& option
   }
   if (n > options.max_points) {
     throw header_error("says " + std::to_string(n) + " points, more than the limit of " +
-                       std::to_string(options.max_points) + " (LoadOptions::max_points)");
+                       std::to_string(options.max_points) +
+                       " (LoadOptions::max_points): split the curve into files named by a "
+                       "track list");
   }
   if (n == 0) throw header_error("says 0 points; a spline file needs at least one");
   return static_cast<std::size_t>(n);
@@ -291,7 +293,8 @@ std::uintmax_t check_file(const fs::path& path, const LoadOptions& options) {
   if (size > options.max_file_bytes) {
     throw TrackError(file, 0,
                      "the file is " + std::to_string(size) + " bytes, more than the limit of " +
-                         std::to_string(options.max_file_bytes) + " (LoadOptions::max_file_bytes)");
+                         std::to_string(options.max_file_bytes) + " (LoadOptions::max_file_bytes)" +
+                         std::string(track_text::kSplitFile));
   }
   return size;
 }
@@ -359,7 +362,8 @@ fs::path resolve_entry(std::string_view token, const std::string& file, std::siz
   if (context.lists.size() >= kMaxListDepth) {
     throw TrackError(file, line,
                      "track lists nest more than " + std::to_string(kMaxListDepth) +
-                         " deep here (listing " + quote(token) + ")");
+                         " deep here (listing " + quote(token) +
+                         "): flatten the lists (name the files in fewer levels of lists)");
   }
   return resolved;
 }
@@ -419,9 +423,9 @@ Track parse_list_in_context(std::string_view text, const std::string& file,
 Track load_any(const fs::path& path, const LoadOptions& options, LoadContext& context) {
   const std::string file = path.string();
   if (++context.files > kMaxFilesPerLoad) {
-    throw TrackError(
-        file, 0,
-        "the track lists name more than " + std::to_string(kMaxFilesPerLoad) + " files in all");
+    throw TrackError(file, 0,
+                     "the track lists name more than " + std::to_string(kMaxFilesPerLoad) +
+                         " files in all: put several curves in one .json track");
   }
   const std::string extension = lower(path.extension().string());
   if (extension == ".json") {

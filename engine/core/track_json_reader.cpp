@@ -357,7 +357,8 @@ class JsonTrackReader {
     if (size == 0) fail(at, c.prefix + "\"points\" is empty");
     if (size > options_.max_points) {
       fail(at, c.prefix + "has " + std::to_string(size) + " points, more than the limit of " +
-                   std::to_string(options_.max_points) + " (LoadOptions::max_points)");
+                   std::to_string(options_.max_points) +
+                   " (LoadOptions::max_points): split the curve into several curves");
     }
     if (compact == nullptr) {  // an array nlohmann built (parse_track_dom makes none)
       curve.points.reserve(size);

@@ -53,7 +53,8 @@ void check_size(std::string_view text, const std::string& file, const LoadOption
     throw TrackError(file, 0,
                      "the file is " + std::to_string(text.size()) +
                          " bytes, more than the limit of " +
-                         std::to_string(options.max_file_bytes) + " (LoadOptions::max_file_bytes)");
+                         std::to_string(options.max_file_bytes) + " (LoadOptions::max_file_bytes)" +
+                         std::string(kSplitFile));
   }
 }
 

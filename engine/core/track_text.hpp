@@ -27,6 +27,9 @@ inline bool is_space(char c) {
   return is_blank(c) || c == '\n';
 }
 
+// The way around the file size limit, for its messages.
+inline constexpr std::string_view kSplitFile = ": split the track into files named by a track list";
+
 // Throws TrackError (line 0) when the text is larger than options.max_file_bytes.
 void check_size(std::string_view text, const std::string& file, const LoadOptions& options);
 
