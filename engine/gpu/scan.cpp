@@ -55,7 +55,8 @@ std::unique_ptr<ExclusiveScan::Recording> ExclusiveScan::record(VkCommandBuffer 
   if (count > max_count_) {
     throw_limit("a scan of " + std::to_string(count) +
                 " values exceeds one storage buffer on this device (at most " +
-                std::to_string(max_count_) + ")");
+                std::to_string(max_count_) +
+                "): use a larger length or tolerance, or split the curve");
   }
   // Level j scans counts[j] values of buffer data_of(j) and writes its block sums into
   // level j+1's buffer; the last level fits one block and writes the grand total.

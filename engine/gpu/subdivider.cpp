@@ -157,7 +157,7 @@ void check_capacity(const Context& context, std::uint64_t capacity) {
   if (capacity > max_capacity) {
     throw_limit("a resident polyline of " + std::to_string(capacity) +
                 " vertices exceeds one storage buffer (at most " + std::to_string(max_capacity) +
-                " on this device)");
+                " on this device): a smaller capacity, or a larger length or tolerance");
   }
 }
 

@@ -53,9 +53,10 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
         "or screen flatness; the recursive mode is for the uniform cubics");
   }
   if (!mode.bounded && options.max_depth > Subdivider::kMaxDepth) {
-    throw_bad_input(
-        "the GPU recursion depth limit is at most " + std::to_string(Subdivider::kMaxDepth) +
-        " (u = i 2^-depth must be exact in float32), got " + std::to_string(options.max_depth));
+    throw_bad_input("the GPU recursion depth limit is at most " +
+                    std::to_string(Subdivider::kMaxDepth) +
+                    " (u = i 2^-depth must be exact in float32), got " +
+                    std::to_string(options.max_depth) + "; the CPU backend takes up to 40");
   }
   SubdivisionPlan p;
   p.source = &source;
@@ -68,7 +69,9 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
   if (p.entries * sizeof(std::uint32_t) > context.limits().maxStorageBufferRange) {
     throw_limit("a curve of " + std::to_string(p.segments) +
                 (source.is_pieces() ? " pieces" : " segments") +
-                " needs more counts than one storage buffer holds");
+                " needs more counts than one storage buffer holds (" +
+                std::to_string(context.limits().maxStorageBufferRange / sizeof(std::uint32_t)) +
+                " on this device): split the curve");
   }
   write_curve_constants(p.params, source_constants(source));
   if (source.is_pieces()) {

@@ -91,7 +91,9 @@ bool RecursiveRun::add_level(std::size_t d, std::uint64_t finished) {
   }
   if (count * sizeof(glm::uvec2) > context_->limits().maxStorageBufferRange) {
     throw_limit("level " + std::to_string(d) + " of the recursion holds " + std::to_string(count) +
-                " intervals, more than one storage buffer on this device");
+                " intervals, more than one storage buffer holds on this device (" +
+                std::to_string(context_->limits().maxStorageBufferRange / sizeof(glm::uvec2)) +
+                "): use a larger length or a smaller depth limit");
   }
   Level level;
   level.count = count;

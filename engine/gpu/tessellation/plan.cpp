@@ -118,13 +118,17 @@ TessPlan plan_tessellation(const Context& context, const CurveSource& source,
   TessPlan p;
   // gl_VertexIndex = 4 k + r must fit in 32 bits.
   if (source.segment_count() > (std::numeric_limits<std::uint32_t>::max() >> 2)) {
-    throw_limit("too many segments for one tessellated draw list");
+    throw_limit(std::to_string(source.segment_count()) +
+                " segments are too many for one tessellated draw list (at most 2^30): split the "
+                "curve");
   }
   p.segments = static_cast<std::uint32_t>(source.segment_count());
   p.batches = (p.segments + VKS_TESS_BATCH_SEGMENTS - 1) / VKS_TESS_BATCH_SEGMENTS;
   if (p.batches > context.limits().maxComputeWorkGroupCount[0]) {
     throw_limit(std::to_string(p.segments) +
-                " segments need more count-pass workgroups than the device allows");
+                " segments need more count-pass workgroups than the device allows (" +
+                std::to_string(context.limits().maxComputeWorkGroupCount[0]) +
+                "): split the curve");
   }
   p.closed = spec.closed;
   p.tube = tube != nullptr;
