@@ -2,6 +2,7 @@
 
 #include <array>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "gpu/detail/vulkan_functions.hpp"
@@ -32,6 +33,19 @@ Image::Image(Context& context, VkExtent2D extent, VkFormat format, VkImageUsageF
 
   memory_ = bind_own_memory(context, image_.get(), MemoryUse::DeviceLocal);
   view_ = make_image_view(device, image_.get(), format, aspect);
+}
+
+Image& Image::operator=(Image&& other) noexcept {
+  if (this != &other) {
+    view_.reset();
+    image_.reset();
+    memory_ = std::move(other.memory_);
+    image_ = std::move(other.image_);
+    view_ = std::move(other.view_);
+    extent_ = other.extent_;
+    format_ = other.format_;
+  }
+  return *this;
 }
 
 UniqueImageView make_image_view(VkDevice device, VkImage image, VkFormat format,

@@ -26,6 +26,9 @@ class Image {
   // create or back the image.
   Image(Context& context, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage,
         VkImageAspectFlags aspect);
+  Image(Image&&) noexcept = default;
+  // Destroys the old view and image before freeing their memory, as the destructor does.
+  Image& operator=(Image&& other) noexcept;
 
   VkImage get() const { return image_.get(); }
   VkImageView view() const { return view_.get(); }

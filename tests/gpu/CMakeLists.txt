@@ -9,3 +9,8 @@ target_compile_definitions(gpu_tests PRIVATE
   VKS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VKS_USC_TRACKS="${VKSPLINE_USC_TRACKS}")
 gtest_discover_tests(gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The shaders only the tests dispatch (a probe that GPU-assisted validation is on).
+include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
+vks_embed_shaders(gpu_test_shaders SOURCES shaders/gpu_av_probe.comp)
+target_link_libraries(gpu_tests PRIVATE gpu_test_shaders)

@@ -20,6 +20,10 @@ class Buffer {
   // Readback) stay mapped for the buffer's lifetime. Throws VulkanError: OutOfDeviceMemory
   // when the allocation fails, DeviceUnavailable when no memory type suits `use`.
   Buffer(Context& context, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use);
+  Buffer(Buffer&&) noexcept = default;
+  // Destroys the old buffer before freeing its memory, as the destructor does (member-wise
+  // assignment would free the memory while the buffer is still bound to it).
+  Buffer& operator=(Buffer&& other) noexcept;
 
   VkBuffer get() const { return buffer_.get(); }
   VkDeviceSize size() const { return size_; }
