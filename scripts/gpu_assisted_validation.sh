@@ -9,8 +9,8 @@
 #
 # BUILD_DIR defaults to build/release (built here if missing). GTEST_FILTER defaults to every
 # test but those listed in $slow below; '*' runs them all. Not part of scripts/test.sh or CI:
-# instrumented shaders on lavapipe run tens of times slower, about 35 minutes for both suites
-# on the 2-core machine (docs/LAVAPIPE.md, "Validation"). Exits with the suites' status;
+# instrumented shaders on lavapipe run tens of times slower: about 35 minutes for both suites
+# on the shared 2-core machine (docs/LAVAPIPE.md, "Validation"). Exits with the suites' status;
 # prints every distinct message ID it saw.
 #
 # How it is switched on: validation layer 1.3.239 (Debian 12) predates VK_EXT_layer_settings,
@@ -37,14 +37,10 @@ filtered=(
   UNASSIGNED-BestPractices-vkBindMemory-small-dedicated-allocation
 )
 
-# Left out of the default run for time: under GPU-AV each would take longer than all the rest,
-# and other tests run the same passes and shaders.
+# Left out of the default run for time: 42 scenes (14 course tracks, 3 bases) took 26 minutes
+# under GPU-AV, longer than all the rest; each scene's pipelines are instrumented anew, and the
+# other CoasterTest cases build and draw the same pipelines. It passed silent (2026-12).
 slow=(
-  # 1e9 rows through the chunked evaluator; a_million_rows_stream_through_bounded_chunks runs
-  # the same pass and chunking.
-  Chunking.a_billion_samples_stream_in_bounded_memory
-  # 42 scenes (14 course tracks, 3 bases), over 40 minutes: each scene's pipelines are
-  # instrumented anew; the other CoasterTest cases build and draw the same pipelines.
   CoasterTest.every_course_track_renders_with_three_bases
 )
 
