@@ -44,7 +44,7 @@ target_compile_definitions(vkspline_bench PRIVATE
 
 # vkspline_track_load: load speed and peak memory of track files (scripts/scale.sh).
 add_executable(vkspline_track_load track_load.cpp)
-target_link_libraries(vkspline_track_load PRIVATE vkspline::core vkspline_warnings)
+target_link_libraries(vkspline_track_load PRIVATE vkspline::core vkspline_internal vkspline_warnings)
 
 # The one test of the benchmark binary: its JSON output is written atomically (an interrupted or
 # failed run leaves the previous file whole). It runs CPU benchmarks only.

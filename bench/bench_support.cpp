@@ -9,6 +9,8 @@
 #include <fstream>
 #include <thread>
 
+#include "common/process_memory.hpp"
+
 namespace vks::bench {
 
 Plan make_plan(bool quick) {
@@ -163,30 +165,14 @@ void report_throughput(benchmark::State& state, std::uint64_t rows, std::uint64_
 
 namespace {
 
-// A "VmHWM:" or "VmRSS:" line of /proc/self/status, in bytes (0 when absent).
-double proc_status_bytes(const char* key) {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  const std::size_t key_length = std::strlen(key);
-  while (std::getline(status, line)) {
-    if (line.compare(0, key_length, key) == 0) {
-      return std::strtod(line.c_str() + key_length, nullptr) * 1024.0;  // "  1234 kB"
-    }
-  }
-  return 0.0;
-}
-
 double g_rss_at_start = 0.0;
 bool g_peak_was_reset = false;
 
 }  // namespace
 
 void begin_memory_window() {
-  std::ofstream clear_refs("/proc/self/clear_refs");
-  clear_refs << "5";  // resets the peak RSS only (Linux 4.0+)
-  clear_refs.flush();
-  g_peak_was_reset = static_cast<bool>(clear_refs);
-  g_rss_at_start = proc_status_bytes("VmRSS:");
+  g_peak_was_reset = reset_peak_rss();
+  g_rss_at_start = proc_status_bytes("VmRSS:").value_or(0.0);
 }
 
 void report_memory(benchmark::State& state, double host_bytes, double device_bytes) {
@@ -196,7 +182,8 @@ void report_memory(benchmark::State& state, double host_bytes, double device_byt
   state.counters["host_bytes"] = host_bytes;
   state.counters["device_bytes"] = device_bytes;
   // Without a reset (no /proc), the process's peak is the only figure there is.
-  state.counters["peak_rss_bytes"] = g_peak_was_reset ? proc_status_bytes("VmHWM:") : process_peak;
+  state.counters["peak_rss_bytes"] =
+      g_peak_was_reset ? proc_status_bytes("VmHWM:").value_or(0.0) : process_peak;
   state.counters["rss_at_start_bytes"] = g_rss_at_start;
   state.counters["process_peak_rss_bytes"] = process_peak;
 }

@@ -18,28 +18,13 @@
 #include <fstream>
 #include <string>
 
+#include "common/process_memory.hpp"
 #include "vkspline/core/track.hpp"
 
 namespace {
 
-// A "VmHWM:" or "VmRSS:" line of /proc/self/status, in bytes (0 when absent).
-double proc_status_bytes(const char* key) {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  const std::size_t key_length = std::strlen(key);
-  while (std::getline(status, line)) {
-    if (line.compare(0, key_length, key) == 0) {
-      return std::strtod(line.c_str() + key_length, nullptr) * 1024.0;  // "  1234 kB"
-    }
-  }
-  return 0.0;
-}
-
-// Resets the peak RSS to the RSS now (Linux 4.0+), so that each file's load is measured alone.
-void reset_peak() {
-  std::ofstream clear_refs("/proc/self/clear_refs");
-  clear_refs << "5";
-}
+using vks::proc_status_bytes;
+using vks::reset_peak_rss;
 
 // User + system CPU seconds of this process so far.
 double cpu_seconds() {
@@ -63,8 +48,8 @@ int main(int argc, char** argv) {
     const std::filesystem::path path(argv[i]);
     std::error_code ec;
     const auto bytes = static_cast<double>(std::filesystem::file_size(path, ec));
-    reset_peak();
-    const double rss_before = proc_status_bytes("VmRSS:");
+    reset_peak_rss();
+    const double rss_before = proc_status_bytes("VmRSS:").value_or(0.0);
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = cpu_seconds();
     try {
@@ -72,7 +57,7 @@ int main(int argc, char** argv) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double cpu = cpu_seconds() - cpu_start;
-      const double peak = proc_status_bytes("VmHWM:");
+      const double peak = proc_status_bytes("VmHWM:").value_or(0.0);
       std::size_t points = 0;
       for (const vks::Curve& curve : track.curves) points += curve.points.size();
       std::printf(

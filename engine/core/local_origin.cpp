@@ -34,6 +34,8 @@ Vec3 local_origin(std::span<const Vec3> points, PointRoles roles) {
 }
 
 glm::dmat4 relative_to_origin(const glm::dmat4& view_projection, const Vec3& origin) {
+  // At the world origin the caller's matrix itself, untouched (not even 0 x inf).
+  if (origin == Vec3(0.0)) return view_projection;
   glm::dmat4 out = view_projection;
   out[3] = view_projection * glm::dvec4(origin, 1.0);
   return out;

@@ -694,11 +694,8 @@ RenderedFrame Tessellator::render(const CurveSource& source, const SubdivisionOp
   const detail::Stage stage("rendering the tessellation");
   TessPlan p = plan(source, options, tube);
   // The positions are relative to the source's origin: the camera is composed with it in
-  // double and rounded once (at the origin: the caller's matrix, untouched).
-  const Vec3& origin = source.origin();
-  p.params.view_projection =
-      glm::mat4(origin == Vec3(0.0) ? view.view_projection
-                                    : relative_to_origin(view.view_projection, origin));
+  // double and rounded once.
+  p.params.view_projection = glm::mat4(relative_to_origin(view.view_projection, source.origin()));
   p.params.color = glm::vec4(view.color);
   Context& context = *context_;
   Prepared prepared(context, p, source, pipelines_->natural, false);

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/process_memory.hpp"
 #include "track_test_support.hpp"
 #include "vkspline/core/track.hpp"
 
@@ -26,28 +27,11 @@ constexpr std::size_t kPoints = 250'000;
 // .json and 65 for .sp (whose text is read whole). nlohmann's DOM took 217.
 constexpr double kMaxBytesPerPoint = 100.0;
 
-// A "VmHWM:" or "VmRSS:" line of /proc/self/status, in bytes (-1 when absent).
-double proc_status_bytes(const char* key) {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  const std::size_t key_length = std::strlen(key);
-  while (std::getline(status, line)) {
-    if (line.compare(0, key_length, key) == 0) {
-      return std::strtod(line.c_str() + key_length, nullptr) * 1024.0;
-    }
-  }
-  return -1.0;
-}
-
 // Resets the peak RSS to the RSS now (Linux 4.0+); false where that is not possible.
 bool reset_peak() {
-  {
-    std::ofstream clear_refs("/proc/self/clear_refs");
-    clear_refs << "5";
-    if (!clear_refs.flush()) return false;
-  }
-  const double peak = proc_status_bytes("VmHWM:");
-  const double now = proc_status_bytes("VmRSS:");
+  if (!vks::reset_peak_rss()) return false;
+  const double peak = vks::proc_status_bytes("VmHWM:").value_or(-1.0);
+  const double now = vks::proc_status_bytes("VmRSS:").value_or(-1.0);
   return peak >= 0 && now >= 0 && peak <= now + (1 << 20);
 }
 
@@ -87,14 +71,15 @@ TEST(TrackScale, loading_takes_a_small_multiple_of_the_points_own_memory) {
     const fs::path path = write_track(dir, json ? "large.json" : "large.sp", json, kPoints);
     SCOPED_TRACE(path.string());
     if (!reset_peak()) GTEST_SKIP() << "the peak RSS cannot be reset here (/proc/self/clear_refs)";
-    const double before = proc_status_bytes("VmRSS:");
+    const double before = vks::proc_status_bytes("VmRSS:").value_or(-1.0);
     std::size_t points = 0;
     {
       const vks::Track track = vks::load_track(path);
       ASSERT_EQ(track.curves.size(), 1u);
       points = track.curves[0].points.size();
     }
-    const double per_point = (proc_status_bytes("VmHWM:") - before) / static_cast<double>(points);
+    const double per_point =
+        (vks::proc_status_bytes("VmHWM:").value_or(-1.0) - before) / static_cast<double>(points);
     ASSERT_EQ(points, kPoints);
     EXPECT_LT(per_point, kMaxBytesPerPoint) << fs::file_size(path) << " bytes";
     std::printf("%s: %.1f bytes a point at the peak, above the RSS before\n",

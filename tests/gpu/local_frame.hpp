@@ -44,9 +44,7 @@ inline NurbsCurve local_nurbs(const NurbsCurve& curve, const Vec3& origin) {
 // ScreenFlatness's camera as the engine hands it to the passes: relative to the origin.
 inline SubdivisionOptions local_options(const SubdivisionOptions& options, const Vec3& origin) {
   SubdivisionOptions out = options;
-  if (origin != Vec3(0.0)) {
-    out.screen.view_projection = relative_to_origin(options.screen.view_projection, origin);
-  }
+  out.screen.view_projection = relative_to_origin(options.screen.view_projection, origin);
   return out;
 }
 
@@ -54,9 +52,7 @@ inline SubdivisionOptions local_options(const SubdivisionOptions& options, const
 // relative to `origin`, for a test whose own computations are in the local frame.
 inline SubdivisionOptions world_options(const SubdivisionOptions& options, const Vec3& origin) {
   SubdivisionOptions out = options;
-  if (origin != Vec3(0.0)) {
-    out.screen.view_projection = relative_to_origin(options.screen.view_projection, -origin);
-  }
+  out.screen.view_projection = relative_to_origin(options.screen.view_projection, -origin);
   return out;
 }
 

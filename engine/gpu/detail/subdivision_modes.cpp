@@ -33,9 +33,7 @@ ModeParams mode_params(const SubdivisionOptions& options, const Vec3& origin) {
       p.min_w = finite_float32(s.min_w, "min_w");
       p.half_width = positive_float32(0.5 * s.viewport_width, "half the viewport width");
       p.half_height = positive_float32(0.5 * s.viewport_height, "half the viewport height");
-      // At the world origin exactly the caller's matrix (no arithmetic, the same floats).
-      const glm::dmat4 camera =
-          origin == Vec3(0.0) ? s.view_projection : relative_to_origin(s.view_projection, origin);
+      const glm::dmat4 camera = relative_to_origin(s.view_projection, origin);
       for (int col = 0; col < 4; ++col) {
         for (int row = 0; row < 4; ++row) {
           p.view_projection[col][row] =

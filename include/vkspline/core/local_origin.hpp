@@ -41,7 +41,8 @@ PointRoles point_roles(BasisType basis);
 Vec3 local_origin(std::span<const Vec3> points, PointRoles roles = PointRoles::Positions);
 
 // VP . translate(origin), in double: the matrix that takes positions relative to `origin` to
-// clip space as `view_projection` takes world positions. Round it to float only afterwards:
+// clip space as `view_projection` takes world positions; `view_projection` itself for the
+// zero origin. Round it to float only afterwards:
 // then the translation's large terms cancel in double, not in the shader's float.
 glm::dmat4 relative_to_origin(const glm::dmat4& view_projection, const Vec3& origin);
 
