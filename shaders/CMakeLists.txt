@@ -6,6 +6,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
 
 vks_embed_shaders(vkspline_shaders
   SOURCES
+    bezier_pieces.comp
     catmull_rom_pieces.comp
     evaluate.comp
     evaluate_pieces.comp

@@ -88,14 +88,7 @@ ReferenceCurve ReferenceCurve::from(const Curve& curve, const CurveOptions& opti
 }
 
 std::vector<BezierPiece> ReferenceCurve::pieces() const {
-  if (polynomial_.empty()) return rational_;
-  std::vector<BezierPiece> out(polynomial_.size());
-  for (std::size_t k = 0; k < polynomial_.size(); ++k) {
-    out[k].t0 = static_cast<double>(k);
-    out[k].t1 = static_cast<double>(k + 1);
-    for (int j = 0; j < 4; ++j) out[k].points.push_back(Vec4(polynomial_[k][j], 1.0));
-  }
-  return out;
+  return polynomial_.empty() ? rational_ : polynomial_pieces(polynomial_);
 }
 
 CurvePoint ReferenceCurve::at(std::size_t segment, double u) const {

@@ -557,4 +557,15 @@ CurvePoint rational_de_casteljau(std::span<const Vec4> points, double u) {
   return {c[0], c[1], c[2]};
 }
 
+std::vector<BezierPiece> polynomial_pieces(std::span<const Segment> segments) {
+  std::vector<BezierPiece> out(segments.size());
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    out[k].t0 = static_cast<double>(k);
+    out[k].t1 = static_cast<double>(k + 1);
+    out[k].points.reserve(4);
+    for (int j = 0; j < 4; ++j) out[k].points.push_back(Vec4(segments[k][j], 1.0));
+  }
+  return out;
+}
+
 }  // namespace vks

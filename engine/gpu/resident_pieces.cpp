@@ -7,9 +7,13 @@
 #include <string>
 
 #include "gpu/commands.hpp"
+#include "gpu/curve_constants.hpp"
+#include "gpu/detail/gather_source.hpp"
 #include "gpu/detail/stage.hpp"
 #include "gpu/detail/vulkan_functions.hpp"
+#include "gpu/natural_solver.hpp"
 #include "gpu/pipeline.hpp"
+#include "spirv/bezier_pieces_comp.h"
 #include "spirv/catmull_rom_pieces_comp.h"
 #include "spirv/nurbs_pieces_comp.h"
 #include "vkspline/core/basis.hpp"
@@ -22,6 +26,7 @@ namespace vks::gpu {
 namespace {
 
 static_assert(sizeof(layout::PiecesPush) == 16);
+static_assert(sizeof(layout::BezierPiecesPush) == 96);
 static_assert(VKS_MAX_PIECE_DEGREE == kMaxNurbsDegree,
               "the GPU sizes its per-piece arrays by the largest NURBS degree");
 static_assert(VKS_SPEED_BOUND_PIECES == 8, "rational.glsl halves three times");
@@ -175,6 +180,63 @@ ResidentPieces ResidentPieces::catmull_rom(const ResidentCurve& points, double a
       context, pipeline,
       {{VKS_CR_BINDING_POINTS, points.points_buffer()}, {VKS_CR_BINDING_PIECES, out.pieces_.get()}},
       push);
+  return out;
+}
+
+ResidentPieces ResidentPieces::bezier(const CurveSource& source) {
+  const detail::Stage stage("building Bezier pieces");
+  if (source.is_pieces()) {
+    throw_bad_input("ResidentPieces::bezier takes a uniform cubic; these already are pieces");
+  }
+  Context& context = source.context();
+  ResidentPieces out;
+  out.context_ = &context;
+  out.origin_ = source.origin();
+  out.degree_ = 3;
+  out.closed_ = source.closed();
+  out.piece_count_ = source.segment_count();
+  out.pieces_ = make_pieces_buffer(context, out.piece_count_, 3);
+
+  const CurveConstants constants = source_constants(source);
+  layout::BezierPiecesPush push{};
+  for (int j = 0; j < 4; ++j) push.bezier_rows[j] = constants.bezier_rows[j];
+  push.gather_offsets = constants.gather_offsets;
+  push.gather_stride = constants.gather_stride;
+  push.source_count = constants.source_count;
+  push.segment_count = static_cast<std::uint32_t>(out.piece_count_);
+
+  const ComputePipeline pipeline(context, kBezierPiecesComp, VKS_BEZIER_BINDING_COUNT,
+                                 sizeof(layout::BezierPiecesPush));
+  const auto groups =
+      static_cast<std::uint32_t>((out.piece_count_ + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE);
+  if (groups > context.limits().maxComputeWorkGroupCount[0]) {
+    throw_limit(std::to_string(out.piece_count_) +
+                " segments need more workgroups than this device dispatches at once: split the "
+                "curve into several");
+  }
+  DescriptorPool descriptors(context, {&pipeline});
+  auto convert = [&](VkCommandBuffer cb, VkBuffer points) {
+    const VkDescriptorSet set = descriptors.allocate(
+        pipeline,
+        {{VKS_BEZIER_BINDING_SOURCE, points}, {VKS_BEZIER_BINDING_PIECES, out.pieces_.get()}});
+    pipeline.bind(cb, set, &push);
+    vkCmdDispatch(cb, groups, 1, 1);
+    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+  };
+  if (!source.natural()) {
+    context.submit_and_wait(
+        [&](VkCommandBuffer cb) { convert(cb, source.curve().points_buffer()); });
+    return out;
+  }
+  // A Natural curve gathers from its tangents, solved on the GPU first (or cached).
+  NaturalSolver natural(context);
+  DescriptorPool natural_sets(context, 1, VKS_NATURAL_BINDING_COUNT);
+  GatherSource gather(source, natural);
+  context.submit_and_wait(
+      [&](VkCommandBuffer cb) { convert(cb, gather.record(cb, natural_sets)); });
+  gather.keep();
   return out;
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <glm/matrix.hpp>
 #include <limits>
 
+#include "vkspline/core/basis.hpp"
 #include "vkspline/core/catmull_rom_param.hpp"
 #include "vkspline/core/rational_subdivision.hpp"
 
@@ -142,6 +144,34 @@ PiecesBound PiecesBound::catmull_rom(std::span<const Vec3> points, double alpha,
     // Twice the first-order perturbation covers its second-order remainder.
     const Vec3 e = 2.0 * moved + arithmetic * (1.0 + 1e-6) +
                    kRef * glm::max(abs3(exact.b[1]), abs3(exact.b[2]));
+    out.errors_.push_back(Vec4(e, 0.0));
+  }
+  for (const auto& q : out.pieces_) out.second_bound_.push_back(rational_bound(q).r2);
+  return out;
+}
+
+PiecesBound PiecesBound::bezier(const Spline& spline) {
+  PiecesBound out;
+  out.degree_ = 3;
+  const CurveSpec& spec = spline.spec();
+  // GLM is column-major: c[r][j] weighs G row r in Bezier point j.
+  const glm::dmat4 c =
+      glm::inverse(basis_matrix(BasisType::Bezier)) * basis_matrix(spec.basis, spec.tension);
+  const double factor = (2.0 * kU + gamma(4)) * (1.0 + kU) * (1.0 + kU);
+  for (std::size_t k = 0; k < spline.segment_count(); ++k) {
+    const Segment exact = spline.bezier(k);
+    const Segment g = spline.geometry(k);
+    std::vector<Vec4> q(4);
+    Vec3 e(0.0);
+    for (int j = 0; j < 4; ++j) {
+      q[static_cast<std::size_t>(j)] = Vec4(exact[static_cast<std::size_t>(j)], 1.0);
+      Vec3 magnitude(0.0);
+      for (int r = 0; r < 4; ++r) {
+        magnitude += std::abs(c[r][j]) * abs3(g[static_cast<std::size_t>(r)]);
+      }
+      e = glm::max(e, factor * magnitude + kRef * abs3(exact[static_cast<std::size_t>(j)]));
+    }
+    out.pieces_.push_back(q);
     out.errors_.push_back(Vec4(e, 0.0));
   }
   for (const auto& q : out.pieces_) out.second_bound_.push_back(rational_bound(q).r2);

@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "vkspline/core/nurbs.hpp"
+#include "vkspline/core/spline.hpp"
 #include "vkspline/core/vec.hpp"
 
 namespace vks::gpu_test {
@@ -49,6 +50,10 @@ class PiecesBound {
  public:
   static PiecesBound nurbs(const NurbsCurve& curve);
   static PiecesBound catmull_rom(std::span<const Vec3> points, double alpha, bool closed);
+  // A uniform cubic (not Natural) as ResidentPieces::bezier computes it at the world origin:
+  // Q_j = sum_r C(j, r) G_r with C = Mbez^-1 B and G each rounded once to float32, then one
+  // 4-term sum (gamma_4): |Q^_j - Q_j| <= (2u + gamma_4)(1 + u)^2 sum_r |C(j, r)| |G_r|.
+  static PiecesBound bezier(const Spline& spline);
 
   std::size_t piece_count() const { return pieces_.size(); }
   int degree() const { return degree_; }

@@ -167,6 +167,11 @@ std::vector<BezierPiece> bezier_pieces(const NurbsCurve& curve);
 // when the piece is not of degree 3 or is rational (a weight other than 1).
 Segment cubic_segment(const BezierPiece& piece);
 
+// Cubic Bezier segments (Spline::bezier, catmull_rom_segments) as pieces: segment k's points
+// with weight 1, over t in [k, k + 1]. What the pieces' algorithms (subdivide_pieces, the
+// geometry queries) take for a polynomial curve.
+std::vector<BezierPiece> polynomial_pieces(std::span<const Segment> segments);
+
 // The rational Bezier curve with homogeneous control points `points` (at least one) at u:
 // position and derivatives up to `order` with respect to u (divide the k-th by (t1 - t0)^k
 // for the curve's parameter). de Casteljau in four dimensions, then the quotient rule. Throws

@@ -15,6 +15,7 @@
 
 #include "vkspline/core/nurbs.hpp"
 #include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/curve_source.hpp"
 
 namespace vks::gpu {
 
@@ -44,6 +45,17 @@ class ResidentPieces {
   // for points held as Hermite pairs away from the origin (ResidentOptions::roles),
   // Error(LimitExceeded) when the pieces would pass maxStorageBufferRange, and VulkanError.
   static ResidentPieces catmull_rom(const ResidentCurve& points, double alpha, bool closed);
+
+  // A uniform cubic (`source`, not pieces) as pieces: segment k's cubic Bezier points (w = 1)
+  // b = C G, C = Mbez^-1 B rounded once to float32, computed on the GPU from the resident
+  // points exactly as gpu::Subdivider forms them (a Natural curve's tangents are solved on the
+  // GPU first). What the geometry queries read, so that one set of shaders serves every kind.
+  // Nothing is uploaded; costs a compute pipeline built for the call (and a Natural solver's
+  // pivot table), the pieces buffer (64 bytes a segment) and one submission and wait. The
+  // pieces share the source's origin() and closed flag (piece k = segment k). Throws
+  // Error(BadInput) for a source that already is pieces, Error(LimitExceeded) when the pieces
+  // would pass maxStorageBufferRange, and VulkanError.
+  static ResidentPieces bezier(const CurveSource& source);
 
   Context& context() const { return *context_; }
   int degree() const { return degree_; }

@@ -318,6 +318,22 @@ struct SubdividePush {
 #define VKS_CR_BINDING_PIECES 1
 #define VKS_CR_BINDING_COUNT 2
 
+// Bindings of bezier_pieces.comp (set 0): a uniform cubic as pieces (ResidentPieces::bezier).
+#define VKS_BEZIER_BINDING_SOURCE 0
+#define VKS_BEZIER_BINDING_PIECES 1
+#define VKS_BEZIER_BINDING_COUNT 2
+
+// Push constants of bezier_pieces.comp: C = Mbez^-1 B row by row (bezier_rows[j][r] weighs
+// G row r in Bezier point j) and the gather rule, as the subdivider's SubdivideParams.
+struct BezierPiecesPush {
+  vec4 bezier_rows[4];
+  uvec4 gather_offsets;
+  uint gather_stride;
+  uint source_count;
+  uint segment_count;
+  uint pad0;
+};
+
 // Push constants of nurbs_pieces.comp and catmull_rom_pieces.comp.
 struct PiecesPush {
   uint piece_count;
