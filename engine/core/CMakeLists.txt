@@ -7,6 +7,7 @@ add_library(vkspline_core STATIC
   basis.cpp
   catmull_rom_param.cpp
   continuity.cpp
+  curve_frames.cpp
   conversion.cpp
   error.cpp
   fast_eval.cpp

@@ -6,6 +6,7 @@
 #include "vkspline/core/catmull_rom_param.hpp"
 #include "vkspline/core/continuity.hpp"
 #include "vkspline/core/conversion.hpp"
+#include "vkspline/core/curve_frames.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/fast_eval.hpp"
 #include "vkspline/core/lagrange.hpp"
