@@ -10,6 +10,11 @@ vks_embed_shaders(vkspline_shaders
     catmull_rom_pieces.comp
     evaluate.comp
     evaluate_pieces.comp
+    frames_eval.comp
+    frames_finish.comp
+    frames_scan_apply.comp
+    frames_scan_blocks.comp
+    frames_step.comp
     natural_tangents.comp
     nurbs_pieces.comp
     scan_add.comp

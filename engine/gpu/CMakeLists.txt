@@ -15,6 +15,7 @@ add_library(vkspline_gpu STATIC
   curve_source.cpp
   error.cpp
   evaluator.cpp
+  frames.cpp
   graphics.cpp
   memory.cpp
   natural_solver.cpp

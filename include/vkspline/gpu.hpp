@@ -8,6 +8,7 @@
 #include "vkspline/gpu/curve_source.hpp"
 #include "vkspline/gpu/error.hpp"
 #include "vkspline/gpu/evaluator.hpp"
+#include "vkspline/gpu/frames.hpp"
 #include "vkspline/gpu/loader.hpp"
 #include "vkspline/gpu/memory.hpp"
 #include "vkspline/gpu/resident_curve.hpp"
