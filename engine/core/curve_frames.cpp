@@ -78,6 +78,11 @@ Vec3 double_reflection_step(const Point& a, const Point& b, const Vec3& r) {
 
 }  // namespace
 
+Vec3 double_reflection(const Vec3& x0, const Vec3& t0, const Vec3& x1, const Vec3& t1,
+                       const Vec3& r) {
+  return double_reflection_step(Point{x0, t0}, Point{x1, t1}, r);
+}
+
 PieceDerivatives piece_derivatives(const BezierPiece& piece, double u) {
   const std::vector<Vec3> d = rational_bezier_derivatives(piece.points, u, 3);
   return PieceDerivatives{{d[0], d[1], d[2], d[3]}};

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kU = 1.0 / (1 << 24);  // float32's unit roundoff
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
 
 class FramesTest : public GpuTest {};
 
@@ -121,63 +124,184 @@ std::vector<FrameParameter> samples_of(const FrameCase& c, int m, double* length
   return out;
 }
 
-// The first-order bound on the angle between the GPU's and the CPU's RMF normal at every
-// sample (docs/FRAMES.md, "The GPU's error"), from the pieces' bound on C and C'.
-std::vector<double> rmf_bound(const FrameCase& c, std::span<const FrameParameter> samples,
-                              const CurveFrames& cpu, const Vec3& up, std::uint64_t levels) {
+// The bound on the angle between the GPU's and the CPU's RMF normal at every sample
+// (docs/FRAMES.md, "The GPU's error"), from the pieces' bound on C and C'. Notation: t, a the
+// reference (double) tangents and chord directions; the GPU's are within the angles tau_i,
+// alpha_i of them; theta_i the angle between t_i-1 and t_i.
+struct RmfBound {
+  std::vector<double> angle;  // per sample; +inf where the derivation does not apply
+  std::size_t unbounded = 0;  // samples whose bound is not below pi (vacuous)
+};
+
+// Two sides b, c (angles) of a spherical triangle from one vertex: its area (the holonomy of
+// transport round it) is at most 2 atan(T_b T_c / (1 - T_b T_c)), T = tan(side / 2).
+double triangle_area_bound(double b, double c) {
+  const double t = std::tan(std::min(b, 3.0) / 2.0) * std::tan(std::min(c, 3.0) / 2.0);
+  return t < 1.0 ? 2.0 * std::atan(t / (1.0 - t)) : kInf;
+}
+
+// The GPU's inputs to the steps as the reference knows them: positions x_i and unit tangents
+// t_i (double); the GPU's are within dx_i (distance) and tau_i (angle) of them. Closed (wrap):
+// entry n is the start again (piece 0, u = 0), the holonomy's step.
+struct StepInputs {
+  std::vector<Vec3> x, t;
+  std::vector<double> dx, tau;
+  bool wrap = false;
+  double holonomy = 0.0;  // the CPU's
+};
+
+// From the pieces' derived bound (tests/gpu/pieces_bound.hpp): the end-to-end case.
+StepInputs inputs_of(const FrameCase& c, std::span<const FrameParameter> samples,
+                     const CurveFrames& cpu) {
   const std::size_t n = samples.size();
-  std::vector<double> dx(n + 1), dt(n + 1);
-  std::vector<Vec3> x(n + 1), t(n + 1);
+  StepInputs in;
+  in.wrap = c.closed;
+  in.holonomy = cpu.holonomy;
+  const std::size_t entries = n + (in.wrap ? 1 : 0);
+  in.x.resize(entries);
+  in.t.resize(entries);
+  in.dx.resize(entries);
+  in.tau.resize(entries);
   auto fill = [&](std::size_t i, std::uint32_t k, double u) {
     const PiecesBound::Sample b = c.bound->at_parameter(k, static_cast<float>(u));
-    x[i] = b.position;
-    t[i] = glm::normalize(b.derivative);
-    dx[i] = glm::length(b.position_bound);
-    // |v/|v| - v'/|v'|| <= 2 |v - v'| / |v|, plus the float normalization's own rounding.
-    dt[i] = 2.0 * glm::length(b.derivative_bound) / glm::length(b.derivative) + 4.0 * kU;
+    const double speed = glm::length(b.derivative);
+    const double dd = glm::length(b.derivative_bound);
+    in.x[i] = b.position;
+    in.t[i] = b.derivative / speed;
+    in.dx[i] = glm::length(b.position_bound);
+    // The direction of C'^ is within asin(|dC'| / |C'|) of C''s; the division by the float
+    // length (5u a component) turns it by at most 5u more.
+    in.tau[i] = dd < speed ? std::asin(dd / speed) + 5.0 * kU : kInf;
   };
   for (std::size_t i = 0; i < n; ++i) fill(i, samples[i].segment, samples[i].u);
-  const bool wrap = c.closed;
-  if (wrap) fill(n, 0, 0.0);
-  // Per step: a = unit(x_i - x_i-1), b = unit(t_i - H_a t_i-1); q = (a x b, a . b); the
-  // rotation's error 2 |dq| <= 2 sqrt(2) (|da| + |db|), plus q's own rounding (2 gamma_3 on
-  // each of a . b and a x b, and the renormalization: 16u of angle).
+  if (in.wrap) fill(n, 0, 0.0);
+  return in;
+}
+
+RmfBound rmf_bound(const StepInputs& in, const Vec3& up, std::uint64_t levels) {
+  const std::size_t n = in.wrap ? in.x.size() - 1 : in.x.size();
+  const bool wrap = in.wrap;
+  const std::vector<Vec3>& x = in.x;
+  const std::vector<Vec3>& t = in.t;
+  const std::vector<double>& dx = in.dx;
+  const std::vector<double>& tau = in.tau;
+
+  // Per step i (from sample i - 1): sigma, the twist the inputs' errors cause (twist formula,
+  // area terms), and rho, the step's own rounding (b's direction, the quaternion's).
+  const double eps = 16.0 * kU;  // | |fl(v / length(v))| - 1 |
   const std::size_t steps = wrap ? n + 1 : n;
   std::vector<double> step(steps, 0.0);
   for (std::size_t i = 1; i < steps; ++i) {
-    const double l1 = glm::length(x[i] - x[i - 1]);
-    const Vec3 a = l1 > 0.0 ? (x[i] - x[i - 1]) / l1 : t[i - 1];
-    const double da = l1 > 0.0 ? 2.0 * (dx[i] + dx[i - 1]) / l1 + 4.0 * kU : dt[i - 1];
-    const Vec3 tl = t[i - 1] - 2.0 * glm::dot(a, t[i - 1]) * a;
-    const double dtl = dt[i - 1] + 2.0 * da + 6.0 * kU;
-    const double l2 = glm::length(t[i] - tl);
-    const double db = 2.0 * (dt[i] + dtl) / l2 + 4.0 * kU;
-    step[i] = 2.0 * std::sqrt(2.0) * (da + db) + 16.0 * kU;
+    const Vec3 v1 = x[i] - x[i - 1];
+    const double l1 = glm::length(v1);
+    const double r1 = (dx[i] + dx[i - 1]) * (1.0 + kU) + kU * l1;
+    if (!(r1 < l1) || !std::isfinite(tau[i]) || !std::isfinite(tau[i - 1])) {
+      step[i] = kInf;
+      continue;
+    }
+    const Vec3 a = v1 / l1;
+    const double alpha = std::asin(r1 / l1) + 5.0 * kU;
+    const Vec3& t0 = t[i - 1];
+    const Vec3& t1 = t[i];
+    const double theta = angle_between(t0, t1);
+    // The twist of the step about the minimal rotation: phi = 2 atan(X), X = N / D.
+    const double num = glm::dot(a, glm::cross(t1, t0));
+    const double den = glm::dot(a, t0 + t1);
+    const double dnum = alpha * (std::sin(theta) + tau[i - 1] + tau[i]) +
+                        tau[i - 1] * (glm::length(glm::cross(t1, a)) + tau[i]) +
+                        tau[i] * glm::length(glm::cross(a, t0));
+    const double dden = alpha * (glm::length(t0 + t1) + tau[i - 1] + tau[i]) + tau[i - 1] + tau[i];
+    if (!(den - dden > 0.0)) {
+      step[i] = kInf;
+      continue;
+    }
+    const double dX = (dnum + std::abs(num / den) * dden) / (den - dden);
+    const double area =
+        triangle_area_bound(theta, tau[i]) + triangle_area_bound(theta + tau[i], tau[i - 1]);
+    const double sigma = 2.0 * dX + area;
+    // Rounding: v2 = t1 - t_L, t_L = t0 - 2 (a . t0) a, b = v2 / |v2|.
+    const Vec3 tl = t0 - 2.0 * glm::dot(a, t0) * a;
+    const Vec3 v2 = t1 - tl;
+    const double l2 = glm::length(v2);
+    const Vec3 b = v2 / l2;
+    const double dv = tau[i - 1] + tau[i] + 2.0 * alpha;  // |v2 of the GPU's inputs - v2|
+    const double db = std::asin(std::min(1.0, dv / l2));
+    const double c1 = (glm::length(t1 + tl) + dv) / 2.0;
+    const double c0 = glm::length(glm::cross(t0, b)) + tau[i - 1] + db;
+    const double ca = glm::length(glm::cross(a, b)) + alpha + db;
+    const double cube = std::pow(1.0 + eps, 3.0) - 1.0;
+    const double p_perp = eps * (c1 + c0) + 2.0 * cube * ca + 11.0 * kU;
+    const double p = 2.0 * eps + 2.0 * cube + 11.0 * kU;
+    const double room = l2 - dv - p;
+    if (!(room > 0.0)) {
+      step[i] = kInf;
+      continue;
+    }
+    const double rho = 2.0 * (std::atan(p_perp / room) + 5.0 * kU) + 20.0 * kU;
+    step[i] = sigma + rho + 1e-14;  // + the double reference's own rounding
   }
-  // The scan: each composition (a quaternion product, 4-term sums: gamma_4 of |q1||q2| a
-  // component, then the division by the norm) adds at most 24u of angle; a prefix is a tree
-  // of i compositions plus at most kItems + log2(64) + 1 with the identity a level.
-  const double per_combine = 24.0 * kU;
-  const double depth = static_cast<double>(levels) * (VKS_FRAMES_SCAN_ITEMS + 6 + 1);
-  // The first normal: up made perpendicular to t0, moved by dt0 / sin(angle(up, t0)).
+  // The first normal: up made perpendicular to t0. |P_t up - P_t' up| <= 2 |t - t'|, so the
+  // exact normal of the GPU's t0 is within asin(2 tau_0 / sin(up, t0)) of the CPU's; the
+  // alignment M_0 (t0 onto the GPU's) adds tau_0 to the twist; the GPU's rounding (4u on
+  // up - (up . t) t, 5u the division) adds 4u / sin + 5u.
   const double sin0 = glm::length(glm::cross(up, t[0]));
-  const double dn0 = dt[0] / std::max(sin0, 1e-3) + 8.0 * kU;
-  std::vector<double> out(n);
-  double carried = dn0;
+  double carried = kInf;
+  if (sin0 > 2.0 * tau[0] + 1e-5) {
+    carried = std::asin(std::min(1.0, 2.0 * tau[0] / sin0)) + tau[0] + 4.0 * kU / sin0 + 5.0 * kU;
+  }
+  // The scan: each composition (a quaternion product or rotation of n, then the division by
+  // the norm) moves the result by at most 26u of angle; prefix i is a tree of i compositions
+  // plus at most kItems + log2(64) + 1 with the identity a level.
+  const double per_combine = 26.0 * kU;
+  const double depth = static_cast<double>(levels) * (VKS_FRAMES_SCAN_ITEMS + 6 + 1);
+  // The GPU's carried normal v is within psi of the CPU's N_i (which is within tau_i of the
+  // plane perpendicular to the GPU's tangent); the final Gram-Schmidt projects v on that plane:
+  // the longitude difference is at most psi / cos(e*), e* the largest elevation on the arc from
+  // v to N_i, then N_i's own elevation tau_i and the projection's rounding 16u.
+  auto projected = [&](double psi, double tau_i) {
+    const double e = psi + tau_i;
+    if (!(e < 1.5) || !(psi < 1.5)) return kInf;
+    const double sin_star = std::sin(e) / std::cos(psi / 2.0);
+    if (!(sin_star < 1.0)) return kInf;
+    return psi / std::cos(std::asin(sin_star)) + tau_i + 16.0 * kU;
+  };
+  RmfBound out;
+  out.angle.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     carried += step[i];
-    out[i] = carried + (static_cast<double>(i) + depth) * per_combine + dt[i] + 16.0 * kU;
+    out.angle[i] =
+        projected(carried + (static_cast<double>(i) + depth) * per_combine + tau[i], tau[i]);
   }
   if (wrap) {
-    // The holonomy is the angle of the end's normal: its error is the carried error at the
-    // end; s / length of it goes to sample i (the cos/sin of the float angle add 8u |h|).
-    const double end = carried + step[n] + (static_cast<double>(n) + depth) * per_combine + dt[0] +
-                       dn0 + 8.0 * kU * std::abs(cpu.holonomy);
-    const double length = cpu.samples.back().s;  // only its ratio matters; see below
-    (void)length;
-    for (std::size_t i = 0; i < n; ++i) out[i] += end;
+    // The holonomy h: the signed angle about the GPU's t0 from its n0 to the end normal (the
+    // last sample carried one more step, projected on t0's plane); both ends are within their
+    // bounds of M_0 applied to the CPU's (+ tau_0 each), atan2's arguments round by 8u. Each
+    // normal is then turned by -h s / L: |dh| + 11u |h| (s / L, cos and sin), about the GPU's
+    // tangent instead of the CPU's (a commutator with M_i: 2 tau_i), Gram-Schmidt 24u.
+    const double end = projected(
+        carried + step[n] + (static_cast<double>(n) + depth) * per_combine + tau[n], tau[0]);
+    const double dh = out.angle[0] + end + 2.0 * tau[0] + 8.0 * kU;
+    for (std::size_t i = 0; i < n; ++i) {
+      out.angle[i] += dh + 11.0 * kU * std::abs(in.holonomy) + 2.0 * tau[i] + 24.0 * kU;
+    }
+  }
+  for (double& b : out.angle) {
+    if (!(b < kPi)) {
+      b = kInf;
+      ++out.unbounded;
+    }
   }
   return out;
+}
+
+// The levels of the scan of `total` elements (frames.cpp's).
+std::uint64_t scan_levels(std::uint64_t total) {
+  std::uint64_t levels = 1;
+  for (std::uint64_t k = total; k > VKS_FRAMES_SCAN_BLOCK;
+       k = (k + VKS_FRAMES_SCAN_BLOCK - 1) / VKS_FRAMES_SCAN_BLOCK) {
+    ++levels;
+  }
+  return levels;
 }
 
 struct Report {
@@ -185,6 +309,8 @@ struct Report {
   double worst_angle = 0.0;
   std::string worst_case;
   std::size_t samples = 0;
+  std::size_t unbounded = 0;   // samples where the bound is vacuous (not below pi)
+  double largest_bound = 0.0;  // the largest finite bound
 };
 
 void check_rmf(gpu::Framer& framer, FrameCase& c, int m, Report& report) {
@@ -197,26 +323,30 @@ void check_rmf(gpu::Framer& framer, FrameCase& c, int m, Report& report) {
   EXPECT_EQ(frames.origin(), Vec3(0.0));
   const std::vector<gpu::GpuFrame> gpu = frames.read();
   ASSERT_EQ(gpu.size(), samples.size());
-  std::uint64_t levels = 1;
-  for (std::uint64_t k = samples.size() + 1; k > VKS_FRAMES_SCAN_BLOCK;
-       k = (k + VKS_FRAMES_SCAN_BLOCK - 1) / VKS_FRAMES_SCAN_BLOCK) {
-    ++levels;
-  }
-  const std::vector<double> bound = rmf_bound(c, samples, cpu, options.up, levels);
-  double worst = 0.0, worst_angle = 0.0;
+  const RmfBound rmf =
+      rmf_bound(inputs_of(c, samples, cpu), options.up, scan_levels(samples.size() + 1));
+  const std::vector<double>& bound = rmf.angle;
+  ASSERT_EQ(bound.size(), samples.size());
+  double worst = 0.0, worst_angle = 0.0, largest = 0.0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const double angle = angle_between(vec(gpu[i].normal), cpu.samples[i].normal);
     EXPECT_LE(angle, bound[i]) << c.name << " sample " << i;
     EXPECT_NEAR(
         glm::length(vec(gpu[i].binormal) - glm::cross(vec(gpu[i].tangent), vec(gpu[i].normal))),
         0.0, 1e-5);
-    worst = std::max(worst, angle / bound[i]);
     worst_angle = std::max(worst_angle, angle);
+    if (std::isfinite(bound[i])) {
+      worst = std::max(worst, angle / bound[i]);
+      largest = std::max(largest, bound[i]);
+    }
   }
   std::printf(
-      "%-32s %6zu samples: worst angle %.3g rad, %.4f of the bound (bound at the end %.3g)\n",
-      c.name.c_str(), samples.size(), worst_angle, worst, bound.back());
+      "%-32s %6zu samples (%zu unbounded): worst angle %.3g rad, %.4f of the bound (largest "
+      "bound %.3g)\n",
+      c.name.c_str(), samples.size(), rmf.unbounded, worst_angle, worst, largest);
   report.samples += samples.size();
+  report.unbounded += rmf.unbounded;
+  report.largest_bound = std::max(report.largest_bound, largest);
   if (worst > report.worst_units) {
     report.worst_units = worst;
     report.worst_case = c.name;
@@ -260,17 +390,22 @@ TEST_F(FramesTest, gpu_rmf_matches_the_cpu_within_the_derived_bound_on_every_tra
     }
   }
   std::printf(
-      "RMF, GPU against CPU: %zu samples, worst angle %.3g rad, worst %.4f of the bound "
-      "(%s)\n",
-      report.samples, report.worst_angle, report.worst_units, report.worst_case.c_str());
-  EXPECT_GT(report.samples, 1000u);
+      "RMF, GPU against CPU: %zu samples (%zu unbounded), worst angle %.3g rad, worst %.4f of "
+      "the bound (%s), largest bound %.3g rad\n",
+      report.samples, report.unbounded, report.worst_angle, report.worst_units,
+      report.worst_case.c_str(), report.largest_bound);
+  EXPECT_GT(report.samples - report.unbounded, 1000u);
 }
 
-TEST_F(FramesTest, multi_level_scan_matches_the_cpu) {
-  // Enough samples for three scan levels (> 256^2), on a helix-like closed NURBS-free loop.
+// The scan on its own: enough samples for three levels (> 256^2) on a loop-shaped open
+// uniform cubic; the reference is the CPU's sequential double reflection on the GPU's own
+// positions and tangents (read back from the frames), so the inputs' errors vanish (dx = tau
+// = 0) and the bound is the steps' and the scan's rounding alone. The end-to-end comparison
+// (the pieces' bound) runs too and is reported.
+TEST_F(FramesTest, multi_level_scan_matches_the_sequential_steps_within_the_rounding_bound) {
   std::vector<Vec3> points;
   for (int i = 0; i < 40; ++i) {
-    const double a = 2.0 * 3.14159265358979 * i / 40;
+    const double a = 2.0 * kPi * i / 40;
     points.emplace_back(20.0 * std::cos(a), 12.0 * std::sin(a), 4.0 * std::sin(3.0 * a));
   }
   Curve curve;
@@ -278,10 +413,43 @@ TEST_F(FramesTest, multi_level_scan_matches_the_cpu) {
   curve.points = points;
   curve.kind = UniformCubic{};
   gpu::Framer framer(context());
-  Report report;
-  auto c = case_of(context(), curve, true, "multi-level loop");
+  auto c = case_of(context(), curve, false, "multi-level loop");
   ASSERT_TRUE(c);
-  check_rmf(framer, *c, 1700, report);  // 68000 samples
+  Report report;
+  check_rmf(framer, *c, 1800, report);  // 66601 samples: three levels
+
+  double length = 0.0;
+  const std::vector<FrameParameter> samples = samples_of(*c, 1800, &length);
+  const std::size_t n = samples.size();
+  ASSERT_EQ(scan_levels(n), 3u);
+  const CurveFrameOptions options;
+  const std::vector<gpu::GpuFrame> gpu =
+      framer.frames(c->source(), gpu::spaced_points(samples), length, options).read();
+  StepInputs in;
+  in.dx.assign(n, 0.0);
+  in.tau.assign(n, 0.0);
+  for (const gpu::GpuFrame& f : gpu) {
+    in.x.push_back(vec(f.position));
+    in.t.push_back(glm::normalize(vec(f.tangent)));
+  }
+  const RmfBound bound = rmf_bound(in, options.up, scan_levels(n));
+  EXPECT_EQ(bound.unbounded, 0u);
+  Vec3 r = first_normal(in.t[0], options.up);
+  double worst = 0.0, worst_angle = 0.0, largest = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) r = double_reflection(in.x[i - 1], in.t[i - 1], in.x[i], in.t[i], r);
+    const double angle = angle_between(vec(gpu[i].normal), r);
+    ASSERT_LE(angle, bound.angle[i]) << "sample " << i;
+    worst = std::max(worst, angle / bound.angle[i]);
+    worst_angle = std::max(worst_angle, angle);
+    largest = std::max(largest, bound.angle[i]);
+  }
+  // Well below pi: a wrong composition order (the scan's rotations do not commute) fails it.
+  EXPECT_LT(largest, 0.5);
+  std::printf(
+      "multi-level scan on the GPU's own samples: %zu samples, worst angle %.3g rad, %.4f of "
+      "the bound (largest bound %.3g rad)\n",
+      n, worst_angle, worst, largest);
 }
 
 }  // namespace

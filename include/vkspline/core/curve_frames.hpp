@@ -111,6 +111,13 @@ CurveFrames curve_frames(std::span<const BezierPiece> pieces, bool closed,
                          std::span<const FrameParameter> samples, double length,
                          const CurveFrameOptions& options = {});
 
+// One double-reflection step of the RMF (Wang et al. 2008): the normal r at the point x0 with
+// unit tangent t0 carried to x1 with unit tangent t1, exactly as curve_frames carries it
+// (coincident points: the least rotation between the tangents; a reflected tangent that
+// already is t1: r made perpendicular to t1). Returns a unit vector perpendicular to t1.
+Vec3 double_reflection(const Vec3& x0, const Vec3& t0, const Vec3& x1, const Vec3& t1,
+                       const Vec3& r);
+
 // The first normal: `up` made perpendicular to the unit tangent t0, or the world axis least
 // parallel to t0 where that part is under 1e-6 |up| (fallback set true).
 Vec3 first_normal(const Vec3& t0, const Vec3& up, bool* fallback = nullptr);
