@@ -178,7 +178,10 @@ StepInputs inputs_of(const FrameCase& c, std::span<const FrameParameter> samples
   return in;
 }
 
-RmfBound rmf_bound(const StepInputs& in, const Vec3& up, std::uint64_t levels) {
+// `reset` (the Frenet method): where reset[i] is finite, sample i is "set" to a normal within
+// reset[i] of the CPU's; the twist chain restarts there (its twist: reset[i] + tau_i).
+RmfBound rmf_bound(const StepInputs& in, const Vec3& up, std::uint64_t levels,
+                   const std::vector<double>* reset = nullptr) {
   const std::size_t n = in.wrap ? in.x.size() - 1 : in.x.size();
   const bool wrap = in.wrap;
   const std::vector<Vec3>& x = in.x;
@@ -268,6 +271,11 @@ RmfBound rmf_bound(const StepInputs& in, const Vec3& up, std::uint64_t levels) {
   RmfBound out;
   out.angle.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
+    if (reset && std::isfinite((*reset)[i])) {
+      carried = (*reset)[i] + tau[i];
+      out.angle[i] = (*reset)[i];
+      continue;
+    }
     carried += step[i];
     out.angle[i] =
         projected(carried + (static_cast<double>(i) + depth) * per_combine + tau[i], tau[i]);
@@ -354,6 +362,242 @@ void check_rmf(gpu::Framer& framer, FrameCase& c, int m, Report& report) {
   report.worst_angle = std::max(report.worst_angle, worst_angle);
 }
 
+// ---- The Frenet frame ----------------------------------------------------------------------
+//
+// C'' of piece_derivatives.glsl by running error analysis: each value of its arithmetic is
+// carried as the reference (double, on the reference pieces) and a bound on the GPU's
+// distance from it, per coordinate; + - * round by at most u of the result, a division by 5u
+// (pieces_bound.hpp's rules), s = fl(1 - u) within u s of 1 - u; the pieces start within
+// PiecesBound::piece_error, C and C' within its sample bounds.
+struct Tracked {
+  Vec4 v{0.0};
+  Vec4 e{0.0};
+};
+
+Vec4 magnitude(const Tracked& x) {
+  return glm::abs(x.v) + x.e;
+}
+
+// s x + u y with s = 1 - u carried within ds.
+Tracked lerp(double s, double ds, double u, const Tracked& x, const Tracked& y) {
+  Tracked out;
+  out.v = s * x.v + u * y.v;
+  out.e = s * x.e + ds * magnitude(x) + u * y.e +
+          2.0 * kU * ((s + ds) * magnitude(x) + u * magnitude(y));
+  return out;
+}
+
+Tracked minus(const Tracked& x, const Tracked& y) {
+  Tracked out;
+  out.v = x.v - y.v;
+  out.e = x.e + y.e + kU * (glm::abs(out.v) + x.e + y.e);
+  return out;
+}
+
+Tracked scaled(double k, const Tracked& x) {  // k an exact small integer
+  Tracked out;
+  out.v = k * x.v;
+  out.e = k * x.e + kU * k * magnitude(x);
+  return out;
+}
+
+// |C''^ - C''| of the GPU at (piece k, u) (a Euclidean bound) and the reference C''.
+struct SecondBound {
+  Vec3 value{0.0};
+  double error = 0.0;
+};
+
+SecondBound second_derivative_bound(const PiecesBound& bound, std::size_t k, float u_float) {
+  const int p = bound.degree();
+  const double u = u_float;
+  const double s = 1.0 - u;
+  const double ds = kU * s;
+  std::vector<Tracked> d(static_cast<std::size_t>(p) + 1);
+  for (int j = 0; j <= p; ++j) d[j] = {bound.piece(k)[j], bound.piece_error(k)};
+  for (int r = 1; r + 3 <= p; ++r) {
+    for (int i = 0; i + r <= p; ++i) d[i] = lerp(s, ds, u, d[i], d[i + 1]);
+  }
+  const int m = std::min(p, 3);
+  const double pd = p;
+  Tracked a1, a2, w;
+  if (m == 3) {
+    const Tracked e0 = lerp(s, ds, u, d[0], d[1]);
+    const Tracked e1 = lerp(s, ds, u, d[1], d[2]);
+    const Tracked e2 = lerp(s, ds, u, d[2], d[3]);
+    a2 = scaled(pd * (pd - 1.0), minus(minus(e2, e1), minus(e1, e0)));
+    const Tracked f0 = lerp(s, ds, u, e0, e1);
+    const Tracked f1 = lerp(s, ds, u, e1, e2);
+    a1 = scaled(pd, minus(f1, f0));
+    w = lerp(s, ds, u, f0, f1);
+  } else if (m == 2) {
+    a2 = scaled(pd * (pd - 1.0), minus(minus(d[2], d[1]), minus(d[1], d[0])));
+    const Tracked f0 = lerp(s, ds, u, d[0], d[1]);
+    const Tracked f1 = lerp(s, ds, u, d[1], d[2]);
+    a1 = scaled(pd, minus(f1, f0));
+    w = lerp(s, ds, u, f0, f1);
+  } else {
+    return {};  // degree 1: C'' = 0 exactly, the Frenet frame is nowhere defined
+  }
+  const PiecesBound::Sample c = bound.at_parameter(k, u_float);
+  const double ec = glm::length(c.position_bound), ec1 = glm::length(c.derivative_bound);
+  // c2 = (a2.xyz - a2.w c - 2 a1.w c1) / w (Euclidean from here: each term's bound as a length).
+  const Vec3 A(a2.v);
+  const Vec3 B = a2.v.w * c.position;
+  const Vec3 C = 2.0 * a1.v.w * c.derivative;
+  const double eA = glm::length(Vec3(a2.e));
+  const double eB = std::abs(a2.v.w) * ec + a2.e.w * (glm::length(c.position) + ec) +
+                    kU * (glm::length(B) + a2.e.w * (glm::length(c.position) + ec));
+  const double eC = 2.0 * (std::abs(a1.v.w) * ec1 + a1.e.w * (glm::length(c.derivative) + ec1)) +
+                    kU * (glm::length(C) + 2.0 * a1.e.w * (glm::length(c.derivative) + ec1));
+  const Vec3 num = A - B - C;
+  // The two subtractions round by u of their results, each at most |A| + |B| + |C| + errors.
+  const double e_num =
+      eA + eB + eC +
+      2.0 * kU * std::sqrt(3.0) * (glm::length(A) + glm::length(B) + glm::length(C) + eA + eB + eC);
+  const double wv = w.v.w, ew = w.e.w;
+  SecondBound out;
+  out.value = num / wv;
+  if (!(wv - ew > 0.0)) {
+    out.error = kInf;
+    return out;
+  }
+  out.error = (e_num + glm::length(out.value) * ew) / (wv - ew) + 5.0 * kU * glm::length(out.value);
+  return out;
+}
+
+// The Frenet normal's bound at every sample where the CPU's Frenet frame is defined and the
+// GPU's must be too (reset[i], +inf elsewhere), and which samples are excluded: those whose
+// |C' x C''| is within a factor kNearFactor of the zero-curvature threshold, or within the
+// derived error of the two sides of the test (the GPU may decide either way there), and the
+// non-Frenet samples after them up to the next Frenet sample (their continuation may start
+// from either decision).
+constexpr double kNearFactor = 2.0;
+
+struct FrenetBound {
+  std::vector<double> reset;   // the set normal's bound, +inf where not a Frenet sample
+  std::vector<bool> excluded;  // not compared
+  std::size_t near = 0;        // excluded: near the threshold
+  std::size_t after = 0;       // excluded: continuing from a near sample
+};
+
+FrenetBound frenet_bound(const FrameCase& c, std::span<const FrameParameter> samples,
+                         const StepInputs& in, double length, double eps) {
+  const std::size_t n = samples.size();
+  FrenetBound out;
+  out.reset.assign(n, kInf);
+  out.excluded.assign(n, false);
+  bool tainted = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const PieceDerivatives d = piece_derivatives(c.pieces[samples[i].segment], samples[i].u);
+    const SecondBound c2 =
+        second_derivative_bound(*c.bound, samples[i].segment, static_cast<float>(samples[i].u));
+    const PiecesBound::Sample b =
+        c.bound->at_parameter(samples[i].segment, static_cast<float>(samples[i].u));
+    const double d1 = glm::length(d.d[1]), d2 = glm::length(d.d[2]);
+    const double e1 = glm::length(b.derivative_bound), e2 = c2.error;
+    const double cross = glm::length(glm::cross(d.d[1], d.d[2]));
+    const double threshold = eps * d1 * std::max(d2, d1 * d1 / length);
+    // The GPU's two sides: |C' x C''| within e1 |C''| + |C'| e2 + e1 e2 + 4u |C'||C''| (the
+    // cross product's rounding, length's), the threshold within its inputs' change + 8u.
+    const double e_cross = e1 * (d2 + e2) + d1 * e2 + 4.0 * kU * (d1 + e1) * (d2 + e2);
+    const double e_threshold =
+        eps * ((d1 + e1) * std::max(d2 + e2, (d1 + e1) * (d1 + e1) / length) * (1.0 + 8.0 * kU)) -
+        threshold;
+    const bool near = (cross > threshold / kNearFactor && cross < threshold * kNearFactor) ||
+                      std::abs(cross - threshold) <= e_cross + e_threshold || !std::isfinite(e2);
+    const bool defined = frenet_defined(d.d[1], d.d[2], length, eps);
+    if (near) {
+      out.excluded[i] = true;
+      ++out.near;
+      tainted = true;
+      continue;
+    }
+    if (defined) {
+      tainted = false;
+      // N = unit(C'' - (C'' . t) t): the part moves by |dC''| + 2 |C''| |dt| (the projection's
+      // change, |dt| <= tau) + 5u |C''| (dot, product, subtraction); the division 5u; the
+      // final Gram-Schmidt 16u.
+      const Vec3 t = d.d[1] / d1;
+      const double perp = glm::length(d.d[2] - glm::dot(d.d[2], t) * t);
+      const double dp = e2 + 2.0 * (d2 + e2) * in.tau[i] + 5.0 * kU * (d2 + e2);
+      out.reset[i] = dp < perp ? std::asin(dp / perp) + 5.0 * kU + 16.0 * kU : kInf;
+    } else if (tainted) {
+      out.excluded[i] = true;
+      ++out.after;
+    }
+  }
+  return out;
+}
+
+struct FrenetReport {
+  std::size_t samples = 0, frenet = 0, compared = 0, near = 0, after = 0, unbounded = 0;
+  double worst_units = 0.0, worst_angle = 0.0, largest_bound = 0.0;
+  std::string worst_case;
+};
+
+// The Frenet frames of case c on the GPU against the CPU: flags equal wherever not excluded,
+// normals within the bound (rmf_bound restarted at every Frenet sample).
+void check_frenet(gpu::Framer& framer, FrameCase& c, int m, FrenetReport& report,
+                  double zero_curvature = CurveFrameOptions{}.zero_curvature,
+                  std::vector<gpu::GpuFrame>* gpu_out = nullptr,
+                  std::vector<bool>* compared_out = nullptr, CurveFrames* cpu_out = nullptr) {
+  double length = 0.0;
+  const std::vector<FrameParameter> samples = samples_of(c, m, &length);
+  CurveFrameOptions options;
+  options.method = CurveFrameMethod::Frenet;
+  options.zero_curvature = zero_curvature;
+  const CurveFrames cpu = curve_frames(c.pieces, c.closed, samples, length, options);
+  const std::vector<gpu::GpuFrame> gpu =
+      framer.frames(c.source(), gpu::spaced_points(samples), length, options).read();
+  ASSERT_EQ(gpu.size(), samples.size());
+  StepInputs in = inputs_of(c, samples, cpu);
+  in.wrap = false;  // the Frenet method has no holonomy step
+  in.x.resize(samples.size());
+  in.t.resize(samples.size());
+  in.dx.resize(samples.size());
+  in.tau.resize(samples.size());
+  const FrenetBound fb = frenet_bound(c, samples, in, length, options.zero_curvature);
+  const RmfBound bound = rmf_bound(in, options.up, scan_levels(samples.size()), &fb.reset);
+  double worst = 0.0, worst_angle = 0.0, largest = 0.0;
+  std::size_t compared = 0, unbounded = 0, frenet = 0;
+  if (compared_out) compared_out->assign(samples.size(), false);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (fb.excluded[i]) continue;
+    EXPECT_EQ(gpu[i].frenet != 0u, cpu.samples[i].frenet) << c.name << " sample " << i;
+    frenet += cpu.samples[i].frenet ? 1 : 0;
+    if (!std::isfinite(bound.angle[i])) {
+      ++unbounded;
+      continue;
+    }
+    ++compared;
+    if (compared_out) (*compared_out)[i] = true;
+    const double angle = angle_between(vec(gpu[i].normal), cpu.samples[i].normal);
+    EXPECT_LE(angle, bound.angle[i]) << c.name << " sample " << i;
+    worst = std::max(worst, angle / bound.angle[i]);
+    worst_angle = std::max(worst_angle, angle);
+    largest = std::max(largest, bound.angle[i]);
+  }
+  std::printf(
+      "%-32s %6zu samples (%zu Frenet, %zu compared; excluded: %zu near the threshold, %zu "
+      "after; %zu unbounded): worst %.3g rad, %.4f of the bound (largest %.3g)\n",
+      c.name.c_str(), samples.size(), frenet, compared, fb.near, fb.after, unbounded, worst_angle,
+      worst, largest);
+  report.samples += samples.size();
+  report.frenet += frenet;
+  report.compared += compared;
+  report.near += fb.near;
+  report.after += fb.after;
+  report.unbounded += unbounded;
+  report.worst_angle = std::max(report.worst_angle, worst_angle);
+  report.largest_bound = std::max(report.largest_bound, largest);
+  if (worst > report.worst_units) {
+    report.worst_units = worst;
+    report.worst_case = c.name;
+  }
+  if (gpu_out) *gpu_out = gpu;
+  if (cpu_out) *cpu_out = cpu;
+}
+
 std::vector<fs::path> track_files() {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(fs::path(VKS_SOURCE_DIR) / "tracks")) {
@@ -395,6 +639,118 @@ TEST_F(FramesTest, gpu_rmf_matches_the_cpu_within_the_derived_bound_on_every_tra
       report.samples, report.unbounded, report.worst_angle, report.worst_units,
       report.worst_case.c_str(), report.largest_bound);
   EXPECT_GT(report.samples - report.unbounded, 1000u);
+}
+
+TEST_F(FramesTest, gpu_frenet_matches_the_cpu_within_the_derived_bound_on_every_track) {
+  gpu::Framer framer(context());
+  FrenetReport report;
+  for (const fs::path& file : track_files()) {
+    const Track track = load_track(file);
+    for (const Curve& curve : track.curves) {
+      for (const bool closed : {false, true}) {
+        std::optional<FrameCase> c;
+        try {
+          c = case_of(context(), curve, closed, file.filename().string() + " " + curve.name);
+        } catch (const SplineError&) {
+          continue;  // too few points for this form
+        }
+        if (!c) continue;
+        check_frenet(framer, *c, 8, report);
+      }
+    }
+  }
+  std::printf(
+      "Frenet, GPU against CPU: %zu samples, %zu Frenet; %zu compared, worst angle %.3g rad, "
+      "worst %.4f of the bound (%s), largest bound %.3g rad; excluded %zu near the threshold "
+      "and %zu after them, %zu unbounded\n",
+      report.samples, report.frenet, report.compared, report.worst_angle, report.worst_units,
+      report.worst_case.c_str(), report.largest_bound, report.near, report.after, report.unbounded);
+  EXPECT_GT(report.compared, 1000u);
+  EXPECT_GT(report.frenet, 1000u);
+}
+
+// The zero-curvature switch: a bend in the xy plane, a straight stretch along x (four
+// collinear control points: the uniform B-spline is exactly straight there, C'' = 0), a bend
+// in the xz plane. On the straight stretch the Frenet frame is undefined on both sides and the
+// frame continues the last defined Frenet frame (the RMF from it); after it the second bend's
+// Frenet frame takes over. zero_curvature 1e-2: the threshold (eps |C'|^3 / L on the straight
+// stretch, 1.4e-3 here) then stands well clear of the derived bound on the GPU's C'' (about
+// 2e-5 here; with the default 1e-4 the straight samples could go either way and are excluded).
+TEST_F(FramesTest, gpu_frenet_continues_the_last_defined_frame_over_a_straight_stretch) {
+  Curve curve;
+  curve.name = "bend, straight, bend";
+  curve.points = {{-2.0, 3.0, 0.0}, {-2.0, 1.0, 0.0}, {-1.0, 0.0, 0.0},
+                  {0.0, 0.0, 0.0},  {1.0, 0.0, 0.0},  {2.0, 0.0, 0.0},
+                  {3.0, 0.0, 0.0},  {4.0, 0.0, 1.0},  {4.0, 0.0, 3.0}};
+  curve.kind = UniformCubic{};
+  gpu::Framer framer(context());
+  auto c = case_of(context(), curve, false, curve.name);
+  ASSERT_TRUE(c);
+  FrenetReport report;
+  std::vector<gpu::GpuFrame> gpu;
+  std::vector<bool> compared;
+  CurveFrames cpu;
+  check_frenet(framer, *c, 16, report, 1e-2, &gpu, &compared, &cpu);
+  ASSERT_EQ(gpu.size(), cpu.samples.size());
+  EXPECT_EQ(report.near + report.after + report.unbounded, 0u);
+  // The straight samples (control points all on the x axis: C'' = 0 exactly), the last Frenet
+  // sample before them (in the first bend) and the Frenet samples after them (the second bend).
+  std::size_t straight = 0, last_frenet = 0, after = 0;
+  Vec3 carried(0.0);  // the CPU's RMF continuation of the last Frenet frame, step by step
+  for (std::size_t i = 0; i < cpu.samples.size(); ++i) {
+    const FrameSample& f = cpu.samples[i];
+    if (i > 0) {
+      const FrameSample& b = cpu.samples[i - 1];
+      carried = double_reflection(b.position, b.tangent, f.position, f.tangent, carried);
+    }
+    if (f.frenet) carried = f.normal;
+    if (f.position.x > 0.05 && f.position.x < 1.95 && std::abs(f.position.y) < 1e-12 &&
+        std::abs(f.position.z) < 1e-12) {
+      ++straight;
+      EXPECT_FALSE(f.frenet) << i;
+      EXPECT_EQ(gpu[i].frenet, 0u) << i;
+      EXPECT_TRUE(compared[i]) << i;  // against the CPU, within the derived bound
+      EXPECT_LT(angle_between(f.normal, carried), 1e-12) << i;
+    } else if (f.frenet && straight == 0) {
+      last_frenet = i;
+    } else if (f.frenet) {
+      ++after;
+    }
+  }
+  EXPECT_GT(straight, 10u);
+  EXPECT_GT(last_frenet, 0u);
+  EXPECT_GT(after, 10u);
+  // The continuation is not the second bend's frame: the first bend's normal lies in the xy
+  // plane, the second's in the xz plane.
+  EXPECT_LT(std::abs(cpu.samples[last_frenet].normal.z), 1e-9);
+  EXPECT_LT(std::abs(cpu.samples.back().normal.y), 1e-9);
+  EXPECT_GT(std::abs(cpu.samples.back().normal.z), 0.1);
+}
+
+// The zero-curvature rule's second half: an arc whose curvature (about 3e-4) is under a tenth
+// of eps / L (zero_curvature 1e-2, L about 5) is straight for the Frenet frame, though the
+// angle between C' and C'' is large: undefined everywhere on both sides (the frame is the
+// RMF from `up`), none near the threshold.
+TEST_F(FramesTest, gpu_frenet_is_undefined_on_an_arc_flatter_than_the_length_rule) {
+  Curve curve;
+  curve.name = "flat arc";
+  for (int i = 0; i <= 6; ++i) {
+    const double x = i;
+    curve.points.emplace_back(x, -1.5e-4 * x * (6.0 - x), 0.0);
+  }
+  curve.kind = UniformCubic{};
+  gpu::Framer framer(context());
+  auto c = case_of(context(), curve, false, curve.name);
+  ASSERT_TRUE(c);
+  FrenetReport report;
+  std::vector<gpu::GpuFrame> gpu;
+  std::vector<bool> compared;
+  CurveFrames cpu;
+  check_frenet(framer, *c, 16, report, 1e-2, &gpu, &compared, &cpu);
+  EXPECT_EQ(report.near + report.after + report.unbounded, 0u);
+  EXPECT_EQ(report.frenet, 0u);
+  EXPECT_EQ(report.compared, cpu.samples.size());
+  for (const FrameSample& f : cpu.samples) EXPECT_GT(f.curvature, 1e-4);
 }
 
 // The scan on its own: enough samples for three levels (> 256^2) on a loop-shaped open
