@@ -14,6 +14,7 @@ add_library(vkspline_core STATIC
   lagrange.cpp
   local_origin.cpp
   nurbs.cpp
+  arc_length.cpp
   rational_subdivision.cpp
   reference.cpp
   repeated_points.cpp

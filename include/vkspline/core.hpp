@@ -2,6 +2,7 @@
 // reference, adaptive subdivision, NURBS, track files, the ride. Link vkspline::core.
 #pragma once
 
+#include "vkspline/core/arc_length.hpp"
 #include "vkspline/core/basis.hpp"
 #include "vkspline/core/catmull_rom_param.hpp"
 #include "vkspline/core/continuity.hpp"
