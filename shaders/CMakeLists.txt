@@ -6,6 +6,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
 
 vks_embed_shaders(vkspline_shaders
   SOURCES
+    arc_length_panels.comp
+    arc_length_scan.comp
     bezier_pieces.comp
     catmull_rom_pieces.comp
     evaluate.comp

@@ -8,6 +8,7 @@
 # the top-level CMakeLists.txt).
 
 add_library(vkspline_gpu STATIC
+  arc_length.cpp
   buffer.cpp
   unique.cpp
   commands.cpp

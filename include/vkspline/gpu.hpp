@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vkspline/core.hpp"
+#include "vkspline/gpu/arc_length.hpp"
 #include "vkspline/gpu/buffer.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/curve_source.hpp"

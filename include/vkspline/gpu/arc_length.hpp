@@ -1,0 +1,129 @@
+// Arc length of a resident curve on the GPU (any kind: uniform cubics through
+// ResidentPieces::bezier, NURBS, parameterized Catmull-Rom): per piece, panels of u by
+// 8-point Gauss-Legendre with the disk certificate's bound, refined by bisection where it
+// says so; then a float-float scan for the cumulative table. The float32 twin of
+// core/arc_length.hpp; docs/ARC_LENGTH.md derives the bound and the passes:
+//
+//   count  (arc_length_panels.comp, mode 0): each piece walks its deterministic bisection and
+//          counts the accepted panels
+//   scan   (gpu::ExclusiveScan): the first panel of each piece
+//   emit   (the same pipeline, mode 1): each panel's Gauss sum, bound and prefix; each piece's
+//          length as float-float (hi, lo) and the sum of its bounds
+//   table  (arc_length_scan.comp): the float-float exclusive scan of the pieces' lengths,
+//          S_0 .. S_n (S_n the total)
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vkspline/core/vec.hpp"
+#include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/curve_source.hpp"
+#include "vkspline/gpu/resident_pieces.hpp"
+#include "vkspline/shaders/arc_length_layout.h"
+
+namespace vks::gpu {
+
+class Context;
+class ComputePipeline;
+class ExclusiveScan;
+
+using GpuArcPanel = layout::GpuArcPanel;
+
+struct ArcLengthOptions {
+  // tau: a panel is bisected while its bound exceeds tau (b - a) S (S: the piece's own 8-point
+  // sum), so each piece's truncation bound is at most tau S unless the depth limit stops it.
+  // float32's own evaluation error is ~1e-7 relative: asking below that buys nothing.
+  float tolerance = 1e-7f;
+  // Bisection levels below the piece, 0 .. VKS_ARC_MAX_DEPTH.
+  std::uint32_t max_depth = 16;
+};
+
+// The lengths of one curve, kept on the device: the panels, the per-piece lengths and bounds,
+// the float-float table. Holds the pieces it measured (a uniform cubic's converted pieces
+// are owned here; a pieces source must outlive it). Move-only.
+class ArcLengths {
+ public:
+  std::size_t piece_count() const { return piece_count_; }
+  int degree() const { return degree_; }
+  bool closed() const { return closed_; }
+  // Every position derived from these pieces is relative to it.
+  const Vec3& origin() const { return origin_; }
+  // The total length, hi + lo of the table's last entry in double (read back once).
+  double length() const { return length_; }
+  // The sum of every panel's truncation bound as the GPU computed it in float32 (not the
+  // evaluation's rounding: docs/ARC_LENGTH.md adds that).
+  double truncation_bound() const { return truncation_bound_; }
+  std::uint32_t panel_count() const { return panel_count_; }
+
+  // vec4 pieces (ResidentPieces layout), the panels (GpuArcPanel[panel_count]), the first
+  // panel of each piece (uint[piece_count + 1], the last = panel_count), the table
+  // (vec2[piece_count + 1]: S_k as (hi, lo)). Device-local; visible to later compute work.
+  VkBuffer pieces_buffer() const { return pieces_buffer_; }
+  VkBuffer panels_buffer() const { return panels_.get(); }
+  VkBuffer panel_offsets_buffer() const { return offsets_.get(); }
+  VkBuffer table_buffer() const { return table_.get(); }
+
+  // Readbacks (read_device_buffer: a readback buffer, a transfer and a wait each): for tests
+  // and tools.
+  std::vector<double> read_table() const;  // S_0 .. S_n as hi + lo in double
+  std::vector<GpuArcPanel> read_panels() const;
+  std::vector<std::uint32_t> read_panel_offsets() const;
+  std::vector<float> read_piece_bounds() const;
+
+ private:
+  friend class ArcLength;
+  Context* context_ = nullptr;
+  std::optional<ResidentPieces> owned_;
+  VkBuffer pieces_buffer_ = VK_NULL_HANDLE;
+  std::size_t piece_count_ = 0;
+  int degree_ = 0;
+  bool closed_ = false;
+  Vec3 origin_{0.0};
+  double length_ = 0.0;
+  double truncation_bound_ = 0.0;
+  std::uint32_t panel_count_ = 0;
+  Buffer offsets_;
+  Buffer panels_;
+  Buffer lengths_;
+  Buffer bounds_;
+  Buffer table_;
+};
+
+// Owns the arc-length pipelines. Calls block until their GPU work is done; not thread-safe
+// (one call at a time per Context).
+class ArcLength {
+ public:
+  // Builds the scans' pipelines; the panel pipelines of each degree are built on first use.
+  // Throws Error(BadInput) for options outside their ranges, and VulkanError.
+  explicit ArcLength(Context& context, const ArcLengthOptions& options = {});
+  ~ArcLength();
+  ArcLength(const ArcLength&) = delete;
+  ArcLength& operator=(const ArcLength&) = delete;
+
+  const ArcLengthOptions& options() const { return options_; }
+
+  // Measures `source`. A uniform cubic is converted first (ResidentPieces::bezier: a
+  // pipeline, 64 bytes a segment and a submission and wait). Then two submissions and waits
+  // (count + scan; emit + table), and the buffers: 4 bytes a piece (offsets), 32 bytes a
+  // panel, 12 bytes a piece (lengths, bounds), 8 bytes a piece (table) plus the scans' block
+  // sums. Throws Error(BadInput) for a source of another context, Error(LimitExceeded) when
+  // a buffer would pass maxStorageBufferRange or the panels 2^32, and VulkanError.
+  ArcLengths measure(const CurveSource& source) const;
+
+ private:
+  const ComputePipeline& panels_pipeline(int degree) const;
+  Context* context_;
+  ArcLengthOptions options_;
+  std::unique_ptr<ExclusiveScan> scan_;
+  std::unique_ptr<ComputePipeline> table_scan_;
+  mutable std::map<int, std::unique_ptr<ComputePipeline>> panels_;
+};
+
+}  // namespace vks::gpu
