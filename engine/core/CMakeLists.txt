@@ -6,7 +6,9 @@ add_library(vkspline_core STATIC
   atomic_file.cpp
   basis.cpp
   catmull_rom_param.cpp
+  closest_point.cpp
   continuity.cpp
+  curve_bounds.cpp
   conversion.cpp
   error.cpp
   fast_eval.cpp

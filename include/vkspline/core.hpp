@@ -4,8 +4,10 @@
 
 #include "vkspline/core/basis.hpp"
 #include "vkspline/core/catmull_rom_param.hpp"
+#include "vkspline/core/closest_point.hpp"
 #include "vkspline/core/continuity.hpp"
 #include "vkspline/core/conversion.hpp"
+#include "vkspline/core/curve_bounds.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/fast_eval.hpp"
 #include "vkspline/core/lagrange.hpp"
