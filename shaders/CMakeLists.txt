@@ -7,7 +7,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/VksEmbedShaders.cmake)
 vks_embed_shaders(vkspline_shaders
   SOURCES
     bezier_pieces.comp
+    bounds_pieces.comp
     catmull_rom_pieces.comp
+    closest_query.comp
+    closest_tree.comp
     evaluate.comp
     evaluate_pieces.comp
     natural_tangents.comp

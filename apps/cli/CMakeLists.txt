@@ -4,6 +4,7 @@ add_executable(vkspline
   main.cpp
   check_command.cpp
   info_command.cpp
+  project_command.cpp
   sample_command.cpp
   sample_writer.cpp
   svg_plot.cpp

@@ -43,6 +43,17 @@ struct TessellateOptions {
 };
 int run_tessellate(const TessellateOptions& options);
 
+struct ProjectOptions {
+  CurveOptions curve;
+  std::string points;  // CSV x,y,z
+  double tolerance = 1e-6;
+  std::string backend = "cpu";
+  std::string out;
+  int device = -1;
+  bool validation = false;
+};
+int run_project(const ProjectOptions& options);
+
 struct InfoOptions {
   int device = -1;
 };

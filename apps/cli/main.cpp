@@ -119,6 +119,30 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
   return command;
 }
 
+CLI::App* add_project(CLI::App& app, vks::cli::ProjectOptions& project) {
+  CLI::App* command =
+      add_curve_command(app, "project",
+                        "The nearest point of the track's curves to each query point: CSV rows "
+                        "query,curve,segment,u,x,y,z,distance in the queries' order",
+                        project.curve);
+  command->add_option("--points", project.points, "CSV of query points with the header x,y,z")
+      ->required();
+  command
+      ->add_option("--tolerance", project.tolerance,
+                   "Guaranteed: each distance within T of the true minimum (curve units; the GPU "
+                   "adds its float32 evaluation bound)")
+      ->capture_default_str();
+  command
+      ->add_option("--backend", project.backend,
+                   "cpu (the double reference) or gpu (Vulkan compute, float32, a tree over the "
+                   "segments)")
+      ->capture_default_str();
+  add_device_and_output(*command, project.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info'",
+                        project.validation, project.out);
+  return command;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,9 +158,11 @@ int main(int argc, char** argv) {
   vks::cli::CheckOptions check;
   vks::cli::TessellateOptions tessellate;
   vks::cli::InfoOptions info;
+  vks::cli::ProjectOptions project;
   const CLI::App* sample_cmd = add_sample(app, sample);
   const CLI::App* check_cmd = add_check(app, check);
   const CLI::App* tessellate_cmd = add_tessellate(app, tessellate);
+  const CLI::App* project_cmd = add_project(app, project);
   CLI::App* info_cmd = app.add_subcommand(
       "info", "List the Vulkan devices, their limits that matter here, and the one chosen");
   info_cmd->add_option("--device", info.device, "The device index to choose");
@@ -151,6 +177,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return vks::cli::run_check(check);
     if (*tessellate_cmd) return vks::cli::run_tessellate(tessellate);
     if (*info_cmd) return vks::cli::run_info(info);
+    if (*project_cmd) return vks::cli::run_project(project);
   } catch (const vks::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return vks::exit_status(e.code());

@@ -9,6 +9,8 @@
 
 add_library(vkspline_gpu STATIC
   buffer.cpp
+  closest_points.cpp
+  curve_bounds.cpp
   unique.cpp
   commands.cpp
   context.cpp

@@ -4,7 +4,9 @@
 
 #include "vkspline/core.hpp"
 #include "vkspline/gpu/buffer.hpp"
+#include "vkspline/gpu/closest_points.hpp"
 #include "vkspline/gpu/context.hpp"
+#include "vkspline/gpu/curve_bounds.hpp"
 #include "vkspline/gpu/curve_source.hpp"
 #include "vkspline/gpu/error.hpp"
 #include "vkspline/gpu/evaluator.hpp"
