@@ -9,7 +9,10 @@ vks_embed_shaders(vkspline_shaders
     arc_length_panels.comp
     arc_length_scan.comp
     bezier_pieces.comp
+    bounds_pieces.comp
     catmull_rom_pieces.comp
+    closest_query.comp
+    closest_tree.comp
     evaluate.comp
     evaluate_pieces.comp
     frames_eval.comp

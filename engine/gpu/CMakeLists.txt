@@ -10,6 +10,8 @@
 add_library(vkspline_gpu STATIC
   arc_length.cpp
   buffer.cpp
+  closest_points.cpp
+  curve_bounds.cpp
   unique.cpp
   commands.cpp
   context.cpp
