@@ -1,7 +1,8 @@
 #version 460
-// The float-float exclusive scan of the pieces' lengths (gpu::ArcLength): values (hi, lo)
-// added with TwoSum, so that the table's rounding is about 2^-44 relative instead of
-// log2(n) 2^-24. Multi-level like gpu::ExclusiveScan, every level its own dispatch:
+// The float-float exclusive scan of the panels' sums (gpu::ArcLength): each vec4 holds two
+// values (hi, lo) (the Gauss sums in xy, the bounds in zw), added with TwoSum, so that the
+// table's rounding is about 2^-47 of the running sum per addition instead of 2^-24.
+// Multi-level like gpu::ExclusiveScan, every level its own dispatch:
 //   mode 0 (reduce): invocation r adds in[r R .. r R + R) into out[r] (R = VKS_ARC_SCAN_RUN);
 //   mode 1 (down):   invocation r writes out[j] = offset_r + in[r R] + .. + in[j - 1] for its
 //                    run, offset_r = offsets[r] (0 without offsets), and the last run also
@@ -12,9 +13,9 @@
 
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
 
-layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_IN) readonly buffer In { vec2 values[]; };
-layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_OFFSETS) readonly buffer Offsets { vec2 offsets[]; };
-layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_OUT) writeonly buffer Out { vec2 result[]; };
+layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_IN) readonly buffer In { vec4 values[]; };
+layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_OFFSETS) readonly buffer Offsets { vec4 offsets[]; };
+layout(std430, set = 0, binding = VKS_ARC_SCAN_BINDING_OUT) writeonly buffer Out { vec4 result[]; };
 layout(push_constant) uniform Push { ArcScanPush pc; };
 
 vec2 ff_add(vec2 a, vec2 b) {
@@ -27,6 +28,8 @@ vec2 ff_add(vec2 a, vec2 b) {
   return vec2(hi, lo);
 }
 
+vec4 ff2_add(vec4 a, vec4 b) { return vec4(ff_add(a.xy, b.xy), ff_add(a.zw, b.zw)); }
+
 void main() {
   const uint r = gl_GlobalInvocationID.x;
   const uint count = pc.count;
@@ -35,10 +38,10 @@ void main() {
   const uint begin = r * VKS_ARC_SCAN_RUN;
   const uint end = min(begin + VKS_ARC_SCAN_RUN, count);
   const bool down = pc.mode == 1u;
-  vec2 running = (down && pc.has_offsets == 1u) ? offsets[r] : vec2(0.0);
+  vec4 running = (down && pc.has_offsets == 1u) ? offsets[r] : vec4(0.0);
   for (uint j = begin; j < end; ++j) {
     if (down) result[j] = running;
-    running = ff_add(running, values[j]);
+    running = ff2_add(running, values[j]);
   }
   if (!down) {
     result[r] = running;

@@ -1,5 +1,7 @@
 #include "vkspline/gpu/arc_length.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <string>
 
 #include "gpu/commands.hpp"
@@ -18,7 +20,7 @@ namespace vks::gpu {
 namespace {
 
 static_assert(sizeof(layout::GpuArcPanel) == 32);
-static_assert(sizeof(layout::ArcLengthPush) == 80);
+static_assert(sizeof(layout::ArcLengthPush) == 96);
 static_assert(sizeof(layout::ArcScanPush) == 16);
 static_assert(VKS_ARC_GAUSS_POINTS % 4 == 0);
 
@@ -108,6 +110,57 @@ const ComputePipeline& ArcLength::panels_pipeline(int degree) const {
   return *slot;
 }
 
+void ArcLength::record_ff_scan(VkCommandBuffer cb, DescriptorPool& sets,
+                               std::vector<Buffer>& scratch, VkBuffer in, VkBuffer out,
+                               std::uint64_t count) const {
+  Context& context = *context_;
+  // Reduce level by level, then down-sweep from the top (arc_length_scan.comp).
+  std::vector<std::uint64_t> counts = {count};
+  while (counts.back() > VKS_ARC_SCAN_RUN) {
+    counts.push_back((counts.back() + VKS_ARC_SCAN_RUN - 1) / VKS_ARC_SCAN_RUN);
+  }
+  std::vector<VkBuffer> values = {in};
+  std::vector<VkBuffer> scanned = {out};
+  for (std::size_t j = 1; j < counts.size(); ++j) {
+    scratch.push_back(device_buffer(context, counts[j] * sizeof(glm::vec4), "the panel scan"));
+    values.push_back(scratch.back().get());
+    scratch.push_back(
+        device_buffer(context, (counts[j] + 1) * sizeof(glm::vec4), "the panel scan"));
+    scanned.push_back(scratch.back().get());
+  }
+  for (std::size_t j = 0; j + 1 < counts.size(); ++j) {  // reduce level j into j + 1
+    const VkDescriptorSet set =
+        sets.allocate(*table_scan_, {{VKS_ARC_SCAN_BINDING_IN, values[j]},
+                                     {VKS_ARC_SCAN_BINDING_OFFSETS, values[j]},
+                                     {VKS_ARC_SCAN_BINDING_OUT, values[j + 1]}});
+    const layout::ArcScanPush push{static_cast<std::uint32_t>(counts[j]), 0u, 0u, 0u};
+    table_scan_->bind(cb, set, &push);
+    vkCmdDispatch(cb, groups_for(context, counts[j + 1]), 1, 1);
+    compute_barrier(cb);
+  }
+  for (std::size_t j = counts.size(); j-- > 0;) {  // down-sweep level j
+    const bool top = j + 1 == counts.size();
+    const VkDescriptorSet set = sets.allocate(
+        *table_scan_, {{VKS_ARC_SCAN_BINDING_IN, values[j]},
+                       {VKS_ARC_SCAN_BINDING_OFFSETS, top ? values[j] : scanned[j + 1]},
+                       {VKS_ARC_SCAN_BINDING_OUT, scanned[j]}});
+    const layout::ArcScanPush push{static_cast<std::uint32_t>(counts[j]), 1u, top ? 0u : 1u, 0u};
+    table_scan_->bind(cb, set, &push);
+    const std::uint64_t runs = (counts[j] + VKS_ARC_SCAN_RUN - 1) / VKS_ARC_SCAN_RUN;
+    vkCmdDispatch(cb, groups_for(context, runs), 1, 1);
+    compute_barrier(cb);
+  }
+}
+
+std::uint32_t ArcLength::ff_scan_levels(std::uint64_t count) {
+  std::uint32_t levels = 1;
+  while (count > VKS_ARC_SCAN_RUN) {
+    count = (count + VKS_ARC_SCAN_RUN - 1) / VKS_ARC_SCAN_RUN;
+    ++levels;
+  }
+  return levels;
+}
+
 ArcLengths ArcLength::measure(const CurveSource& source) const {
   source.check_context(*context_);
   const detail::Stage stage("measuring arc length");
@@ -123,10 +176,15 @@ ArcLengths ArcLength::measure(const CurveSource& source) const {
   out.origin_ = pieces.origin();
   const std::uint64_t n = out.piece_count_;
   const std::string what = std::to_string(n) + " pieces' arc lengths";
+  Buffer wholes = device_buffer(context, n * sizeof(float), what);
   out.offsets_ = device_buffer(context, (n + 1) * sizeof(std::uint32_t), what);
   out.lengths_ = device_buffer(context, n * sizeof(glm::vec2), what);
   out.bounds_ = device_buffer(context, n * sizeof(float), what);
   out.table_ = device_buffer(context, (n + 1) * sizeof(glm::vec2), what);
+  Buffer status(context, sizeof(std::uint32_t),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                MemoryUse::Readback);
+  Buffer placeholder = device_buffer(context, 16, what);
 
   const GaussRule rule = gauss_legendre(VKS_ARC_GAUSS_POINTS);
   layout::ArcLengthPush push{};
@@ -138,95 +196,122 @@ ArcLengths ArcLength::measure(const CurveSource& source) const {
   push.max_depth = options_.max_depth;
   push.tolerance = options_.tolerance;
   const ComputePipeline& pipeline = panels_pipeline(out.degree_);
-  const std::uint32_t groups = groups_for(context, n);
 
-  // Count, then scan the counts (n + 1 values, the last 0: offsets[n] = the total).
-  DescriptorPool count_sets(context, {&pipeline});
-  // The panels buffer does not exist yet: the count pass binds a placeholder it never writes.
-  Buffer placeholder = device_buffer(context, 16, what);
-  const VkDescriptorSet count_set =
-      count_sets.allocate(pipeline, {{VKS_ARC_BINDING_PIECES, out.pieces_buffer_},
-                                     {VKS_ARC_BINDING_OFFSETS, out.offsets_.get()},
-                                     {VKS_ARC_BINDING_PANELS, placeholder.get()},
-                                     {VKS_ARC_BINDING_LENGTHS, out.lengths_.get()},
-                                     {VKS_ARC_BINDING_BOUNDS, out.bounds_.get()}});
-  std::unique_ptr<ExclusiveScan::Recording> scanned;
+  // One descriptor set per dispatch: every binding given, placeholders where a mode reads none.
+  struct Bound {
+    VkBuffer items = VK_NULL_HANDLE;
+    VkBuffer counts = VK_NULL_HANDLE;
+    VkBuffer next = VK_NULL_HANDLE;
+    VkBuffer sums = VK_NULL_HANDLE;
+    VkBuffer prefix = VK_NULL_HANDLE;
+  };
+  auto set_of = [&](DescriptorPool& pool, const Bound& b) {
+    auto or_placeholder = [&](VkBuffer buffer) {
+      return buffer != VK_NULL_HANDLE ? buffer : placeholder.get();
+    };
+    return pool.allocate(pipeline, {{VKS_ARC_BINDING_PIECES, out.pieces_buffer_},
+                                    {VKS_ARC_BINDING_WHOLES, wholes.get()},
+                                    {VKS_ARC_BINDING_ITEMS, or_placeholder(b.items)},
+                                    {VKS_ARC_BINDING_COUNTS, or_placeholder(b.counts)},
+                                    {VKS_ARC_BINDING_NEXT, or_placeholder(b.next)},
+                                    {VKS_ARC_BINDING_OFFSETS, out.offsets_.get()},
+                                    {VKS_ARC_BINDING_SUMS, or_placeholder(b.sums)},
+                                    {VKS_ARC_BINDING_PREFIX, or_placeholder(b.prefix)},
+                                    {VKS_ARC_BINDING_TABLE, out.table_.get()},
+                                    {VKS_ARC_BINDING_LENGTHS, out.lengths_.get()},
+                                    {VKS_ARC_BINDING_BOUNDS, out.bounds_.get()},
+                                    {VKS_ARC_BINDING_STATUS, status.get()}});
+  };
+  auto dispatch = [&](VkCommandBuffer cb, VkDescriptorSet set, std::uint32_t mode,
+                      std::uint64_t count, std::uint64_t invocations) {
+    push.mode = mode;
+    push.count = static_cast<std::uint32_t>(count);
+    pipeline.bind(cb, set, &push);
+    vkCmdDispatch(cb, groups_for(context, invocations), 1, 1);
+    compute_barrier(cb);
+  };
+
+  // Level 0: the roots, classified and their counts scanned; each later level is expanded from
+  // the one before, classified and scanned in one submission, the host sizing it from the
+  // scan's total. Every level is a tiling of each piece's [0, 1] in order of (piece, u);
+  // the last (no item split) is the panels.
+  Buffer items = device_buffer(context, n * sizeof(GpuArcPanel), what);
+  Buffer counts = device_buffer(context, n * sizeof(std::uint32_t), what);
+  std::uint64_t count = n;
+  std::uint32_t total = 0;
+  {
+    DescriptorPool pool(context, {&pipeline}, 2);
+    const VkDescriptorSet set = set_of(pool, {items.get(), counts.get(), {}, {}, {}});
+    std::unique_ptr<ExclusiveScan::Recording> scanned;
+    context.submit_and_wait([&](VkCommandBuffer cb) {
+      dispatch(cb, set, VKS_ARC_MODE_ROOTS, n, n);
+      dispatch(cb, set, VKS_ARC_MODE_CLASSIFY, n, n);
+      scanned = scan_->record(cb, counts.get(), n);
+    });
+    total = scanned->read_total();
+  }
+  for (std::uint32_t level = 1; total != count; ++level) {
+    if (total == VKS_SCAN_SATURATED || level > options_.max_depth) {
+      throw Error(ErrorCode::Internal,
+                  "gpu::ArcLength: level " + std::to_string(level) + " of " + std::to_string(n) +
+                      " pieces' panels would pass 2^32 items or max_depth: a bug to report");
+    }
+    const std::string level_what = std::to_string(total) + " arc-length panels";
+    Buffer next =
+        device_buffer(context, static_cast<VkDeviceSize>(total) * sizeof(GpuArcPanel), level_what);
+    Buffer next_counts = device_buffer(
+        context, static_cast<VkDeviceSize>(total) * sizeof(std::uint32_t), level_what);
+    DescriptorPool pool(context, {&pipeline}, 2);
+    const VkDescriptorSet expand = set_of(pool, {items.get(), counts.get(), next.get(), {}, {}});
+    const VkDescriptorSet classify = set_of(pool, {next.get(), next_counts.get(), {}, {}, {}});
+    std::unique_ptr<ExclusiveScan::Recording> scanned;
+    const std::uint64_t next_count = total;
+    context.submit_and_wait([&](VkCommandBuffer cb) {
+      dispatch(cb, expand, VKS_ARC_MODE_EXPAND, count, count);
+      dispatch(cb, classify, VKS_ARC_MODE_CLASSIFY, next_count, next_count);
+      scanned = scan_->record(cb, next_counts.get(), next_count);
+    });
+    items = std::move(next);
+    counts = std::move(next_counts);
+    count = next_count;
+    total = scanned->read_total();
+  }
+  out.panel_count_ = static_cast<std::uint32_t>(count);
+  out.panels_ = std::move(items);
+  out.scan_levels_ = ff_scan_levels(count);
+
+  // The panels' sums, the float-float scan of (Q, bound), the prefixes and the table.
+  const std::string panels_what = std::to_string(count) + " arc-length panels";
+  Buffer sums = device_buffer(context, count * sizeof(glm::vec4), panels_what);
+  Buffer prefix = device_buffer(context, (count + 1) * sizeof(glm::vec4), panels_what);
+  std::vector<Buffer> scratch;
+  DescriptorPool pool(context, {&pipeline, table_scan_.get()},
+                      static_cast<std::uint32_t>(2 * ff_scan_levels(count) + 2));
+  const VkDescriptorSet set = set_of(pool, {out.panels_.get(), {}, {}, sums.get(), prefix.get()});
   context.submit_and_wait([&](VkCommandBuffer cb) {
-    vkCmdFillBuffer(cb, out.offsets_.get(), 0, VK_WHOLE_SIZE, 0u);
+    vkCmdFillBuffer(cb, status.get(), 0, VK_WHOLE_SIZE, VKS_ARC_STATUS_OK);
     memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                    VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    push.mode = 0u;
-    pipeline.bind(cb, count_set, &push);
-    vkCmdDispatch(cb, groups, 1, 1);
-    compute_barrier(cb);
-    scanned = scan_->record(cb, out.offsets_.get(), n + 1);
+    dispatch(cb, set, VKS_ARC_MODE_PANELS, count, count);
+    record_ff_scan(cb, pool, scratch, sums.get(), prefix.get(), count);
+    dispatch(cb, set, VKS_ARC_MODE_FINISH, count, std::max<std::uint64_t>(count, n + 1));
+    memory_barrier(
+        cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+        VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_SHADER_READ_BIT,
+        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+            VK_PIPELINE_STAGE_HOST_BIT,
+        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
   });
-  const std::uint32_t total = scanned->read_total();
-  if (total == VKS_SCAN_SATURATED) {
-    throw_limit(std::to_string(n) +
-                " pieces need more than 2^32 arc-length panels: raise the tolerance or lower "
-                "max_depth");
+  status.invalidate_for_host_reads();
+  std::uint32_t bad = VKS_ARC_STATUS_OK;
+  std::memcpy(&bad, status.mapped(), sizeof(bad));
+  if (bad != VKS_ARC_STATUS_OK) {
+    throw Error(ErrorCode::Internal,
+                "gpu::ArcLength: the panels of piece " + std::to_string(bad) +
+                    " do not tile its [0, 1] (the levels' classify and expand passes "
+                    "disagree): a bug to report");
   }
-  out.panel_count_ = total;
-  out.panels_ = device_buffer(context, static_cast<VkDeviceSize>(total) * sizeof(GpuArcPanel),
-                              std::to_string(total) + " arc-length panels");
-
-  // Emit, then the float-float table: reduce level by level, then down-sweep from the top.
-  std::vector<std::uint64_t> counts = {n};
-  while (counts.back() > VKS_ARC_SCAN_RUN) {
-    counts.push_back((counts.back() + VKS_ARC_SCAN_RUN - 1) / VKS_ARC_SCAN_RUN);
-  }
-  std::vector<Buffer> sums;            // level j >= 1's values
-  std::vector<Buffer> scanned_levels;  // level j >= 1's exclusive scans (count + 1)
-  for (std::size_t j = 1; j < counts.size(); ++j) {
-    sums.push_back(device_buffer(context, counts[j] * sizeof(glm::vec2), what));
-    scanned_levels.push_back(device_buffer(context, (counts[j] + 1) * sizeof(glm::vec2), what));
-  }
-  auto values = [&](std::size_t j) { return j == 0 ? out.lengths_.get() : sums[j - 1].get(); };
-  auto scanned_of = [&](std::size_t j) {
-    return j == 0 ? out.table_.get() : scanned_levels[j - 1].get();
-  };
-  DescriptorPool sets(context, {&pipeline, table_scan_.get()},
-                      static_cast<std::uint32_t>(2 * counts.size() + 1));
-  const VkDescriptorSet emit_set =
-      sets.allocate(pipeline, {{VKS_ARC_BINDING_PIECES, out.pieces_buffer_},
-                               {VKS_ARC_BINDING_OFFSETS, out.offsets_.get()},
-                               {VKS_ARC_BINDING_PANELS, out.panels_.get()},
-                               {VKS_ARC_BINDING_LENGTHS, out.lengths_.get()},
-                               {VKS_ARC_BINDING_BOUNDS, out.bounds_.get()}});
-  context.submit_and_wait([&](VkCommandBuffer cb) {
-    push.mode = 1u;
-    pipeline.bind(cb, emit_set, &push);
-    vkCmdDispatch(cb, groups, 1, 1);
-    compute_barrier(cb);
-    for (std::size_t j = 0; j + 1 < counts.size(); ++j) {  // reduce level j into j + 1
-      const VkDescriptorSet set =
-          sets.allocate(*table_scan_, {{VKS_ARC_SCAN_BINDING_IN, values(j)},
-                                       {VKS_ARC_SCAN_BINDING_OFFSETS, values(j)},
-                                       {VKS_ARC_SCAN_BINDING_OUT, values(j + 1)}});
-      const layout::ArcScanPush scan_push{static_cast<std::uint32_t>(counts[j]), 0u, 0u, 0u};
-      table_scan_->bind(cb, set, &scan_push);
-      vkCmdDispatch(cb, groups_for(context, counts[j + 1]), 1, 1);
-      compute_barrier(cb);
-    }
-    for (std::size_t j = counts.size(); j-- > 0;) {  // down-sweep level j
-      const bool top = j + 1 == counts.size();
-      const VkDescriptorSet set = sets.allocate(
-          *table_scan_, {{VKS_ARC_SCAN_BINDING_IN, values(j)},
-                         {VKS_ARC_SCAN_BINDING_OFFSETS, top ? values(j) : scanned_of(j + 1)},
-                         {VKS_ARC_SCAN_BINDING_OUT, scanned_of(j)}});
-      const layout::ArcScanPush scan_push{static_cast<std::uint32_t>(counts[j]), 1u, top ? 0u : 1u,
-                                          0u};
-      table_scan_->bind(cb, set, &scan_push);
-      const std::uint64_t runs = (counts[j] + VKS_ARC_SCAN_RUN - 1) / VKS_ARC_SCAN_RUN;
-      vkCmdDispatch(cb, groups_for(context, runs), 1, 1);
-      compute_barrier(cb);
-    }
-    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
-  });
   const std::vector<double> table = out.read_table();
   out.length_ = table.back();
   double bound = 0.0;

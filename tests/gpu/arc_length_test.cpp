@@ -10,8 +10,10 @@
 // derivative bound of piece_evaluate at the GPU's node u~_i; |du_i| = |u~_i - (c + h x_i)| +
 // 2^-24 (the node in float, the float nodes' rounding, one ulp of slack); 10u covers length()
 // (dot product + sqrt) and the weights' rounding; 10u Q the 8-term weighted sum. The
-// float-float sums add 2^-40 of the length (they are good to ~2^-44 per addition, a few
-// hundred additions deep).
+// float-float scan adds at most 65 additions per level (runs of 64 and the offset) of 2^-47 of
+// the total each (TwoSum exact, the lo parts' two roundings: 2^-48 (|a| + |b|) + 2^-48 |s|),
+// so a table entry is within 65 levels 2^-47 L of the exact sum of the float panel sums, a
+// piece length (two entries) within twice that.
 #include "vkspline/core/arc_length.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +21,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -109,6 +110,8 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
     if (report.violations++ == 0) report.first_violation = label + ": " + what;
   };
   double table_bound = 0.0;  // the derived bound of S_k
+  const double scan_error =
+      65.0 * gpu_lengths.scan_levels() * std::ldexp(reference.length() * (1.0 + 1e-3), -47);
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const double r2 = rational_bound(pieces[k].points).r2;
     double piece_sum = 0.0;
@@ -141,21 +144,10 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
       piece_sum += panel.sum;
       piece_bound += t.bound + eval;
     }
-    if (expected_a != 1.0) {
-      violation("panels do not end at 1");
-      if (std::getenv("VKS_ARC_DEBUG")) {
-        std::printf("piece %zu: %u panels, last b %.9g\n", k, offsets[k + 1] - offsets[k],
-                    expected_a);
-        for (std::uint32_t j = offsets[k]; j < offsets[k + 1] && j < offsets[k] + 6; ++j) {
-          std::printf("  a %.9g b %.9g depth %u sum %g bound %g\n", panels[j].a, panels[j].b,
-                      panels[j].depth, panels[j].sum, panels[j].bound);
-        }
-      }
-    }
+    if (expected_a != 1.0) violation("panels do not end at 1");
     const double gpu_piece = table[k + 1] - table[k];
     const double ref_piece = reference.piece_length(k);
-    const double allowed =
-        piece_bound + reference.piece_bound(k) + std::ldexp(table[k + 1] + ref_piece, -40);
+    const double allowed = piece_bound + reference.piece_bound(k) + 2.0 * scan_error;
     const double error = std::abs(gpu_piece - ref_piece);
     report.worst_fraction = std::max(report.worst_fraction, error / allowed);
     if (!(error <= allowed)) {
@@ -163,7 +155,7 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
                 std::to_string(ref_piece) + " bound " + std::to_string(allowed));
     }
     table_bound += piece_bound;
-    const double s_allowed = table_bound + reference.bound() + std::ldexp(table[k + 1], -39);
+    const double s_allowed = table_bound + reference.bound() + scan_error;
     const double s_error = std::abs(table[k + 1] - reference.cumulative()[k + 1]);
     report.worst_fraction = std::max(report.worst_fraction, s_error / s_allowed);
     if (!(s_error <= s_allowed)) violation("table entry " + std::to_string(k + 1));
@@ -175,7 +167,7 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
   report.worst_bound_relative = (table_bound + reference.bound()) / total;
   if (!std::isnan(truth)) {
     const double error = std::abs(gpu_lengths.length() - truth);
-    const double allowed = table_bound + std::ldexp(truth, -39);
+    const double allowed = table_bound + scan_error;
     std::printf("[ arc len  ] %s: GPU %.9g, closed form %.9g, error %.3g, bound %.3g\n",
                 label.c_str(), gpu_lengths.length(), truth, error, allowed);
     if (!(error <= allowed)) violation("closed form");
@@ -209,15 +201,14 @@ TEST_F(ArcLengthGpuTest, every_kind_open_and_closed) {
   const gpu::ArcLength arc(context());
   LengthReport nurbs;
   std::uint64_t seed = 700;
-  // Degrees 5 and 7 and Weights::Extreme are left out: pieces needing more than ~800 panels
-  // (random degree-7 control polygons, weights 1e-3..1e3) come back with panels that do not
-  // tile [0, 1], the count and emit walks cut apart; suspected lavapipe's loop limiter
-  // (docs/ARC_LENGTH.md, "Open").
-  for (int degree : {1, 2, 3}) {
+  // Degrees 5 and 7 and weights 1e-3..1e3 need thousands of panels a piece: the walk that
+  // one invocation ran per piece before was cut off there by llvmpipe's loop limit.
+  for (int degree : {1, 2, 3, 5, 7}) {
     for (Knots kind : {Knots::Clamped, Knots::NonUniform, Knots::Periodic}) {
-      for (Weights weights : {Weights::One, Weights::Mild}) {
-        const NurbsCase c =
-            make_case(degree, kind, weights, 10 + static_cast<std::size_t>(degree), seed++);
+      for (Weights weights : {Weights::One, Weights::Mild, Weights::Extreme}) {
+        // Degrees 5 and 7 refine to ~10^4 panels a piece (docs/ARC_LENGTH.md): fewer pieces.
+        const std::size_t points = static_cast<std::size_t>(degree) + (degree >= 5 ? 3 : 10);
+        const NurbsCase c = make_case(degree, kind, weights, points, seed++);
         const gpu::ResidentPieces resident =
             gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
         const PiecesBound bound = PiecesBound::nurbs(local_nurbs(c.curve, resident.origin()));

@@ -2,15 +2,18 @@
 // ResidentPieces::bezier, NURBS, parameterized Catmull-Rom): per piece, panels of u by
 // 8-point Gauss-Legendre with the disk certificate's bound, refined by bisection where it
 // says so; then a float-float scan for the cumulative table. The float32 twin of
-// core/arc_length.hpp; docs/ARC_LENGTH.md derives the bound and the passes:
+// core/arc_length.hpp; docs/ARC_LENGTH.md derives the bound and the passes. Breadth-first,
+// one invocation per piece, item or panel (arc_length_panels.comp):
 //
-//   count  (arc_length_panels.comp, mode 0): each piece walks its deterministic bisection and
-//          counts the accepted panels
-//   scan   (gpu::ExclusiveScan): the first panel of each piece
-//   emit   (the same pipeline, mode 1): each panel's Gauss sum, bound and prefix; each piece's
-//          length as float-float (hi, lo) and the sum of its bounds
-//   table  (arc_length_scan.comp): the float-float exclusive scan of the pieces' lengths,
-//          S_0 .. S_n (S_n the total)
+//   roots     each piece's own sum S and its level-0 item [0, 1]
+//   level d   classify: each item's bound, decided once and stored (accept, or split in two);
+//             gpu::ExclusiveScan of the 1-or-2 counts; expand (the next submission): the
+//             accepted items copied and the split ones' halves written at the scanned counts.
+//             The host sizes level d + 1 from the scan's total; no split ends the levels
+//   panels    each panel's Gauss sum; each piece's first panel; a check that the panels tile
+//             every piece's [0, 1] in order
+//   table     (arc_length_scan.comp) the float-float exclusive scan of every panel's (Q, bound):
+//             S_k, each piece's length and bound, each panel's prefix within its piece
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -33,6 +36,7 @@ namespace vks::gpu {
 class Context;
 class ComputePipeline;
 class ExclusiveScan;
+class DescriptorPool;
 
 using GpuArcPanel = layout::GpuArcPanel;
 
@@ -61,9 +65,13 @@ class ArcLengths {
   // evaluation's rounding: docs/ARC_LENGTH.md adds that).
   double truncation_bound() const { return truncation_bound_; }
   std::uint32_t panel_count() const { return panel_count_; }
+  // Levels of the float-float scan over the panels (ceil(log_64 panels), at least 1): each
+  // table entry is at most 65 additions per level deep (docs/ARC_LENGTH.md).
+  std::uint32_t scan_levels() const { return scan_levels_; }
 
-  // vec4 pieces (ResidentPieces layout), the panels (GpuArcPanel[panel_count]), the first
-  // panel of each piece (uint[piece_count + 1], the last = panel_count), the table
+  // vec4 pieces (ResidentPieces layout), the panels (GpuArcPanel[panel_count], in order of
+  // (piece, u)), the first panel of each piece (uint[piece_count + 1], the last =
+  // panel_count), the table
   // (vec2[piece_count + 1]: S_k as (hi, lo)). Device-local; visible to later compute work.
   VkBuffer pieces_buffer() const { return pieces_buffer_; }
   VkBuffer panels_buffer() const { return panels_.get(); }
@@ -89,6 +97,7 @@ class ArcLengths {
   double length_ = 0.0;
   double truncation_bound_ = 0.0;
   std::uint32_t panel_count_ = 0;
+  std::uint32_t scan_levels_ = 1;
   Buffer offsets_;
   Buffer panels_;
   Buffer lengths_;
@@ -110,14 +119,19 @@ class ArcLength {
   const ArcLengthOptions& options() const { return options_; }
 
   // Measures `source`. A uniform cubic is converted first (ResidentPieces::bezier: a
-  // pipeline, 64 bytes a segment and a submission and wait). Then two submissions and waits
-  // (count + scan; emit + table), and the buffers: 4 bytes a piece (offsets), 32 bytes a
-  // panel, 12 bytes a piece (lengths, bounds), 8 bytes a piece (table) plus the scans' block
-  // sums. Throws Error(BadInput) for a source of another context, Error(LimitExceeded) when
-  // a buffer would pass maxStorageBufferRange or the panels 2^32, and VulkanError.
+  // pipeline, 64 bytes a segment and a submission and wait). Then one submission and wait per
+  // level of bisection (at most max_depth + 1) and one for the panels and the table. Kept:
+  // 32 bytes a panel, 28 bytes a piece (offsets, lengths, bounds, table); while it runs, two
+  // levels of items (36 bytes an item each), 36 bytes a panel (sums, prefix) and the scans'
+  // block sums. Throws Error(BadInput) for a source of another context, Error(LimitExceeded)
+  // when a buffer would pass maxStorageBufferRange, Error(Internal) when the panels of a piece
+  // come back not tiling its [0, 1] (naming the piece: a bug), and VulkanError.
   ArcLengths measure(const CurveSource& source) const;
 
  private:
+  void record_ff_scan(VkCommandBuffer commands, DescriptorPool& sets, std::vector<Buffer>& scratch,
+                      VkBuffer in, VkBuffer out, std::uint64_t count) const;
+  static std::uint32_t ff_scan_levels(std::uint64_t count);
   const ComputePipeline& panels_pipeline(int degree) const;
   Context* context_;
   ArcLengthOptions options_;

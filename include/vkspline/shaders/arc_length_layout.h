@@ -12,18 +12,35 @@
 // Values one invocation of the float-float scan adds in a row.
 #define VKS_ARC_SCAN_RUN 64
 
-// arc_length_count.comp / arc_length_emit.comp
-#define VKS_ARC_BINDING_PIECES 0   // vec4: the pieces (ResidentPieces)
-#define VKS_ARC_BINDING_OFFSETS 1  // uint per piece: panel count (count), first panel (emit)
-#define VKS_ARC_BINDING_PANELS 2   // GpuArcPanel (emit)
-#define VKS_ARC_BINDING_LENGTHS 3  // vec2 per piece: its length as (hi, lo) (emit)
-#define VKS_ARC_BINDING_BOUNDS 4   // float per piece: the sum of its panels' bounds (emit)
-#define VKS_ARC_BINDING_COUNT 5
+// arc_length_panels.comp: one pipeline, five modes (ArcLengthPush::mode), one level of the
+// breadth-first bisection per classify/expand pair (docs/ARC_LENGTH.md, "The GPU lengths")
+#define VKS_ARC_MODE_ROOTS 0     // per piece: S (the whole piece's sum) and the level-0 item
+#define VKS_ARC_MODE_CLASSIFY 1  // per item: decide once (accept: FINAL + bound; split), count
+#define VKS_ARC_MODE_EXPAND 2    // per item: copy (FINAL) or write both halves at the scanned count
+#define VKS_ARC_MODE_PANELS 3    // per panel: Gauss sum, sums to scan, first panels, tiling check
+#define VKS_ARC_MODE_FINISH 4    // per panel: prefix; per piece: table, length, bound
+#define VKS_ARC_FLAG_CERTIFIED 1u
+#define VKS_ARC_FLAG_FINAL 2u
 
-// arc_length_scan.comp: the float-float exclusive scan
-#define VKS_ARC_SCAN_BINDING_IN 0       // vec2[count]
-#define VKS_ARC_SCAN_BINDING_OFFSETS 1  // vec2 per run (down, when has_offsets)
-#define VKS_ARC_SCAN_BINDING_OUT 2      // reduce: vec2 per run; down: vec2[count + 1]
+#define VKS_ARC_BINDING_PIECES 0   // vec4: the pieces (ResidentPieces)
+#define VKS_ARC_BINDING_WHOLES 1   // float per piece: S, the piece's own 8-point sum
+#define VKS_ARC_BINDING_ITEMS 2    // GpuArcPanel per item of this level (the panels at the end)
+#define VKS_ARC_BINDING_COUNTS 3   // uint per item: 1 or 2, then scanned: its first child
+#define VKS_ARC_BINDING_NEXT 4     // GpuArcPanel per item of the next level (expand)
+#define VKS_ARC_BINDING_OFFSETS 5  // uint[piece_count + 1]: each piece's first panel
+#define VKS_ARC_BINDING_SUMS 6     // vec4 per panel: (Q, 0, bound, 0), two float-float values
+#define VKS_ARC_BINDING_PREFIX 7   // vec4[panels + 1]: their float-float exclusive scan
+#define VKS_ARC_BINDING_TABLE 8    // vec2[piece_count + 1]: S_k as (hi, lo)
+#define VKS_ARC_BINDING_LENGTHS 9  // vec2 per piece: its length as (hi, lo)
+#define VKS_ARC_BINDING_BOUNDS 10  // float per piece: the sum of its panels' bounds
+#define VKS_ARC_BINDING_STATUS 11  // uint: the first piece whose panels do not tile [0, 1]
+#define VKS_ARC_BINDING_COUNT 12
+#define VKS_ARC_STATUS_OK 0xFFFFFFFFu
+
+// arc_length_scan.comp: the float-float exclusive scan of vec4 = two (hi, lo) values
+#define VKS_ARC_SCAN_BINDING_IN 0       // vec4[count]
+#define VKS_ARC_SCAN_BINDING_OFFSETS 1  // vec4 per run (down, when has_offsets)
+#define VKS_ARC_SCAN_BINDING_OUT 2      // reduce: vec4 per run; down: vec4[count + 1]
 #define VKS_ARC_SCAN_BINDING_COUNT 3
 
 // arc_length_spacing.comp (mode 0 count, 1 emit)
@@ -40,8 +57,10 @@ namespace vks::gpu::layout {
 using namespace vks::glsl;
 #endif
 
-// One accepted panel [a, b] of a piece's u: its Gauss sum, its truncation bound (float), the
-// sum of the earlier panels' lengths in its piece (float, in order), and its depth.
+// One accepted panel [a, b] = [index, index + 1] 2^-depth of piece `piece`'s u: its Gauss sum,
+// its truncation bound (float), the sum of the earlier panels' lengths in its piece (float,
+// rounded from the float-float scan), its depth. While the levels are built the same struct is
+// an item, with `certified` holding VKS_ARC_FLAG_* bits.
 struct GpuArcPanel {
   float a;
   float b;
@@ -50,7 +69,7 @@ struct GpuArcPanel {
   float prefix;
   uint depth;
   uint certified;  // 1: the disk certificate, 0: the R1 fallback
-  uint pad0;
+  uint piece;
 };
 
 struct ArcLengthPush {
@@ -59,7 +78,11 @@ struct ArcLengthPush {
   uint piece_count;
   uint max_depth;
   float tolerance;
-  uint mode;  // 0: count the panels, 1: emit them
+  uint mode;   // VKS_ARC_MODE_*
+  uint count;  // items of this level (classify, expand), panels (panels, finish)
+  uint pad0;
+  uint pad1;
+  uint pad2;
 };
 
 struct ArcScanPush {
