@@ -8,6 +8,7 @@ vks_embed_shaders(vkspline_shaders
   SOURCES
     arc_length_panels.comp
     arc_length_scan.comp
+    arc_length_spacing.comp
     bezier_pieces.comp
     catmull_rom_pieces.comp
     evaluate.comp

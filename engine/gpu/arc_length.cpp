@@ -1,7 +1,9 @@
 #include "vkspline/gpu/arc_length.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <span>
 #include <string>
 
 #include "gpu/commands.hpp"
@@ -11,6 +13,7 @@
 #include "gpu/scan.hpp"
 #include "spirv/arc_length_panels_comp.h"
 #include "spirv/arc_length_scan_comp.h"
+#include "spirv/arc_length_spacing_comp.h"
 #include "vkspline/core/arc_length.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/gpu/context.hpp"
@@ -23,6 +26,9 @@ static_assert(sizeof(layout::GpuArcPanel) == 32);
 static_assert(sizeof(layout::ArcLengthPush) == 96);
 static_assert(sizeof(layout::ArcScanPush) == 16);
 static_assert(VKS_ARC_GAUSS_POINTS % 4 == 0);
+static_assert(sizeof(layout::GpuSpacedPoint) == 32);
+static_assert(sizeof(layout::GpuSpacingStart) == 8);
+static_assert(sizeof(layout::SpacingPush) == 96);
 
 void check_fits(const Context& context, VkDeviceSize bytes, const std::string& what) {
   if (bytes > context.limits().maxStorageBufferRange) {
@@ -312,11 +318,121 @@ ArcLengths ArcLength::measure(const CurveSource& source) const {
                     " do not tile its [0, 1] (the levels' classify and expand passes "
                     "disagree): a bug to report");
   }
-  const std::vector<double> table = out.read_table();
-  out.length_ = table.back();
+  out.table_host_ = out.read_table();
+  out.length_ = out.table_host_.back();
   double bound = 0.0;
   for (float b : out.read_piece_bounds()) bound += b;
   out.truncation_bound_ = bound;
+  return out;
+}
+
+std::vector<GpuSpacedPoint> SpacedPoints::read() const {
+  std::vector<GpuSpacedPoint> out(count_);
+  if (!out.empty()) {
+    read_device_buffer(*context_, points_.get(), out.data(), out.size() * sizeof(GpuSpacedPoint));
+  }
+  return out;
+}
+
+const ComputePipeline& ArcLength::spacing_pipeline(int degree) const {
+  auto& slot = spacing_[degree];
+  if (!slot) {
+    const std::uint32_t specialization[] = {0u, static_cast<std::uint32_t>(degree)};
+    slot = std::make_unique<ComputePipeline>(*context_, kArcLengthSpacingComp,
+                                             VKS_SPACING_BINDING_COUNT, sizeof(layout::SpacingPush),
+                                             specialization);
+  }
+  return *slot;
+}
+
+SpacedPoints ArcLength::space(const CurveSource& source, double spacing,
+                              std::uint64_t max_points) const {
+  const ArcLengths lengths = measure(source);
+  return space(lengths, spacing, max_points);
+}
+
+SpacedPoints ArcLength::space(const ArcLengths& lengths, double spacing,
+                              std::uint64_t max_points) const {
+  if (lengths.context_ != context_) {
+    throw_bad_input("gpu::ArcLength::space: the lengths were measured on another context");
+  }
+  if (!(spacing > 0.0) || !std::isfinite(spacing)) {
+    throw_bad_input("the spacing must be finite and > 0, got " + std::to_string(spacing));
+  }
+  const detail::Stage stage("spacing points evenly by arc length");
+  Context& context = *context_;
+  const double length = lengths.length();
+  const bool closed = lengths.closed();
+  const std::uint64_t count = even_spacing_count(length, spacing, closed);
+  const std::uint64_t regular = closed ? count : count - 1;  // #{i : i D < L}
+  if (count > max_points || count > 0xFFFFFFFFull) {
+    throw_limit("spacing " + std::to_string(spacing) + " on a curve of length " +
+                std::to_string(length) + " gives " + std::to_string(count) +
+                " points, more than the limit of " +
+                std::to_string(std::min<std::uint64_t>(max_points, 0xFFFFFFFFull)) +
+                ": ask for a larger spacing");
+  }
+  SpacedPoints out;
+  out.context_ = &context;
+  out.count_ = count;
+  out.spacing_ = spacing;
+  out.length_ = length;
+  out.origin_ = lengths.origin();
+  out.closed_ = closed;
+  const std::string what = std::to_string(count) + " evenly spaced points";
+  out.points_ = device_buffer(context, count * sizeof(GpuSpacedPoint), what);
+
+  // Each piece's first point: #{i : i D < S_k}, the rule of even_spacing_count, in double.
+  const std::vector<double>& table = lengths.table();
+  const std::size_t n = lengths.piece_count();
+  std::vector<layout::GpuSpacingStart> starts(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint64_t first =
+        table[k] <= 0.0 ? 0 : std::min(even_spacing_count(table[k], spacing, true), regular);
+    starts[k].first = static_cast<std::uint32_t>(k == 0 ? 0 : first);
+    starts[k].base = static_cast<float>(static_cast<double>(starts[k].first) * spacing - table[k]);
+  }
+  check_fits(context, n * sizeof(layout::GpuSpacingStart), what);
+  const Buffer starts_buffer = upload_device_local(context, std::as_bytes(std::span(starts)),
+                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+
+  const GaussRule rule = gauss_legendre(VKS_ARC_GAUSS_POINTS);
+  layout::SpacingPush push{};
+  for (int i = 0; i < VKS_ARC_GAUSS_POINTS; ++i) {
+    push.nodes[i / 4][i % 4] = static_cast<float>(rule.nodes[static_cast<std::size_t>(i)]);
+    push.weights[i / 4][i % 4] = static_cast<float>(rule.weights[static_cast<std::size_t>(i)]);
+  }
+  push.piece_count = static_cast<std::uint32_t>(n);
+  push.point_count = static_cast<std::uint32_t>(count);
+  push.regular_count = static_cast<std::uint32_t>(regular);
+  push.spacing = static_cast<float>(spacing);
+  const std::uint64_t groups = (count + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
+  const std::uint64_t max_x = context.limits().maxComputeWorkGroupCount[0];
+  const std::uint64_t groups_x = std::max<std::uint64_t>(1, std::min(groups, max_x));
+  const std::uint64_t groups_y = (groups + groups_x - 1) / groups_x;
+  if (groups_y > context.limits().maxComputeWorkGroupCount[1]) {
+    throw_limit(what +
+                " need more workgroups than this device dispatches at once: ask for a "
+                "larger spacing");
+  }
+  push.row_width = static_cast<std::uint32_t>(groups_x * VKS_WORKGROUP_SIZE);
+  const ComputePipeline& pipeline = spacing_pipeline(lengths.degree());
+  DescriptorPool pool(context, {&pipeline});
+  const VkDescriptorSet set =
+      pool.allocate(pipeline, {{VKS_SPACING_BINDING_PIECES, lengths.pieces_buffer()},
+                               {VKS_SPACING_BINDING_TABLE, lengths.table_buffer()},
+                               {VKS_SPACING_BINDING_FIRST, lengths.panel_offsets_buffer()},
+                               {VKS_SPACING_BINDING_PANELS, lengths.panels_buffer()},
+                               {VKS_SPACING_BINDING_STARTS, starts_buffer.get()},
+                               {VKS_SPACING_BINDING_POINTS, out.points_.get()}});
+  context.submit_and_wait([&](VkCommandBuffer cb) {
+    pipeline.bind(cb, set, &push);
+    vkCmdDispatch(cb, static_cast<std::uint32_t>(groups_x), static_cast<std::uint32_t>(groups_y),
+                  1);
+    memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT);
+  });
   return out;
 }
 

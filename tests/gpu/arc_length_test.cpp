@@ -88,6 +88,27 @@ struct LengthReport {
   }
 };
 
+// The evaluation part of the derived bound of the GPU's 8-point sum on [a, b] of piece k (the
+// file's header), less the 10u Q of the sum itself.
+double node_error(const PiecesBound& bound, std::size_t k, double r2, float a, float b,
+                  const GaussRule& rule) {
+  // The nodes as the shader forms them (precise: no fusing).
+  const float h = 0.5f * (b - a);
+  const float c = a + h;
+  const double he = 0.5 * (static_cast<double>(b) - a);
+  const double ce = a + he;
+  double eval = 0.0;
+  for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
+    const float xf = static_cast<float>(rule.nodes[i]);
+    const float uf = c + h * xf;
+    const PiecesBound::Sample s = bound.at_parameter(k, uf);
+    const double du = std::abs(static_cast<double>(uf) - (ce + he * rule.nodes[i])) + kU;
+    eval += rule.weights[i] * he *
+            (glm::length(s.derivative_bound) + r2 * du + 10.0 * kU * glm::length(s.derivative));
+  }
+  return eval;
+}
+
 // Measures `source` on the GPU and checks it against the double pieces of `bound` (the GPU's
 // frame). `truth`: a closed-form total, or NaN.
 LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& source,
@@ -126,20 +147,7 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
       const std::vector<Vec4> sub = halve_to(pieces[k].points, panel.depth, index);
       const PanelBound t = gauss_panel_bound(sub, VKS_ARC_GAUSS_POINTS);
       report.gpu_bound_ratio = std::max(report.gpu_bound_ratio, panel.bound / t.bound);
-      // The nodes as the shader forms them (precise: no fusing).
-      const float h = 0.5f * (panel.b - panel.a);
-      const float c = panel.a + h;
-      const double he = 0.5 * (static_cast<double>(panel.b) - panel.a);
-      const double ce = panel.a + he;
-      double eval = 0.0;
-      for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
-        const float xf = static_cast<float>(rule.nodes[i]);
-        const float uf = c + h * xf;
-        const PiecesBound::Sample s = bound.at_parameter(k, uf);
-        const double du = std::abs(static_cast<double>(uf) - (ce + he * rule.nodes[i])) + kU;
-        eval += rule.weights[i] * he *
-                (glm::length(s.derivative_bound) + r2 * du + 10.0 * kU * glm::length(s.derivative));
-      }
+      double eval = node_error(bound, k, r2, panel.a, panel.b, rule);
       eval += 10.0 * kU * std::abs(panel.sum);
       piece_sum += panel.sum;
       piece_bound += t.bound + eval;
@@ -330,6 +338,262 @@ TEST_F(ArcLengthGpuTest, bundled_and_course_tracks) {
   EXPECT_GE(course.curves, 14u);
   EXPECT_EQ(course.violations, 0u) << course.first_violation;
   EXPECT_LE(course.worst_relative, 1e-6);
+}
+
+struct SpacingReport {
+  double worst_fraction = 0.0;  // |s_ref(u_gpu) - i D| / its derived bound
+  double worst_relative = 0.0;  // |s_ref(u_gpu) - i D| / D
+  std::size_t curves = 0, points = 0, ties = 0, violations = 0;
+  std::string first_violation;
+  void merge(const SpacingReport& o) {
+    worst_fraction = std::max(worst_fraction, o.worst_fraction);
+    worst_relative = std::max(worst_relative, o.worst_relative);
+    curves += o.curves;
+    points += o.points;
+    ties += o.ties;
+    if (violations == 0 && o.violations > 0) first_violation = o.first_violation;
+    violations += o.violations;
+  }
+  void print(const char* name) const {
+    std::printf(
+        "[ spacing  ] %s: %zu curves, %zu points (%zu count ties); worst spacing error %.3g of "
+        "the derived bound, %.3g of D\n",
+        name, curves, points, ties, worst_fraction, worst_relative);
+  }
+};
+
+// gpu::ArcLength::space of `source` with D = L / divisions against the double reference: the
+// count (equal unless L's GPU and reference values straddle a multiple of D within their
+// bounds: a tie), every point's |s_ref(piece, u_gpu) - i D| within the derived bound
+//   table: the GPU bounds of every earlier panel (T + evaluation) + the scan's error + the
+//          prefix's float rounding 2^-24 prefix
+//   r:     r = base + j D in float: 2^-24 (3 D + 3 r) (base, D, the product, the sum)
+//   panel: the partial panel's share (u - a)/(b - a) T + the evaluation error on [a, u]
+//          + 10u Q[a, u] + the target's subtraction 2^-24 r
+//   stop:  the shader's |Q[a, u] - target| <= 2^-20 Q_panel + 2^-23 |C'(u)|, |C'| <= R1
+//   ref:   the reference's own bound at (piece, u)
+// and the end of an open curve at (last piece, u = 1).
+SpacingReport check_spacing(const gpu::ArcLength& arc, const gpu::CurveSource& source,
+                            const PiecesBound& bound, bool closed, const std::string& label,
+                            double divisions) {
+  SpacingReport report;
+  report.curves = 1;
+  const gpu::ArcLengths lengths = arc.measure(source);
+  std::vector<BezierPiece> pieces(bound.piece_count());
+  for (std::size_t k = 0; k < pieces.size(); ++k) pieces[k].points = bound.piece(k);
+  ArcLengthOptions options;
+  options.tolerance = 1e-12;
+  const PiecesArcLength reference(pieces, closed, options);
+  const double total = reference.length();
+  const double spacing = total / divisions;
+  const gpu::SpacedPoints spaced = arc.space(lengths, spacing);
+  EXPECT_EQ(spaced.closed(), closed);
+  EXPECT_EQ(spaced.spacing(), spacing);
+  const std::vector<gpu::GpuSpacedPoint> points = spaced.read();
+  const std::vector<gpu::GpuArcPanel> panels = lengths.read_panels();
+  const std::vector<std::uint32_t> offsets = lengths.read_panel_offsets();
+  const GaussRule rule = gauss_legendre(VKS_ARC_GAUSS_POINTS);
+  auto violation = [&](const std::string& what) {
+    if (report.violations++ == 0) report.first_violation = label + ": " + what;
+  };
+  // Every panel's GPU bound, and their running sums.
+  std::vector<double> panel_bound(panels.size());
+  std::vector<double> r2(pieces.size());
+  std::vector<double> r1(pieces.size());
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const RationalBound rb = rational_bound(pieces[k].points);
+    r2[k] = rb.r2;
+    r1[k] = rb.r1;
+    for (std::uint32_t j = offsets[k]; j < offsets[k + 1]; ++j) {
+      const gpu::GpuArcPanel& panel = panels[j];
+      const auto index =
+          static_cast<std::uint64_t>(std::ldexp(panel.a, static_cast<int>(panel.depth)));
+      panel_bound[j] =
+          gauss_panel_bound(halve_to(pieces[k].points, panel.depth, index), VKS_ARC_GAUSS_POINTS)
+              .bound +
+          node_error(bound, k, r2[k], panel.a, panel.b, rule) + 10.0 * kU * std::abs(panel.sum);
+    }
+  }
+  std::vector<double> before(panels.size() + 1, 0.0);
+  for (std::size_t j = 0; j < panels.size(); ++j) before[j + 1] = before[j] + panel_bound[j];
+  const double scan_error = 65.0 * lengths.scan_levels() * std::ldexp(total * (1.0 + 1e-3), -47);
+  const double length_bound = before.back() + reference.bound() + scan_error;
+
+  const std::uint64_t expected = even_spacing_count(total, spacing, closed);
+  std::uint64_t common = std::min<std::uint64_t>(expected, spaced.count());
+  if (spaced.count() != expected) {
+    // A tie: a multiple of D within the two lengths' bounds.
+    const double lo = (std::min(total, spaced.length()) - length_bound) / spacing;
+    const double hi = (std::max(total, spaced.length()) + length_bound) / spacing;
+    if (std::floor(hi) >= std::ceil(lo) && std::llabs(static_cast<long long>(spaced.count()) -
+                                                      static_cast<long long>(expected)) == 1) {
+      ++report.ties;
+      if (!closed) --common;  // the end points are different indices
+    } else {
+      violation("count " + std::to_string(spaced.count()) + " vs " + std::to_string(expected));
+    }
+  }
+  for (std::uint64_t i = 0; i < common; ++i) {
+    const gpu::GpuSpacedPoint& point = points[i];
+    if (point.index != i)
+      violation("index " + std::to_string(point.index) + " at " + std::to_string(i));
+    const bool end = !closed && i + 1 == spaced.count();
+    if (end) {
+      if (point.segment + 1 != pieces.size() || point.u != 1.0f) violation("the end point");
+      continue;
+    }
+    const std::size_t k = point.segment;
+    if (k >= pieces.size() || !(point.u >= 0.0f && point.u <= 1.0f)) {
+      violation("point " + std::to_string(i) + " outside the curve");
+      continue;
+    }
+    double ref_error = 0.0;
+    const double s_ref = reference.arc_length_at(k, point.u, &ref_error);
+    const double target = static_cast<double>(i) * spacing;
+    // The panel holding u (the shader keeps u in its panel's [a, b]).
+    std::uint32_t j = offsets[k];
+    while (j + 1 < offsets[k + 1] && panels[j + 1].a <= point.u) ++j;
+    const gpu::GpuArcPanel& panel = panels[j];
+    const double r = target - lengths.table()[k];
+    const double part = (point.u - panel.a) / (static_cast<double>(panel.b) - panel.a);
+    const double partial_sum = part * panel.sum;
+    const double allowed =
+        before[j] + scan_error + kU * panel.prefix + kU * (3.0 * spacing + 3.0 * std::abs(r)) +
+        part * (panel_bound[j] - node_error(bound, k, r2[k], panel.a, panel.b, rule)) +
+        node_error(bound, k, r2[k], panel.a, point.u, rule) + 10.0 * kU * partial_sum +
+        kU * std::abs(r) + 0x1p-20 * panel.sum + 0x1p-23 * r1[k] + ref_error;
+    const double error = std::abs(s_ref - target);
+    report.worst_fraction = std::max(report.worst_fraction, error / allowed);
+    report.worst_relative = std::max(report.worst_relative, error / spacing);
+    if (!(error <= allowed)) {
+      violation("point " + std::to_string(i) + ": s " + std::to_string(s_ref) + " vs " +
+                std::to_string(target) + ", bound " + std::to_string(allowed));
+    }
+    ++report.points;
+  }
+  return report;
+}
+
+TEST_F(ArcLengthGpuTest, even_spacing_against_the_reference) {
+  const gpu::ArcLength arc(context());
+  SpacingReport all;
+  std::uint64_t seed = 900;
+  {
+    const double h = std::sqrt(0.5);
+    const NurbsCurve circle(
+        2,
+        {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0),
+         Vec3(-1, -1, 0), Vec3(0, -1, 0), Vec3(1, -1, 0), Vec3(1, 0, 0)},
+        {1, h, 1, h, 1, h, 1, h, 1}, {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1});
+    for (bool closed : {true, false}) {
+      const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), circle, closed);
+      all.merge(check_spacing(arc, resident,
+                              PiecesBound::nurbs(local_nurbs(circle, resident.origin())), closed,
+                              "circle", 100.3));
+    }
+  }
+  for (int degree : {1, 2, 3, 5}) {
+    for (Knots kind : {Knots::Clamped, Knots::Periodic}) {
+      for (Weights weights : {Weights::One, Weights::Mild, Weights::Extreme}) {
+        const std::size_t points = static_cast<std::size_t>(degree) + (degree >= 5 ? 2 : 8);
+        const NurbsCase c = make_case(degree, kind, weights, points, seed++);
+        const gpu::ResidentPieces resident =
+            gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+        all.merge(check_spacing(arc, resident,
+                                PiecesBound::nurbs(local_nurbs(c.curve, resident.origin())),
+                                c.closed, c.label, 57.7));
+      }
+    }
+  }
+  for (bool closed : {false, true}) {
+    std::mt19937_64 rng(seed++);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 16; ++i) {
+      points.push_back(
+          Vec3(random_float(rng, -10, 10), random_float(rng, -10, 10), random_float(rng, -10, 10)));
+    }
+    const gpu::ResidentCurve curve(context(), points);
+    for (BasisType basis :
+         {BasisType::CatmullRom, BasisType::BSpline, BasisType::Bezier, BasisType::Hermite}) {
+      const CurveSpec spec{basis, 0.4, closed};
+      if (point_count_error(basis, points.size(), closed)) continue;
+      all.merge(check_spacing(arc, gpu::CurveSource(curve, spec),
+                              PiecesBound::bezier(Spline(points, spec)), closed,
+                              std::string(basis_name(basis)), 203.1));
+    }
+    const gpu::ResidentPieces resident = gpu::ResidentPieces::catmull_rom(curve, 0.5, closed);
+    all.merge(check_spacing(
+        arc, resident,
+        PiecesBound::catmull_rom(local_points(points, PointRoles::Positions, resident.origin()),
+                                 0.5, closed),
+        closed, "catmull-rom", 203.1));
+  }
+  all.print("every kind");
+  EXPECT_EQ(all.violations, 0u) << all.first_violation;
+
+  SpacingReport tracks;
+  for (const auto& entry : fs::directory_iterator(fs::path(VKS_SOURCE_DIR) / "tracks")) {
+    if (entry.path().extension() != ".json") continue;
+    for (const Curve& c : load_track(entry.path()).curves) {
+      const auto* cubic = c.as<UniformCubic>();
+      if (cubic == nullptr || cubic->spec.basis == BasisType::Natural) continue;
+      gpu::ResidentOptions options;
+      options.roles = point_roles(cubic->spec.basis);
+      const gpu::ResidentCurve points(context(), c.points, options);
+      const Spline spline = local_spline(make_spline(c, cubic->spec), points.origin());
+      tracks.merge(check_spacing(arc, gpu::CurveSource(points, cubic->spec),
+                                 PiecesBound::bezier(spline), cubic->spec.closed,
+                                 entry.path().filename().string(), 311.7));
+    }
+  }
+  const fs::path folder = fs::path(VKS_USC_TRACKS) / "splines";
+  if (fs::is_directory(folder)) {
+    std::size_t taken = 0;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().extension() != ".sp" || taken++ >= 4) continue;
+      for (const Curve& c : load_track(entry.path()).curves) {
+        if (point_count_error(BasisType::CatmullRom, c.points.size(), false)) continue;
+        const CurveSpec spec{BasisType::CatmullRom, kDefaultTension, false};
+        gpu::ResidentOptions options;
+        options.roles = point_roles(spec.basis);
+        const gpu::ResidentCurve points(context(), c.points, options);
+        const Spline spline = local_spline(make_spline(c, spec), points.origin());
+        tracks.merge(check_spacing(arc, gpu::CurveSource(points, spec), PiecesBound::bezier(spline),
+                                   false, entry.path().filename().string(), 997.0));
+      }
+    }
+  }
+  tracks.print("bundled + course tracks");
+  EXPECT_GE(tracks.curves, 6u);
+  EXPECT_EQ(tracks.violations, 0u) << tracks.first_violation;
+}
+
+TEST_F(ArcLengthGpuTest, spacing_refusals) {
+  const gpu::ArcLength arc(context());
+  const std::vector<Vec3> points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0), Vec3(3, 0, 0)};
+  const gpu::ResidentCurve curve(context(), points);
+  const gpu::CurveSource source(curve, CurveSpec{BasisType::CatmullRom, 0.5, false});
+  const gpu::ArcLengths lengths = arc.measure(source);
+  for (double d : {0.0, -1.0, double(NAN), double(INFINITY)}) {
+    try {
+      arc.space(lengths, d);
+      ADD_FAILURE() << "spacing " << d << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::BadInput);
+    }
+  }
+  try {
+    arc.space(lengths, lengths.length() / 1000.0, 100);
+    ADD_FAILURE() << "1000 points under a limit of 100 accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::LimitExceeded);
+  }
+  // An open curve ends at s = L; one point when D > L.
+  const gpu::SpacedPoints one = arc.space(lengths, 10.0 * lengths.length());
+  ASSERT_EQ(one.count(), 2u);
+  const std::vector<gpu::GpuSpacedPoint> read = one.read();
+  EXPECT_EQ(read[0].u, 0.0f);
+  EXPECT_EQ(read[1].u, 1.0f);
 }
 
 TEST_F(ArcLengthGpuTest, refusals) {

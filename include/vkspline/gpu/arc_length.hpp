@@ -30,6 +30,7 @@
 #include "vkspline/gpu/curve_source.hpp"
 #include "vkspline/gpu/resident_pieces.hpp"
 #include "vkspline/shaders/arc_length_layout.h"
+#include "vkspline/shaders/query_layout.h"
 
 namespace vks::gpu {
 
@@ -81,6 +82,8 @@ class ArcLengths {
   // Readbacks (read_device_buffer: a readback buffer, a transfer and a wait each): for tests
   // and tools.
   std::vector<double> read_table() const;  // S_0 .. S_n as hi + lo in double
+  // The table as measure() read it back (no transfer).
+  const std::vector<double>& table() const { return table_host_; }
   std::vector<GpuArcPanel> read_panels() const;
   std::vector<std::uint32_t> read_panel_offsets() const;
   std::vector<float> read_piece_bounds() const;
@@ -98,11 +101,40 @@ class ArcLengths {
   double truncation_bound_ = 0.0;
   std::uint32_t panel_count_ = 0;
   std::uint32_t scan_levels_ = 1;
+  std::vector<double> table_host_;
   Buffer offsets_;
   Buffer panels_;
   Buffer lengths_;
   Buffer bounds_;
   Buffer table_;
+};
+
+using GpuSpacedPoint = layout::GpuSpacedPoint;
+
+// The points of an even spacing of one curve (ArcLength::space), kept on the device in order
+// of their index: GpuSpacedPoint[count] (segment = the piece, u its parameter, s = i D in
+// float, position relative to origin()). The rule is core/arc_length.hpp's: open curves end
+// with the point at s = length(), closed ones do not repeat the start. Move-only.
+class SpacedPoints {
+ public:
+  VkBuffer buffer() const { return points_.get(); }
+  std::uint64_t count() const { return count_; }
+  double spacing() const { return spacing_; }
+  double length() const { return length_; }
+  const Vec3& origin() const { return origin_; }
+  bool closed() const { return closed_; }
+  // A readback of every point (a readback buffer, a transfer and a wait).
+  std::vector<GpuSpacedPoint> read() const;
+
+ private:
+  friend class ArcLength;
+  Context* context_ = nullptr;
+  std::uint64_t count_ = 0;
+  double spacing_ = 0.0;
+  double length_ = 0.0;
+  Vec3 origin_{0.0};
+  bool closed_ = false;
+  Buffer points_;
 };
 
 // Owns the arc-length pipelines. Calls block until their GPU work is done; not thread-safe
@@ -128,7 +160,22 @@ class ArcLength {
   // come back not tiling its [0, 1] (naming the piece: a bug), and VulkanError.
   ArcLengths measure(const CurveSource& source) const;
 
+  // The even spacing D of `lengths` (finite, > 0): count = even_spacing_count(length(), D,
+  // closed) points. Each piece's first point index and offset come from the double table on
+  // the host (O(pieces), an upload of 8 bytes a piece), then one invocation a point
+  // (arc_length_spacing.comp): the piece and the panel by binary search, bisection-safeguarded
+  // Newton on the partial Gauss sum, at most VKS_SPACING_MAX_STEPS steps. One submission and
+  // wait; 32 bytes a point. docs/ARC_LENGTH.md derives its error. Throws Error(BadInput) for
+  // another D or lengths of another context, Error(LimitExceeded) past max_points or
+  // maxStorageBufferRange, and VulkanError.
+  SpacedPoints space(const ArcLengths& lengths, double spacing,
+                     std::uint64_t max_points = 100'000'000) const;
+  // measure(source), then space(): the lengths are dropped after.
+  SpacedPoints space(const CurveSource& source, double spacing,
+                     std::uint64_t max_points = 100'000'000) const;
+
  private:
+  const ComputePipeline& spacing_pipeline(int degree) const;
   void record_ff_scan(VkCommandBuffer commands, DescriptorPool& sets, std::vector<Buffer>& scratch,
                       VkBuffer in, VkBuffer out, std::uint64_t count) const;
   static std::uint32_t ff_scan_levels(std::uint64_t count);
@@ -138,6 +185,7 @@ class ArcLength {
   std::unique_ptr<ExclusiveScan> scan_;
   std::unique_ptr<ComputePipeline> table_scan_;
   mutable std::map<int, std::unique_ptr<ComputePipeline>> panels_;
+  mutable std::map<int, std::unique_ptr<ComputePipeline>> spacing_;
 };
 
 }  // namespace vks::gpu

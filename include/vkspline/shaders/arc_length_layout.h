@@ -43,14 +43,17 @@
 #define VKS_ARC_SCAN_BINDING_OUT 2      // reduce: vec4 per run; down: vec4[count + 1]
 #define VKS_ARC_SCAN_BINDING_COUNT 3
 
-// arc_length_spacing.comp (mode 0 count, 1 emit)
-#define VKS_SPACING_BINDING_PIECES 0   // vec4: the pieces
-#define VKS_SPACING_BINDING_TABLE 1    // vec2[piece_count + 1]: S_k as (hi, lo)
-#define VKS_SPACING_BINDING_FIRST 2    // uint per piece: first panel (the lengths' offsets)
-#define VKS_SPACING_BINDING_PANELS 3   // GpuArcPanel
-#define VKS_SPACING_BINDING_OFFSETS 4  // uint per piece: point count (count), first (emit)
-#define VKS_SPACING_BINDING_POINTS 5   // GpuSpacedPoint (emit)
+// arc_length_spacing.comp: one invocation per point (a 2D dispatch, rows of
+// SpacingPush::row_width invocations)
+#define VKS_SPACING_BINDING_PIECES 0  // vec4: the pieces
+#define VKS_SPACING_BINDING_TABLE 1   // vec2[piece_count + 1]: S_k as (hi, lo)
+#define VKS_SPACING_BINDING_FIRST 2   // uint[piece_count + 1]: each piece's first panel
+#define VKS_SPACING_BINDING_PANELS 3  // GpuArcPanel
+#define VKS_SPACING_BINDING_STARTS 4  // GpuSpacingStart per piece
+#define VKS_SPACING_BINDING_POINTS 5  // GpuSpacedPoint[point_count]
 #define VKS_SPACING_BINDING_COUNT 6
+// Newton steps (bisection-safeguarded) of one point at most.
+#define VKS_SPACING_MAX_STEPS 40
 
 #ifdef __cplusplus
 namespace vks::gpu::layout {
@@ -92,14 +95,21 @@ struct ArcScanPush {
   uint pad0;
 };
 
+// Piece k's first point index (#{i : i D < S_k}, from the double table on the host) and
+// base = first D - S_k (float), the arc length of that point past the piece's start.
+struct GpuSpacingStart {
+  uint first;
+  float base;
+};
+
 struct SpacingPush {
   vec4 nodes[VKS_ARC_GAUSS_POINTS / 4];
   vec4 weights[VKS_ARC_GAUSS_POINTS / 4];
   uint piece_count;
-  uint mode;         // 0: count, 1: emit
-  uint open_end;     // 1: an open curve, whose last piece adds the end point
-  float spacing_hi;  // D as (hi, lo)
-  float spacing_lo;
+  uint point_count;    // every point, the end of an open curve included
+  uint regular_count;  // #{i : i D < L}; point_count - 1 for an open curve (the end: s = L)
+  uint row_width;      // invocations per row of the 2D dispatch
+  float spacing;       // D, float
   uint pad0;
   uint pad1;
   uint pad2;
