@@ -8,6 +8,7 @@ add_executable(vkspline
   sample_writer.cpp
   svg_plot.cpp
   tessellate_command.cpp
+  resample_command.cpp
   track_selection.cpp
 )
 target_link_libraries(vkspline PRIVATE vkspline::core vkspline_internal CLI11::CLI11 vkspline_warnings)

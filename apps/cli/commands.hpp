@@ -43,6 +43,16 @@ struct TessellateOptions {
 };
 int run_tessellate(const TessellateOptions& options);
 
+struct ResampleOptions {
+  CurveOptions curve;
+  double spacing = 0.0;  // D: points at arc length i D (> 0)
+  std::string backend = "cpu";
+  std::string out;
+  int device = -1;
+  bool validation = false;
+};
+int run_resample(const ResampleOptions& options);
+
 struct InfoOptions {
   int device = -1;
 };

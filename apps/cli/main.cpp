@@ -119,6 +119,23 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
   return command;
 }
 
+CLI::App* add_resample(CLI::App& app, vks::cli::ResampleOptions& resample) {
+  CLI::App* command = add_curve_command(
+      app, "resample",
+      "Points evenly spaced by arc length (s = i D, an open curve's end last) as CSV rows "
+      "curve,segment,u,s,x,y,z",
+      resample.curve);
+  command->add_option("--spacing", resample.spacing, "The arc length D between points")->required();
+  command
+      ->add_option("--backend", resample.backend,
+                   "cpu (the double reference) or gpu (Vulkan compute, float32)")
+      ->capture_default_str();
+  add_device_and_output(*command, resample.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info'",
+                        resample.validation, resample.out);
+  return command;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,9 +151,11 @@ int main(int argc, char** argv) {
   vks::cli::CheckOptions check;
   vks::cli::TessellateOptions tessellate;
   vks::cli::InfoOptions info;
+  vks::cli::ResampleOptions resample;
   const CLI::App* sample_cmd = add_sample(app, sample);
   const CLI::App* check_cmd = add_check(app, check);
   const CLI::App* tessellate_cmd = add_tessellate(app, tessellate);
+  const CLI::App* resample_cmd = add_resample(app, resample);
   CLI::App* info_cmd = app.add_subcommand(
       "info", "List the Vulkan devices, their limits that matter here, and the one chosen");
   info_cmd->add_option("--device", info.device, "The device index to choose");
@@ -150,6 +169,7 @@ int main(int argc, char** argv) {
     if (*sample_cmd) return vks::cli::run_sample(sample);
     if (*check_cmd) return vks::cli::run_check(check);
     if (*tessellate_cmd) return vks::cli::run_tessellate(tessellate);
+    if (*resample_cmd) return vks::cli::run_resample(resample);
     if (*info_cmd) return vks::cli::run_info(info);
   } catch (const vks::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -20,7 +20,8 @@ foreach(name
     samples_nurbs_circle_on_the_circle
     prints_its_version
     bases_are_the_clis
-    outputs_are_never_half_written)
+    outputs_are_never_half_written
+    resample_spaces_points_by_arc_length)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

@@ -485,6 +485,52 @@ PY
     grep -q "$(sed -n 's/^project(vkspline VERSION \([0-9.]*\).*/\1/p' "$source_dir/CMakeLists.txt")" "$work/v" ||
       fail "--version is not the project's version: $(cat "$work/v")"
     ;;
+  resample_spaces_points_by_arc_length)
+    # Header, row order, consecutive points D apart along the curve (chord <= D, s steps of D,
+    # an open curve's last step <= D and its end at u = 1), cpu and gpu alike; the GPU's rows
+    # the CPU's within 1e-3 D + 1e-5 |p| (the GPU test derives the spacing bound; tracks come
+    # out below 1.2e-4 D there); --spacing 0 or negative refused with 2 and nothing written.
+    for track in showcase.json nurbs_circle.json hermite_wave.json; do
+      d=0.37
+      for backend in cpu gpu; do
+        "$vkspline" resample "$source_dir/tracks/$track" --spacing $d --backend $backend \
+          --validation --out "$work/$backend.csv" 2>"$work/err" || fail "resample $track $backend: $(cat "$work/err")"
+        [[ $(head -n 1 "$work/$backend.csv") == "curve,segment,u,s,x,y,z" ]] || fail "$track $backend: header"
+        # The GPU's points carry its spacing error: the chord of a step within 2e-3 D of D.
+        slack=1e-9; [[ $backend == gpu ]] && slack=2e-3
+        awk -F, -v d=$d -v slack=$slack 'NR > 1 {
+            if (NR > 2 && $1 == c) {
+              if ($2 < seg || ($2 == seg && $3 < u)) { print "row " NR ": (segment, u) goes back"; exit 1 }
+              step = $4 - s; chord = sqrt(($5 - x)^2 + ($6 - y)^2 + ($7 - z)^2)
+              if (step > d * (1 + 1e-12) || step <= 0) { print "row " NR ": s step " step; exit 1 }
+              if (chord > d * (1 + slack)) { print "row " NR ": chord " chord " > " d; exit 1 }
+              if (step < d * (1 - 1e-12)) short[c]++
+            } else if (NR > 2 && $1 != c + 1) { print "row " NR ": curve order"; exit 1 }
+            c = $1; seg = $2; u = $3; s = $4; x = $5; y = $6; z = $7; lastu[c] = u; rows[c]++
+          } END { for (k in short) if (short[k] > 1) { print "curve " k ": " short[k] " short steps"; exit 1 } }' \
+          "$work/$backend.csv" >"$work/check" || fail "$track $backend: $(cat "$work/check")"
+      done
+      (($(wc -l <"$work/cpu.csv") == $(wc -l <"$work/gpu.csv"))) || fail "$track: cpu and gpu counts differ"
+      paste -d, "$work/cpu.csv" "$work/gpu.csv" | awk -F, -v d=$d 'NR > 1 {
+          if ($1 != $8 || $2 != $9) { print "row " NR ": curve/segment differ"; exit 1 }
+          for (i = 5; i <= 7; ++i) {
+            e = $i - $(i + 7); if (e < 0) e = -e; a = $i < 0 ? -$i : $i
+            if (e > 1e-3 * d + 1e-5 * a) { print "row " NR ": |dp| " e; exit 1 }
+          }
+        }' >"$work/check" || fail "$track: cpu vs gpu: $(cat "$work/check")"
+      echo "$track: $(($(wc -l <"$work/cpu.csv") - 1)) points, cpu and gpu agree"
+    done
+    # The end of an open curve: its last row at u = 1.
+    "$vkspline" resample "$source_dir/tracks/hermite_wave.json" --open --spacing 0.37 >"$work/o.csv" 2>/dev/null ||
+      fail "resample --open"
+    [[ $(tail -n 1 "$work/o.csv" | cut -d, -f3) == 1 ]] || fail "open curve's last row: $(tail -n 1 "$work/o.csv")"
+    for bad in 0 -1; do
+      "$vkspline" resample "$source_dir/tracks/showcase.json" --spacing $bad --out "$work/bad.csv" \
+        2>"$work/err"; rc=$?
+      ((rc == 2)) || fail "--spacing $bad exited $rc: $(cat "$work/err")"
+      [[ ! -e "$work/bad.csv" ]] || fail "--spacing $bad wrote a file"
+    done
+    ;;
   *) fail "unknown test $test_name" ;;
 esac
 echo "PASS: $test_name"
