@@ -3,7 +3,9 @@ find_package(CLI11 REQUIRED)
 add_executable(vkspline
   main.cpp
   check_command.cpp
+  frames_command.cpp
   info_command.cpp
+  measure_command.cpp
   project_command.cpp
   sample_command.cpp
   sample_writer.cpp

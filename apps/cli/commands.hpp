@@ -64,6 +64,27 @@ struct ResampleOptions {
 };
 int run_resample(const ResampleOptions& options);
 
+struct MeasureOptions {
+  CurveOptions curve;
+  bool json = false;
+  std::string backend = "cpu";
+  std::string out;
+  int device = -1;
+  bool validation = false;
+};
+int run_measure(const MeasureOptions& options);
+
+struct FramesOptions {
+  CurveOptions curve;
+  double spacing = 0.0;  // required: the arc length between samples
+  std::string method = "rmf";
+  std::string backend = "cpu";
+  std::string out;
+  int device = -1;
+  bool validation = false;
+};
+int run_frames(const FramesOptions& options);
+
 struct InfoOptions {
   int device = -1;
 };

@@ -162,6 +162,50 @@ CLI::App* add_resample(CLI::App& app, vks::cli::ResampleOptions& resample) {
 
 }  // namespace
 
+CLI::App* add_measure(CLI::App& app, vks::cli::MeasureOptions& measure) {
+  CLI::App* command = add_curve_command(
+      app, "measure",
+      "Per curve: its length (with the bound), its tight box (from the derivative's roots), its "
+      "control-point hull box and its segments",
+      measure.curve);
+  command->add_flag("--json", measure.json, "Write JSON instead of text");
+  command
+      ->add_option("--backend", measure.backend,
+                   "cpu (the double reference) or gpu (Vulkan compute, float32)")
+      ->capture_default_str();
+  add_device_and_output(*command, measure.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info'",
+                        measure.validation, measure.out);
+  return command;
+}
+
+CLI::App* add_frames(CLI::App& app, vks::cli::FramesOptions& frames) {
+  CLI::App* command = add_curve_command(
+      app, "frames",
+      "Frames at even arc-length spacing D: CSV rows curve,s,x,y,z,tx,ty,tz,nx,ny,nz,bx,by,bz,"
+      "curvature,torsion (rotation-minimizing or Frenet)",
+      frames.curve);
+  command
+      ->add_option("--spacing", frames.spacing,
+                   "Arc length D between samples (curve units); an open curve also gets its end")
+      ->required()
+      ->check(vks::tools::positive_number());
+  command
+      ->add_option("--method", frames.method,
+                   "rmf (rotation-minimizing, by double reflection; closed curves spread the "
+                   "holonomy) or frenet (where the curvature vanishes, the rotation-minimizing "
+                   "continuation of the last Frenet frame)")
+      ->capture_default_str();
+  command
+      ->add_option("--backend", frames.backend,
+                   "cpu (the double reference) or gpu (Vulkan compute: a parallel scan, float32)")
+      ->capture_default_str();
+  add_device_and_output(*command, frames.device,
+                        "GPU backend: the Vulkan device index from 'vkspline info'",
+                        frames.validation, frames.out);
+  return command;
+}
+
 int main(int argc, char** argv) {
   // Ctrl-C or SIGTERM removes a half-written output file before the process ends.
   vks::install_interrupt_cleanup();
@@ -176,12 +220,16 @@ int main(int argc, char** argv) {
   vks::cli::TessellateOptions tessellate;
   vks::cli::InfoOptions info;
   vks::cli::ProjectOptions project;
+  vks::cli::MeasureOptions measure;
+  vks::cli::FramesOptions frames;
   const CLI::App* sample_cmd = add_sample(app, sample);
   const CLI::App* check_cmd = add_check(app, check);
   const CLI::App* tessellate_cmd = add_tessellate(app, tessellate);
   const CLI::App* project_cmd = add_project(app, project);
   vks::cli::ResampleOptions resample;
   const CLI::App* resample_cmd = add_resample(app, resample);
+  const CLI::App* measure_cmd = add_measure(app, measure);
+  const CLI::App* frames_cmd = add_frames(app, frames);
   CLI::App* info_cmd = app.add_subcommand(
       "info", "List the Vulkan devices, their limits that matter here, and the one chosen");
   info_cmd->add_option("--device", info.device, "The device index to choose");
@@ -198,6 +246,8 @@ int main(int argc, char** argv) {
     if (*resample_cmd) return vks::cli::run_resample(resample);
     if (*info_cmd) return vks::cli::run_info(info);
     if (*project_cmd) return vks::cli::run_project(project);
+    if (*measure_cmd) return vks::cli::run_measure(measure);
+    if (*frames_cmd) return vks::cli::run_frames(frames);
   } catch (const vks::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return vks::exit_status(e.code());

@@ -21,7 +21,11 @@ foreach(name
     prints_its_version
     bases_are_the_clis
     outputs_are_never_half_written
-    resample_spaces_points_by_arc_length)
+    resample_spaces_points_by_arc_length
+    measure_reports_the_circle_exactly
+    measure_agrees_between_backends
+    frames_of_the_circle
+    frames_agree_between_backends)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

@@ -151,8 +151,151 @@ case $test_name in
     (($(wc -l <"$work/err") == 1)) || fail "an unknown option: $(cat "$work/err")"
     "$vkspline" --help >/dev/null 2>&1 || fail "--help exits non-zero"
     ;;
+  measure_reports_the_circle_exactly)
+    # A NURBS circle of radius 1: length 2 pi (CPU within its stated bound, GPU within 1e-6
+    # relative), its tight box the square +-1 (the hull box of its control points too).
+    for backend in cpu gpu; do
+      [[ $backend == gpu ]] && need_device
+      "$vkspline" measure "$source_dir/tracks/nurbs_circle.json" --json --backend $backend \
+        --out "$work/m.json" 2>"$work/err" || fail "measure --backend $backend: $(cat "$work/err")"
+      python3 - "$work/m.json" $backend <<'PY' || fail "measure --backend $backend: wrong figures"
+import json, math, sys
+m = json.load(open(sys.argv[1]))
+c = m["curves"][0]
+if sys.argv[2] == "cpu":
+    assert abs(c["length"] - 2 * math.pi) <= c["length_bound"], c
+else:
+    assert abs(c["length"] - 2 * math.pi) <= 1e-6 * 2 * math.pi, c
+for box in (c["tight_box"], c["hull_box"]):
+    for a, want in zip(box["min"][:2] + box["max"][:2], (-1, -1, 1, 1)):
+        assert abs(a - want) <= 1e-6, box
+print("circle", sys.argv[2], c["length"] - 2 * math.pi)
+PY
+    done
+    "$vkspline" measure "$source_dir/tracks/nurbs_circle.json" | grep -q "length *6.28318530717958" \
+      || fail "text output lacks the length"
+    # A Bezier S: y = 9 u (1 - u) (1 - 2 u) peaks at +-sqrt(3)/2 at u = (3 -+ sqrt 3) / 6, well
+    # inside its control points' +-3.
+    printf '4 0\n0 0 0\n1 3 0\n2 -3 0\n3 0 0\n' >"$work/s.sp"
+    for backend in cpu gpu; do
+      "$vkspline" measure "$work/s.sp" --basis bezier --json --backend $backend --out "$work/s.json" \
+        2>"$work/err" || fail "measure the S --backend $backend: $(cat "$work/err")"
+      python3 - "$work/s.json" $backend <<'PY' || fail "measure --backend $backend: wrong boxes of the S"
+import json, math, sys
+c = json.load(open(sys.argv[1]))["curves"][0]
+tol = 1e-12 if sys.argv[2] == "cpu" else 1e-6
+peak = math.sqrt(3) / 2
+assert abs(c["tight_box"]["max"][1] - peak) <= tol and abs(c["tight_box"]["min"][1] + peak) <= tol, c
+assert c["hull_box"]["max"][1] == 3 and c["hull_box"]["min"][1] == -3, c
+assert abs(c["tight_box"]["min"][0]) <= tol and abs(c["tight_box"]["max"][0] - 3) <= tol, c
+PY
+    done
+    ;;
+  measure_agrees_between_backends)
+    # Every course track and bundled track: the GPU's length within 1e-6 relative of the CPU's,
+    # the tight box inside the hull box and within 1e-5 of the CPU's (relative to the extent).
+    need_device
+    tracks=("$source_dir"/tracks/*.json)
+    [[ -d "$usc" ]] && tracks+=("$usc"/splines/*.sp)
+    for t in "${tracks[@]}"; do
+      "$vkspline" measure "$t" --json --out "$work/c.json" 2>"$work/err" || fail "$t: $(cat "$work/err")"
+      "$vkspline" measure "$t" --json --backend gpu --out "$work/g.json" 2>"$work/err" \
+        || fail "$t gpu: $(cat "$work/err")"
+      python3 - "$work/c.json" "$work/g.json" <<'PY' || fail "$t: the backends disagree"
+import json, sys
+c, g = (json.load(open(p))["curves"] for p in sys.argv[1:3])
+assert len(c) == len(g)
+for a, b in zip(c, g):
+    assert a["segments"] == b["segments"]
+    assert abs(a["length"] - b["length"]) <= 1e-6 * a["length"] + 1e-12, (a["length"], b["length"])
+    extent = max(hi - lo for lo, hi in zip(a["hull_box"]["min"], a["hull_box"]["max"])) or 1.0
+    for box in ("tight_box", "hull_box"):
+        for side in ("min", "max"):
+            for x, y in zip(a[box][side], b[box][side]):
+                assert abs(x - y) <= 1e-5 * extent, (box, side, x, y)
+    for side, sign in (("min", 1), ("max", -1)):
+        for t, h in zip(a["tight_box"][side], a["hull_box"][side]):
+            assert sign * (t - h) >= 0, ("tight outside hull", t, h)
+PY
+    done
+    echo "measure: ${#tracks[@]} tracks agree"
+    ;;
+  frames_of_the_circle)
+    # The unit NURBS circle (open, from (1, 0, 0) round to it again): at spacing 0.1, samples at
+    # s = 0, 0.1, .. and the end 2 pi; curvature 1, torsion 0; the rotation-minimizing normal of
+    # a plane curve started from up = z stays z, the Frenet normal points at the centre; the
+    # frames orthonormal and right-handed. CPU within 1e-9, GPU within 1e-5.
+    for backend in cpu gpu; do
+      [[ $backend == gpu ]] && need_device
+      for method in rmf frenet; do
+        "$vkspline" frames "$source_dir/tracks/nurbs_circle.json" --spacing 0.1 --method $method \
+          --backend $backend --out "$work/f.csv" 2>"$work/err" \
+          || fail "frames --method $method --backend $backend: $(cat "$work/err")"
+        python3 - "$work/f.csv" $method $backend <<'PY' || fail "frames $method $backend: wrong frames"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+method, backend = sys.argv[2], sys.argv[3]
+tol = 1e-9 if backend == "cpu" else 1e-5
+assert list(rows[0].keys()) == "curve,s,x,y,z,tx,ty,tz,nx,ny,nz,bx,by,bz,curvature,torsion".split(",")
+n = math.floor(2 * math.pi / 0.1) + 2  # s = i 0.1 below 2 pi, then the end
+assert len(rows) == n, (len(rows), n)
+v = lambda r, k: [float(r[k + a]) for a in "xyz"]
+dot = lambda a, b: sum(x * y for x, y in zip(a, b))
+cross = lambda a, b: [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+for i, r in enumerate(rows):
+    s = float(r["s"])
+    want_s = 2 * math.pi if i == n - 1 else 0.1 * i
+    # s = i D exactly; the end is the length as the backend measured it (the GPU's within
+    # 1e-6 relative: docs/ARC_LENGTH.md)
+    assert abs(s - want_s) <= (1e-11 if backend == "cpu" or i < n - 1 else 1e-6 * want_s), (i, s)
+    x, t, nn, b = v(r, ""), v(r, "t"), v(r, "n"), v(r, "b")
+    assert abs(x[0] - math.cos(s)) <= tol and abs(x[1] - math.sin(s)) <= tol, (i, x)
+    for a, c in ((t, t), (nn, nn), (b, b)):
+        assert abs(dot(a, c) - 1) <= tol
+    assert abs(dot(t, nn)) <= tol and abs(dot(t, b)) <= tol and abs(dot(nn, b)) <= tol
+    assert all(abs(p - q) <= tol for p, q in zip(cross(t, nn), b)), "not right-handed"
+    assert abs(float(r["curvature"]) - 1) <= tol and abs(float(r["torsion"])) <= tol
+    want_n = [0, 0, 1] if method == "rmf" else [-x[0], -x[1], 0]
+    assert all(abs(p - q) <= 10 * tol for p, q in zip(nn, want_n)), (i, nn, want_n)
+print(method, backend, len(rows), "frames")
+PY
+      done
+    done
+    ;;
+  frames_agree_between_backends)
+    # Bundled tracks, both methods: the GPU's frames are the CPU's (same count; positions within
+    # resample's 1e-3 D + 1e-5 |p|; normals within 0.06 rad, the largest derived RMF bound on
+    # these tracks in the GPU tests, FramesTest, where the bound itself is checked).
+    need_device
+    for t in "$source_dir"/tracks/{showcase,hermite_wave,bezier_s,nurbs_circle_7}.json; do
+      for method in rmf frenet; do
+        "$vkspline" frames "$t" --spacing 0.5 --method $method --out "$work/c.csv" 2>"$work/err" \
+          || fail "$t: $(cat "$work/err")"
+        "$vkspline" frames "$t" --spacing 0.5 --method $method --backend gpu --validation \
+          --out "$work/g.csv" 2>"$work/err" || fail "$t gpu: $(cat "$work/err")"
+        python3 - "$work/c.csv" "$work/g.csv" $method <<'PY' || fail "$t $method: the backends disagree"
+import csv, math, sys
+c, g = (list(csv.DictReader(open(p))) for p in sys.argv[1:3])
+assert len(c) == len(g), (len(c), len(g))
+worst = 0.0
+for a, b in zip(c, g):
+    assert a["curve"] == b["curve"]
+    p = [float(a[k]) for k in "xyz"]
+    q = [float(b[k]) for k in "xyz"]
+    assert math.dist(p, q) <= 1e-3 * 0.5 + 1e-5 * math.hypot(*p), (p, q)
+    na = [float(a["n" + k]) for k in "xyz"]
+    nb = [float(b["n" + k]) for k in "xyz"]
+    d = max(-1.0, min(1.0, sum(x * y for x, y in zip(na, nb))))
+    worst = max(worst, math.acos(d))
+if sys.argv[3] == "rmf":
+    assert worst <= 0.06, worst
+print(sys.argv[3], len(c), "frames, worst normal angle", worst)
+PY
+      done
+    done
+    ;;
   every_command_has_help)
-    for command in "" sample check; do
+    for command in "" sample check measure frames; do
       "$vkspline" $command --help >"$work/help" || fail "$command --help"
       grep -q -i 'usage' "$work/help" || fail "$command --help prints no usage"
     done
