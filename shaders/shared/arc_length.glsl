@@ -19,12 +19,29 @@ vec2 ff_add(vec2 a, vec2 b) {
   return vec2(hi, lo);
 }
 
-// The panel of `piece` at `depth` and `index` (u in [index, index + 1] 2^-depth): halvings
-// from the root, the bits of index from the top choosing the half.
+// The piece moved by -q, q its point `at` (q_i.xyz - q q_i.w: the same curve less q). N =
+// W P' - W' P, the certificate's numerator, and R1 do not change under P -> P - q W, so the
+// panel's bound is the same in exact arithmetic; in float the coordinates become the piece's
+// own size instead of its distance from the curve's origin (docs/ARC_LENGTH.md, "Magnitude").
+Piece arc_translate(Piece piece, uint at) {
+  precise vec3 q = piece.q[at].xyz / piece.q[at].w;
+  Piece moved = piece;
+  for (uint i = 0u; i <= kDegree; ++i) {
+    moved.q[i].xyz = piece.q[i].xyz - q * piece.q[i].w;
+  }
+  return moved;
+}
+
+// The panel of `piece` at `depth` and `index` (u in [index, index + 1] 2^-depth), up to a
+// translation: halvings from the root, the bits of index from the top choosing the half, each
+// half moved to its own first point so that every halving rounds at the size of the panel it
+// halves.
 Piece arc_panel(Piece piece, uint depth, uint index) {
-  Piece panel = piece;
+  Piece panel = arc_translate(piece, 0u);
   for (uint level = 0u; level < VKS_ARC_MAX_DEPTH; ++level) {
-    if (level < depth) panel = piece_half(panel, ((index >> (depth - 1u - level)) & 1u) != 0u);
+    if (level < depth) {
+      panel = arc_translate(piece_half(panel, ((index >> (depth - 1u - level)) & 1u) != 0u), 0u);
+    }
   }
   return panel;
 }
@@ -56,7 +73,9 @@ float arc_binomial(uint n, uint k) {
 // The bound on |L - Q_n| of the panel (its own points): the disk certificate's smallest over
 // rho in {1.5, 2, .., 256} (12 values), or R1 of the panel (certified = false), as gauss_panel_bound.
 float arc_panel_bound(Piece panel, out bool certified) {
-  const Piece left = piece_half(panel, false);
+  // The left half moved to its last point, the panel's centre: P_0 = 0 up to the rounding of
+  // q w, so N_0 = W_0 P_1 - W_1 P_0 is not a difference of large terms.
+  const Piece left = arc_translate(piece_half(panel, false), kDegree);
   precise vec4 taylor[VKS_MAX_PIECE_POINTS];
   for (uint j = 0u; j <= kDegree; ++j) {
     precise vec4 d = vec4(0.0);

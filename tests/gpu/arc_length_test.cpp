@@ -67,24 +67,29 @@ struct LengthReport {
   double worst_bound_relative = 0.0;  // derived bound of the total / total
   double gpu_bound_ratio = 0.0;       // max over panels of the GPU's float T / the double T
   std::size_t curves = 0, pieces = 0, panels = 0, violations = 0;
+  std::size_t cpu_panels = 0;  // the double reference's panels at its default options
+  std::uint32_t deepest = 0;   // the deepest GPU panel's depth
   std::string first_violation;
   void merge(const LengthReport& o) {
     worst_fraction = std::max(worst_fraction, o.worst_fraction);
     worst_relative = std::max(worst_relative, o.worst_relative);
     worst_bound_relative = std::max(worst_bound_relative, o.worst_bound_relative);
     gpu_bound_ratio = std::max(gpu_bound_ratio, o.gpu_bound_ratio);
+    deepest = std::max(deepest, o.deepest);
     curves += o.curves;
     pieces += o.pieces;
     panels += o.panels;
+    cpu_panels += o.cpu_panels;
     if (violations == 0 && o.violations > 0) first_violation = o.first_violation;
     violations += o.violations;
   }
   void print(const char* name) const {
     std::printf(
-        "[ arc len  ] %s: %zu curves, %zu pieces, %zu panels; worst error %.3g of the derived "
-        "bound, worst relative error %.3g (bound %.3g), GPU float T / double T <= %.3g\n",
-        name, curves, pieces, panels, worst_fraction, worst_relative, worst_bound_relative,
-        gpu_bound_ratio);
+        "[ arc len  ] %s: %zu curves, %zu pieces, %zu panels (deepest %u; the reference at its "
+        "defaults: %zu); worst error %.3g of the derived bound, worst relative error %.3g "
+        "(bound %.3g), GPU float T / double T <= %.3g\n",
+        name, curves, pieces, panels, deepest, cpu_panels, worst_fraction, worst_relative,
+        worst_bound_relative, gpu_bound_ratio);
   }
 };
 
@@ -147,6 +152,7 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
       const std::vector<Vec4> sub = halve_to(pieces[k].points, panel.depth, index);
       const PanelBound t = gauss_panel_bound(sub, VKS_ARC_GAUSS_POINTS);
       report.gpu_bound_ratio = std::max(report.gpu_bound_ratio, panel.bound / t.bound);
+      report.deepest = std::max(report.deepest, panel.depth);
       double eval = node_error(bound, k, r2, panel.a, panel.b, rule);
       eval += 10.0 * kU * std::abs(panel.sum);
       piece_sum += panel.sum;
@@ -170,6 +176,7 @@ LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& so
     report.panels += offsets[k + 1] - offsets[k];
   }
   report.pieces = pieces.size();
+  report.cpu_panels = PiecesArcLength(pieces, closed).panel_count();
   const double total = reference.length();
   report.worst_relative = std::abs(gpu_lengths.length() - total) / total;
   report.worst_bound_relative = (table_bound + reference.bound()) / total;
@@ -209,13 +216,13 @@ TEST_F(ArcLengthGpuTest, every_kind_open_and_closed) {
   const gpu::ArcLength arc(context());
   LengthReport nurbs;
   std::uint64_t seed = 700;
-  // Degrees 5 and 7 and weights 1e-3..1e3 need thousands of panels a piece: the walk that
-  // one invocation ran per piece before was cut off there by llvmpipe's loop limit.
+  // Degrees 5 and 7 and weights 1e-3..1e3 needed thousands of panels a piece before the
+  // panels were translated to their own points: the walk that one invocation ran per piece
+  // before was cut off there by llvmpipe's loop limit, and then they refined to max_depth.
   for (int degree : {1, 2, 3, 5, 7}) {
     for (Knots kind : {Knots::Clamped, Knots::NonUniform, Knots::Periodic}) {
       for (Weights weights : {Weights::One, Weights::Mild, Weights::Extreme}) {
-        // Degrees 5 and 7 refine to ~10^4 panels a piece (docs/ARC_LENGTH.md): fewer pieces.
-        const std::size_t points = static_cast<std::size_t>(degree) + (degree >= 5 ? 3 : 10);
+        const std::size_t points = static_cast<std::size_t>(degree) + 10;
         const NurbsCase c = make_case(degree, kind, weights, points, seed++);
         const gpu::ResidentPieces resident =
             gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
@@ -226,6 +233,9 @@ TEST_F(ArcLengthGpuTest, every_kind_open_and_closed) {
   }
   nurbs.print("NURBS");
   EXPECT_EQ(nurbs.violations, 0u) << nurbs.first_violation;
+  // The float certificate certifies about where the double one does (docs/ARC_LENGTH.md,
+  // "Magnitude"): before the translation, degree 7 refined to max_depth, ~400x these panels.
+  EXPECT_LE(nurbs.panels, 2 * nurbs.cpu_panels);
 
   LengthReport cubic;
   LengthReport catmull;
@@ -472,6 +482,38 @@ SpacingReport check_spacing(const gpu::ArcLength& arc, const gpu::CurveSource& s
     ++report.points;
   }
   return report;
+}
+
+// A long curve: 2e4 Catmull-Rom segments of a random walk with a drift (steps (1, 0, 0) +
+// [-1, 1]^3), so |P| relative to the origin is thousands of times a segment's size. The GPU's
+// float32 certificate must refine about as the double one does (its panels within 2x of the
+// CPU reference's at the defaults of each; docs/ARC_LENGTH.md, "Magnitude") and every length
+// must hold its derived bound. Before the pieces were translated to their own points, the
+// float Taylor coefficients carried u |P| of rounding and this threw LimitExceeded.
+TEST_F(ArcLengthGpuTest, long_curve_refines_like_the_reference) {
+  constexpr int kSegments = 20000;
+  std::mt19937_64 rng(1515);
+  std::vector<Vec3> points;
+  Vec3 at(0.0);
+  for (int i = 0; i < kSegments + 3; ++i) {
+    points.push_back(at);
+    at += Vec3(1.0, 0.0, 0.0) +
+          Vec3(random_float(rng, -1, 1), random_float(rng, -1, 1), random_float(rng, -1, 1));
+  }
+  const CurveSpec spec{BasisType::CatmullRom, kDefaultTension, false};
+  const gpu::ResidentCurve curve(context(), points);
+  const Spline spline = local_spline(Spline(points, spec), curve.origin());
+  const gpu::ArcLength arc(context());
+  const LengthReport report =
+      check_lengths(arc, gpu::CurveSource(curve, spec), PiecesBound::bezier(spline), false,
+                    "random walk with drift");
+  report.print("long random walk");
+  EXPECT_EQ(report.violations, 0u) << report.first_violation;
+  const double gpu_per = static_cast<double>(report.panels) / kSegments;
+  const double cpu_per = static_cast<double>(report.cpu_panels) / kSegments;
+  std::printf("[ arc len  ] long random walk: panels a segment GPU %.2f, CPU %.2f (ratio %.3g)\n",
+              gpu_per, cpu_per, gpu_per / cpu_per);
+  EXPECT_LE(gpu_per, 2.0 * cpu_per);
 }
 
 TEST_F(ArcLengthGpuTest, even_spacing_against_the_reference) {
