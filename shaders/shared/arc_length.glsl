@@ -73,9 +73,8 @@ float arc_binomial(uint n, uint k) {
 // The bound on |L - Q_n| of the panel (its own points): the disk certificate's smallest over
 // rho in {1.5, 2, .., 256} (12 values), or R1 of the panel (certified = false), as gauss_panel_bound.
 float arc_panel_bound(Piece panel, out bool certified) {
-  // The left half moved to its last point, the panel's centre: P_0 = 0 up to the rounding of
-  // q w, so N_0 = W_0 P_1 - W_1 P_0 is not a difference of large terms.
-  const Piece left = arc_translate(piece_half(panel, false), kDegree);
+  // `panel` is at its own first point (arc_panel), so P_0 here is of the panel's size.
+  const Piece left = piece_half(panel, false);
   precise vec4 taylor[VKS_MAX_PIECE_POINTS];
   for (uint j = 0u; j <= kDegree; ++j) {
     precise vec4 d = vec4(0.0);
