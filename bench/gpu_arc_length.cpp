@@ -48,7 +48,7 @@ namespace {
 
 constexpr std::uint64_t kSegments = 100000;
 constexpr int kPointsPerSegment = 4;
-constexpr std::uint32_t kGpuMaxDepth = 6;
+constexpr std::uint32_t kGpuMaxDepth = 16;  // the default
 
 gpu::ArcLengthOptions gpu_options() {
   gpu::ArcLengthOptions options;
