@@ -9,6 +9,7 @@ if(TARGET vkspline_gpu)
   # device_memory.cpp counts the engine's vkAllocateMemory/vkFreeMemory calls.
   list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp gpu_pieces.cpp device_memory.cpp)
   list(APPEND VKSPLINE_BENCH_SOURCES gpu_frames.cpp)
+  list(APPEND VKSPLINE_BENCH_SOURCES gpu_arc_length.cpp)
 else()
   list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
 endif()
