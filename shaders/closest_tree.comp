@@ -38,7 +38,8 @@ void main() {
       vec3 lo;
       vec3 hi;
       piece_hull(piece, lo, hi);
-      const float slack = piece_slack(piece);
+      float x;
+      const float slack = piece_slack(piece, x);
       node.lo = vec4(lo - slack, 0.0);
       node.hi = vec4(hi + slack, 0.0);
     } else {

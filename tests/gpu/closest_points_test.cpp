@@ -165,7 +165,9 @@ struct Worst {
   std::size_t violations = 0;
   std::string first;
   double examined = 0.0;
+  double unconverged = 0.0;  // the worst certified / tol where it need not reach tol
   void merge(const Worst& w) {
+    unconverged = std::max(unconverged, w.unconverged);
     upper = std::max(upper, w.upper);
     lower = std::max(lower, w.lower);
     queries += w.queries;
@@ -176,8 +178,11 @@ struct Worst {
 };
 
 // converged: the certificate must reach the tolerance asked for (queries within 10 sizes of
-// the curve; extreme weights make the derived slack, and so the certificate, vacuous: there the
-// stated bound is `certified` itself, still checked).
+// the curve). The rule (docs/CLOSEST_POINT.md, "The guarantee"): with weights spread within a
+// piece (1e-3..1e3 here) the second-order bound's R1, R2 carry the weight ratio, the box
+// bound alone needs more halvings than the budget allows, and `certified` may be far above
+// the tolerance (the worst is printed); there the stated bound is `certified` itself, and the
+// distance is still checked against it.
 Worst check_case(gpu::ClosestPoints& pass, const Case& c, std::size_t count, std::uint64_t seed,
                  bool use_tree, bool converged = true) {
   const std::vector<Vec3> queries = queries_for(c, count, seed);
@@ -220,6 +225,7 @@ Worst check_case(gpu::ClosestPoints& pass, const Case& c, std::size_t count, std
                           std::abs(glm::length(p - q) - d) <= eps;
     const bool near = d <= 10.0 * size;
     const bool certified_ok = !converged || !near || g.certified <= tol * (1 + 1e-6);
+    if (!converged && near) w.unconverged = std::max(w.unconverged, g.certified / tol);
     const bool ok = d <= upper && d >= lower && certified_ok && point_ok;
     if (!ok) {
       if (w.violations == 0) {
@@ -283,6 +289,8 @@ TEST_F(ClosestPointsTest, every_curve_kind_within_the_derived_bound) {
   EXPECT_EQ(tree.violations, 0u) << tree.first;
   EXPECT_EQ(brute.violations, 0u) << brute.first;
   report("synthetic curves", tree, brute);
+  std::printf("[ measured ] weights 1e-3..1e3, queries within 10 sizes: worst certified %.3g tol\n",
+              std::max(tree.unconverged, brute.unconverged));
 }
 
 TEST_F(ClosestPointsTest, every_bundled_and_course_track_within_the_derived_bound) {
@@ -322,6 +330,14 @@ TEST_F(ClosestPointsTest, every_bundled_and_course_track_within_the_derived_boun
 TEST_F(ClosestPointsTest, circle_centre_and_off_plane_closed_form) {
   // The bundled NURBS circle (unit, about the origin in z = 0) against
   // sqrt(dz^2 + (rho - r)^2), within the bound above with the CPU replaced by the closed form.
+  // The centre is the worst case: every point is nearest, so nothing is pruned until the
+  // lower bounds come within the tolerance of 1 everywhere. A float lower bound cannot come
+  // closer than its rounding terms (docs/CLOSEST_POINT.md): for this rational quadratic (X = 1)
+  // the slack 2 delta = 2 (2 gamma_12 + 5u) X ~ 58u, the box distance's 8u (|q| + X) and, for
+  // the second-order bound, e_d |r| ~ sqrt3 (8p^2 + 18p) u ~ 118u and 2 e_r: about 1.2e-5 in
+  // all, above 1e-5 = 168u. So the certificate is asked to reach tol = 1e-4 (certified <= tol),
+  // and at 1e-5, below that floor, only to hold (the distance within it) and to stay within
+  // tol + that floor; the measured certificates are printed.
   const fs::path path = fs::path(VKS_SOURCE_DIR) / "tracks" / "nurbs_circle.json";
   std::vector<Case> cases = track_cases(context(), path);
   ASSERT_FALSE(cases.empty());
@@ -329,24 +345,32 @@ TEST_F(ClosestPointsTest, circle_centre_and_off_plane_closed_form) {
   std::vector<Vec3> queries{Vec3(0.0),     Vec3(0, 0, 2),    Vec3(0.25, -0.5, 0),
                             Vec3(3, 4, 0), Vec3(-2, 1, 1.5), Vec3(0.6, 0.8, -0.001)};
   gpu::ClosestPoints pass(context());
-  const double tol = 1e-5;
-  const std::vector<gpu::GpuClosestResult> gpu =
-      pass.find_raw(*c.source, queries, {.tolerance = tol});
   const std::vector<ClosestPoint> cpu = closest_points(c.reference, queries, {.tolerance = 1e-12});
   double worst = 0.0;
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const Vec3& q = queries[i];
-    const double exact = closest_point_on_circle(Vec3(0.0), Vec3(0, 0, 1), 1.0, q).distance;
-    EXPECT_NEAR(cpu[i].distance, exact, 1e-11) << i;
-    const gpu::GpuClosestResult& g = gpu[i];
-    const Vec3 p(g.point[0], g.point[1], g.point[2]);
-    const double eps = 16.0 * kU * (glm::length(q) + glm::length(p) + g.distance);
-    const double e_gpu = eval_bound(c.bound, g.segment, g.u);
-    const double e_cpu = eval_bound(c.bound, cpu[i].segment, static_cast<float>(cpu[i].u));
-    EXPECT_LE(g.distance, exact + g.certified + e_cpu + eps) << i;
-    EXPECT_GE(g.distance, exact - e_gpu - eps) << i;
-    EXPECT_LE(g.certified, tol);
-    worst = std::max(worst, std::abs(g.distance - exact) / (g.certified + e_cpu + e_gpu + eps));
+  for (const double tol : {1e-4, 1e-5}) {
+    const std::vector<gpu::GpuClosestResult> gpu =
+        pass.find_raw(*c.source, queries, {.tolerance = tol});
+    double worst_certified = 0.0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const Vec3& q = queries[i];
+      const double exact = closest_point_on_circle(Vec3(0.0), Vec3(0, 0, 1), 1.0, q).distance;
+      EXPECT_NEAR(cpu[i].distance, exact, 1e-11) << i;
+      const gpu::GpuClosestResult& g = gpu[i];
+      const Vec3 p(g.point[0], g.point[1], g.point[2]);
+      const double eps = 16.0 * kU * (glm::length(q) + glm::length(p) + g.distance);
+      const double e_gpu = eval_bound(c.bound, g.segment, g.u);
+      const double e_cpu = eval_bound(c.bound, cpu[i].segment, static_cast<float>(cpu[i].u));
+      EXPECT_LE(g.distance, exact + g.certified + e_cpu + eps) << i;
+      EXPECT_GE(g.distance, exact - e_gpu - eps) << i;
+      // The floor of the comment above, per query: 58u + 8u (|q| + 1) + 118u + 2 (13u + 2u |q|).
+      const double q_inf = std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+      const double floor = (58.0 + 8.0 * (q_inf + 1.0) + 118.0 + 2.0 * (13.0 + 2.0 * q_inf)) * kU;
+      EXPECT_LE(g.certified, tol < floor ? tol + floor : tol) << i << " tol " << tol;
+      worst_certified = std::max(worst_certified, static_cast<double>(g.certified));
+      worst = std::max(worst, std::abs(g.distance - exact) / (g.certified + e_cpu + e_gpu + eps));
+    }
+    std::printf("[ measured ] NURBS circle, tolerance %g: worst certified %.3g\n", tol,
+                worst_certified);
   }
   std::printf("[ measured ] NURBS circle: worst |d_gpu - closed form| %.3f of its bound\n", worst);
 }

@@ -11,9 +11,15 @@
 //
 // The guarantee (docs/CLOSEST_POINT.md derives it): with d* the true distance from q to the
 // GPU's pieces (the exact curve of their float control points), the reported float distance
-// d satisfies d - certified <= d* (certified = the tolerance unless the halving ran out),
-// and d >= |C(u) - q| - E(u) - eps_d with E the evaluation bound at the reported u; against
-// the double curve the pieces' own rounding adds E at the true optimum.
+// d satisfies d - certified <= d*, and d >= |C(u) - q| - E(u) - eps_d with E the evaluation
+// bound at the reported u; against the double curve the pieces' own rounding adds E at the
+// true optimum. certified is the tolerance unless something was left unrefined: an interval
+// at the finest level, one whose bound is limited by float rounding (then certified exceeds
+// the tolerance by at most those rounding terms, a few hundred u of the curve's coordinates),
+// or what was pending when the query's budget of loop iterations ran out
+// (VKS_CLOSEST_STEP_BUDGET: lavapipe silently ends every loop once the 8 lanes of a subgroup
+// have run 65535 iterations together, so the shader stops first and accounts for what it
+// left). Weights spread widely within a piece can make certified vacuous.
 #pragma once
 
 #include <array>

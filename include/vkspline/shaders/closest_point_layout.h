@@ -24,12 +24,18 @@
 #define VKS_CLOSEST_BINDING_QUERIES 2
 #define VKS_CLOSEST_BINDING_RESULTS 3
 #define VKS_CLOSEST_BINDING_COUNT 4
-// The u-intervals of a segment are halved down to 2^-VKS_CLOSEST_MAX_LEVEL; one segment's
-// search takes at most VKS_CLOSEST_MAX_STEPS intervals off its stack (what is left counts
-// into the certified bound instead of being refined).
+// The u-intervals of a segment are halved down to 2^-VKS_CLOSEST_MAX_LEVEL. One query takes
+// at most VKS_CLOSEST_STEP_BUDGET loop iterations in all (tree nodes, blocks of leaves,
+// intervals); what is pending when it runs out counts into the certified bound instead of
+// being refined. The budget is lavapipe's: gallivm ends every loop of a shader, silently,
+// once the 8 lanes of a subgroup together have run 65535 loop iterations
+// (LP_MAX_TGSI_LOOP_ITERATIONS, one counter shared by all loops), and 8 x 7680 = 61440 leaves
+// the rest for loops the compiler does not unroll. The brute force tests the leaves in
+// blocks of VKS_CLOSEST_BRUTE_BLOCK (unrolled), one iteration a block.
 #define VKS_CLOSEST_MAX_LEVEL 22
 #define VKS_CLOSEST_INTERVAL_STACK (VKS_CLOSEST_MAX_LEVEL + 2)
-#define VKS_CLOSEST_MAX_STEPS 2048
+#define VKS_CLOSEST_STEP_BUDGET 7680
+#define VKS_CLOSEST_BRUTE_BLOCK 32
 // Node stack: the tree has at most 2^VKS_CLOSEST_MAX_TREE_DEPTH leaves, one pending sibling
 // a level.
 #define VKS_CLOSEST_MAX_TREE_DEPTH 30
