@@ -66,7 +66,9 @@ void consider(Piece piece, uint segment, float u, vec3 q) {
   }
 }
 
-void search_segment(uint segment, vec3 q, float tolerance) {
+// lower0: the segment's leaf bound, the root interval's (what it contributes if the budget
+// runs out before it is looked at).
+void search_segment(uint segment, vec3 q, float tolerance, float lower0) {
   Piece piece;
   const uint base = segment * (kDegree + 1u);
   [[unroll]] for (uint j = 0u; j <= kDegree; ++j) piece.q[j] = pieces[base + j];
@@ -83,7 +85,7 @@ void search_segment(uint segment, vec3 q, float tolerance) {
   float stack_lower[VKS_CLOSEST_INTERVAL_STACK];
   stack_a[0] = 0.0;
   stack_level[0] = 0u;
-  stack_lower[0] = -kEmptyBox;
+  stack_lower[0] = lower0;
   uint top = 1u;
   while (top != 0u && g_steps != 0u) {
     --g_steps;
@@ -184,8 +186,9 @@ void main() {
         const uint j = uint(findLSB(mask));
         mask &= mask - 1u;
         const uint k = block * VKS_CLOSEST_BRUTE_BLOCK + j;
-        if (node_lower_bound(leaf_first + k, q) >= g_best - tolerance) continue;
-        search_segment(k, q, tolerance);
+        const float leaf_lower = node_lower_bound(leaf_first + k, q);
+        if (leaf_lower >= g_best - tolerance) continue;
+        search_segment(k, q, tolerance, leaf_lower);
         ++examined;
       }
       // The budget ran out inside the block: the rest of it bounds the answer below.
@@ -205,7 +208,7 @@ void main() {
       const uint node = stack[top];
       if (lowers[top] >= g_best - tolerance) continue;
       if (node >= leaf_first) {
-        search_segment(node - leaf_first, q, tolerance);
+        search_segment(node - leaf_first, q, tolerance, lowers[top]);
         ++examined;
         continue;
       }

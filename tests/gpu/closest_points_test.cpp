@@ -375,6 +375,45 @@ TEST_F(ClosestPointsTest, circle_centre_and_off_plane_closed_form) {
   std::printf("[ measured ] NURBS circle: worst |d_gpu - closed form| %.3f of its bound\n", worst);
 }
 
+TEST_F(ClosestPointsTest, budget_exhausted_is_accounted_for) {
+  // 9000 segments around the unit circle, then a short way in towards radius 0.5 at the end
+  // of the curve, queried at (and just above) the centre: every segment of the circle ties at
+  // distance ~1 and its box contains no help (the boxes of the top tree levels all hold the
+  // centre), so the walk and the brute force both spend the query's budget
+  // (VKS_CLOSEST_STEP_BUDGET) on the circle before they reach the true nearest part. The answer
+  // must then say so: certified covers the gap (d <= d* + certified + E); at least one query of
+  // each mode must be such a case.
+  std::vector<Vec3> points;
+  const int n = 9000;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2.0 * 3.14159265358979 * i / n;
+    points.emplace_back(std::cos(t), std::sin(t), 0.0);
+  }
+  for (int i = 1; i <= 8; ++i) points.emplace_back(1.0 - 0.0625 * i, 0.0, 0.0);
+  const Case c = catmull_rom_case(context(), points, 0.5, false, "circle then inward");
+  const std::vector<Vec3> queries{Vec3(0.0), Vec3(0.0, 0.0, 0.1)};
+  const std::vector<ClosestPoint> cpu = closest_points(c.reference, queries, {.tolerance = 1e-12});
+  gpu::ClosestPoints pass(context());
+  const double tol = 1e-4;
+  for (const bool use_tree : {true, false}) {
+    const std::vector<gpu::GpuClosestResult> gpu =
+        pass.find_raw(*c.source, queries, {.tolerance = tol, .use_tree = use_tree});
+    std::size_t ran_out = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const gpu::GpuClosestResult& g = gpu[i];
+      const Vec3 p(g.point[0], g.point[1], g.point[2]);
+      const double eps = 16.0 * kU * (glm::length(queries[i]) + glm::length(p) + g.distance);
+      const double e_cpu = eval_bound(c.bound, cpu[i].segment, static_cast<float>(cpu[i].u));
+      EXPECT_LE(g.distance, cpu[i].distance + g.certified + e_cpu + eps)
+          << i << " tree " << use_tree << " d " << g.distance << " certified " << g.certified;
+      if (g.certified > tol) ++ran_out;
+      std::printf("[ measured ] budget run out (%s): d %.6g, d* %.6g, certified %.6g\n",
+                  use_tree ? "tree" : "brute force", g.distance, cpu[i].distance, g.certified);
+    }
+    EXPECT_GE(ran_out, 1u) << "the budget was meant to run out (tree " << use_tree << ")";
+  }
+}
+
 TEST_F(ClosestPointsTest, bad_input_throws) {
   const fs::path path = fs::path(VKS_SOURCE_DIR) / "tracks" / "nurbs_circle.json";
   std::vector<Case> cases = track_cases(context(), path);
