@@ -1,6 +1,9 @@
 // vkspline project TRACK --points FILE: the nearest point of the track's curves to each query
 // point (core/closest_point.hpp on the CPU, gpu::ClosestPoints on the GPU), as CSV rows
-// query,curve,segment,u,x,y,z,distance in the queries' order, world coordinates.
+// query,curve,segment,u,x,y,z,distance,certified in the queries' order, world coordinates.
+// certified: the search's bound, distance - certified <= the true minimum over the backend's
+// curve (the tolerance on the CPU; on the GPU the tolerance or more, docs/CLOSEST_POINT.md).
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -83,11 +86,16 @@ struct Nearest {
   double u = 0.0;
   Vec3 point{0.0};
   double distance = std::numeric_limits<double>::infinity();
+  double certified = 0.0;
 };
 
+// The nearest over several curves; the certificate is the largest of theirs (each curve's
+// minimum is bounded below by its own distance - certified).
 void keep_nearer(Nearest& best, std::size_t curve, std::size_t segment, double u, const Vec3& point,
-                 double distance) {
-  if (distance < best.distance) best = Nearest{curve, segment, u, point, distance};
+                 double distance, double certified) {
+  const double c = std::max(best.certified, certified);
+  if (distance < best.distance) best = Nearest{curve, segment, u, point, distance, c};
+  best.certified = c;
 }
 
 std::vector<Nearest> project_cpu(const std::vector<ReferenceCurve>& curves,
@@ -98,7 +106,8 @@ std::vector<Nearest> project_cpu(const std::vector<ReferenceCurve>& curves,
     const std::vector<ClosestPoint> found =
         closest_points(pieces, queries, {.tolerance = tolerance});
     for (std::size_t i = 0; i < queries.size(); ++i) {
-      keep_nearer(best[i], c, found[i].segment, found[i].u, found[i].point, found[i].distance);
+      keep_nearer(best[i], c, found[i].segment, found[i].u, found[i].point, found[i].distance,
+                  tolerance);
     }
   }
   return best;
@@ -119,7 +128,8 @@ std::vector<Nearest> project_gpu(const std::vector<ReferenceCurve>& curves,
           pass.find(resident.source(w), queries, {.tolerance = options.tolerance});
       for (std::size_t i = 0; i < queries.size(); ++i) {
         const ClosestPoint& n = found[i].nearest;
-        keep_nearer(best[i], c, resident.first_segment(w) + n.segment, n.u, n.point, n.distance);
+        keep_nearer(best[i], c, resident.first_segment(w) + n.segment, n.u, n.point, n.distance,
+                    found[i].certified);
       }
     }
   }
@@ -160,7 +170,7 @@ int run_project(const ProjectOptions& options) {
   std::optional<AtomicFile> file;
   if (!to_stdout) file.emplace(options.out, false);
   std::FILE* f = to_stdout ? stdout : file->file();
-  std::fputs("query,curve,segment,u,x,y,z,distance\n", f);
+  std::fputs("query,curve,segment,u,x,y,z,distance,certified\n", f);
   std::string line;
   for (std::size_t i = 0; i < best.size(); ++i) {
     const Nearest& n = best[i];
@@ -173,6 +183,8 @@ int run_project(const ProjectOptions& options) {
     }
     line += ",";
     put(line, n.distance);
+    line += ",";
+    put(line, n.certified);
     line += "\n";
     std::fputs(line.c_str(), f);
   }

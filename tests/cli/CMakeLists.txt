@@ -20,7 +20,9 @@ foreach(name
     samples_nurbs_circle_on_the_circle
     prints_its_version
     bases_are_the_clis
-    outputs_are_never_half_written)
+    outputs_are_never_half_written
+    project_rows_follow_the_queries
+    project_bad_points_file_exits_2_naming_the_line)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)
@@ -40,7 +42,8 @@ foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_on
              gpu_backend_samples_nurbs_and_parameterized_catmull_rom
              gpu_tessellates_nurbs_and_parameterized_catmull_rom
              gpu_keeps_its_precision_far_from_the_origin
-             gpu_splits_curves_longer_than_a_buffer)
+             gpu_splits_curves_longer_than_a_buffer
+             project_gpu_agrees_with_cpu_within_the_guarantee)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

@@ -56,6 +56,66 @@ need_device() {
 }
 
 case $test_name in
+  project_rows_follow_the_queries)
+    # One row per query, in the file's order (query = 0, 1, ...), with the header; a query on
+    # the curve is at distance ~0 (within the tolerance) and its point is the query.
+    printf 'x,y,z\n3,4,0\n1,0,0\n\n0,0,2\n0.6,0.8,0\n-2,1,1.5\n' >"$work/q.csv"
+    "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/q.csv" \
+      --tolerance 1e-9 --out "$work/p.csv" 2>"$work/err" || fail "project: $(cat "$work/err")"
+    [[ $(head -n 1 "$work/p.csv") == "query,curve,segment,u,x,y,z,distance,certified" ]] ||
+      fail "header: $(head -n 1 "$work/p.csv")"
+    [[ $(tail -n +2 "$work/p.csv" | cut -d, -f1 | tr '\n' ' ') == "0 1 2 3 4 " ]] ||
+      fail "rows not in the queries' order: $(cat "$work/p.csv")"
+    # The closed forms |r - |q - c|| and sqrt(dz^2 + (rho - r)^2) for the unit circle.
+    awk -F, 'NR > 1 {
+      split("4 0 2.23606797749979 0 1.9436728235483518", want, " ");
+      d = $8 - want[$1 + 1]; if (d < 0) d = -d;
+      if (d > 1e-9 + 1e-12) { print "query " $1 ": distance " $8 ", want " want[$1 + 1]; bad = 1 }
+    } END { exit bad }' "$work/p.csv" || fail "distances off the closed form"
+    awk -F, 'NR == 5 { dx = $5 - 0.6; dy = $6 - 0.8; if (dx * dx + dy * dy + $7 * $7 > 1e-18)
+      { print "on-curve query: point " $5 "," $6 "," $7; exit 1 } }' "$work/p.csv" ||
+      fail "the on-curve query's point is not the query"
+    echo "project_rows_follow_the_queries: ok"
+    ;;
+  project_bad_points_file_exits_2_naming_the_line)
+    printf 'x,y,z\n1,0,0\n1,zero,0\n' >"$work/bad.csv"
+    "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/bad.csv" \
+      --out "$work/p.csv" 2>"$work/err"; rc=$?
+    ((rc == 2)) || fail "bad points: exit $rc, expected 2"
+    grep -q 'bad.csv:3:' "$work/err" || fail "the message should name line 3: $(cat "$work/err")"
+    [[ ! -e "$work/p.csv" ]] || fail "an output was written for a bad points file"
+    printf 'a,b,c\n1,0,0\n' >"$work/hdr.csv"
+    "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/hdr.csv" 2>"$work/err"
+    rc=$?
+    ((rc == 2)) || fail "bad header: exit $rc"
+    grep -q "hdr.csv:1: expected the header 'x,y,z'" "$work/err" || fail "header: $(cat "$work/err")"
+    echo "project_bad_points_file_exits_2_naming_the_line: ok"
+    ;;
+  project_gpu_agrees_with_cpu_within_the_guarantee)
+    # docs/CLOSEST_POINT.md: d_gpu <= d_cpu + certified + E + eps and d_gpu >= d_cpu - tol_cpu
+    # - E - eps, E the GPU evaluation bound of tests/gpu/pieces_bound.hpp (for this circle at
+    # most 2e-6: ClosestPointsTest prints it; taken as 4e-6 here, the shell has no PiecesBound)
+    # and eps = 16u (|q| + |p| + d) the float distance's rounding.
+    need_device
+    printf 'x,y,z\n0,0,0\n0,0,2\n0.25,-0.5,0\n3,4,0\n-2,1,1.5\n0.6,0.8,-0.001\n1,0,0\n' \
+      >"$work/q.csv"
+    for b in "cpu 1e-12" "gpu 1e-4"; do
+      set -- $b
+      "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/q.csv" \
+        --tolerance $2 --backend $1 --out "$work/$1.csv" 2>"$work/err" ||
+        fail "project --backend $1: $(cat "$work/err")"
+    done
+    paste -d, "$work/cpu.csv" "$work/gpu.csv" | awk -F, 'NR > 1 {
+      u = 2 ^ -24; dc = $8; dg = $17; cert = $18; E = 4e-6;
+      qn = 0; if ($1 == 1) qn = 2; if ($1 == 3) qn = 5; if ($1 == 4) qn = 2.7; if ($1 >= 5) qn = 1;
+      eps = 16 * u * (qn + 1 + dg);
+      if (dg > dc + cert + E + eps || dg < dc - $9 - E - eps) {
+        print "query " $1 ": gpu " dg " (certified " cert "), cpu " dc; bad = 1 }
+      w = dg - dc; if (w < 0) w = -w; if (w > worst) worst = w
+    } END { printf "worst |d_gpu - d_cpu| %.3g\n", worst; exit bad }' >"$work/check" ||
+      fail "gpu and cpu disagree: $(cat "$work/check")"
+    echo "project_gpu_agrees_with_cpu_within_the_guarantee: $(cat "$work/check")"
+    ;;
   bases_are_the_clis)
     # The sweeps above cover every basis --help names, and segments() has a rule for each.
     named=$("$vkspline" sample --help | sed -n 's/.*--basis TEXT *Spline type: \(.*\) (default.*/\1/p' |
