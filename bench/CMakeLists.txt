@@ -8,6 +8,7 @@ set(VKSPLINE_BENCH_SOURCES main.cpp atomic_out.cpp bench_support.cpp cpu_paths.c
 if(TARGET vkspline_gpu)
   # device_memory.cpp counts the engine's vkAllocateMemory/vkFreeMemory calls.
   list(APPEND VKSPLINE_BENCH_SOURCES gpu_paths.cpp gpu_adaptive.cpp gpu_pieces.cpp device_memory.cpp)
+  list(APPEND VKSPLINE_BENCH_SOURCES gpu_closest_points.cpp)
 else()
   list(APPEND VKSPLINE_BENCH_SOURCES no_gpu.cpp)
 endif()

@@ -123,7 +123,7 @@ CLI::App* add_project(CLI::App& app, vks::cli::ProjectOptions& project) {
   CLI::App* command =
       add_curve_command(app, "project",
                         "The nearest point of the track's curves to each query point: CSV rows "
-                        "query,curve,segment,u,x,y,z,distance in the queries' order",
+                        "query,curve,segment,u,x,y,z,distance,certified in the queries' order",
                         project.curve);
   command->add_option("--points", project.points, "CSV of query points with the header x,y,z")
       ->required();
