@@ -82,7 +82,7 @@ void main() {
 
   if (mode == VKS_ARC_MODE_ROOTS) {
     if (i >= piece_count) return;
-    wholes[i] = arc_gauss(load_piece(i), 0.0, 1.0, nodes, weights);
+    wholes[i] = arc_gauss(arc_translate(load_piece(i), 0u), 0.0, 1.0, nodes, weights);
     GpuArcPanel root;
     root.a = 0.0;
     root.b = 1.0;
@@ -136,7 +136,8 @@ void main() {
   } else if (mode == VKS_ARC_MODE_PANELS) {
     if (i >= count) return;
     const GpuArcPanel panel = items[i];
-    const float q = arc_gauss(load_piece(panel.piece), panel.a, panel.b, nodes, weights);
+    const float q =
+        arc_gauss(arc_translate(load_piece(panel.piece), 0u), panel.a, panel.b, nodes, weights);
     if (!tiles(i, count, piece_count, panel)) atomicMin(status[0], panel.piece);
     sums[i] = vec4(q, 0.0, panel.bound, 0.0);
     if (i == 0u || items[i - 1u].piece != panel.piece) offsets[panel.piece] = i;

@@ -73,7 +73,8 @@ void main() {
       if (panels[mid].prefix <= r) p_lo = mid; else p_hi = mid;
     }
     const GpuArcPanel panel = panels[p_lo];
-    const Piece piece = load_piece_at(k);
+    // At its first point: the same C', evaluated at the piece's own size (arc_gauss).
+    const Piece piece = arc_translate(load_piece_at(k), 0u);
     precise float target = r - panel.prefix;
     float a = panel.a;
     float b = panel.b;

@@ -46,7 +46,10 @@ Piece arc_panel(Piece piece, uint depth, uint index) {
   return panel;
 }
 
-// Q_n on [a, b] of the piece: sum_i w_i h |C'(c + h x_i)|, through piece_evaluate.
+// Q_n on [a, b] of the piece: sum_i w_i h |C'(c + h x_i)|, through piece_evaluate. Pass the
+// piece translated to its first point (arc_translate(piece, 0u)): C' is the same, and the
+// float evaluation of C' then rounds at the piece's own size, not at its distance from the
+// curve's origin (docs/ARC_LENGTH.md, "The Gauss sums at the piece's own point").
 float arc_gauss(Piece piece, float a, float b, float nodes[VKS_ARC_N], float weights[VKS_ARC_N]) {
   precise float h = 0.5 * (b - a);
   precise float c = a + h;
