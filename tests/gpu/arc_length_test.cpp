@@ -6,11 +6,12 @@
 // The derived bound of one GPU panel [a, b] (8 nodes, docs/ARC_LENGTH.md):
 //   |Q_gpu - L| <= T + sum_i w_i h (|dC'_i| + R2 |du_i| + 10u |C'_i|) + 10u Q
 // T: the disk certificate (or R1) of the exact panel, computed here in double from the double
-// pieces (gauss_panel_bound), not the GPU's float32 value of it; |dC'_i| <= PiecesBound's
-// derivative bound of piece_evaluate at the GPU's node u~_i; |du_i| = |u~_i - (c + h x_i)| +
-// 2^-24 (the node in float, the float nodes' rounding, one ulp of slack); 10u covers length()
-// (dot product + sqrt) and the weights' rounding; 10u Q the 8-term weighted sum. The
-// float-float scan adds at most 65 additions per level (runs of 64 and the offset) of 2^-47 of
+// pieces (gauss_panel_bound), not the GPU's float32 value of it; |dC'_i| <= the derivative
+// bound of piece_evaluate on the piece translated to its first point, at the GPU's node u~_i
+// (TranslatedPieces below: PiecesBound's evaluation bound on the translated points); |du_i| = |u~_i
+// - (c + h x_i)| + 2^-24 (the node in float, the float nodes' rounding, one ulp of slack); 10u
+// covers length() (dot product + sqrt) and the weights' rounding; 10u Q the 8-term weighted sum.
+// The float-float scan adds at most 65 additions per level (runs of 64 and the offset) of 2^-47 of
 // the total each (TwoSum exact, the lo parts' two roundings: 2^-48 (|a| + |b|) + 2^-48 |s|),
 // so a table entry is within 65 levels 2^-47 L of the exact sum of the float panel sums, a
 // piece length (two entries) within twice that.
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -61,6 +63,133 @@ std::vector<Vec4> halve_to(std::vector<Vec4> q, std::uint32_t depth, std::uint64
   return q;
 }
 
+// The GPU's pieces as the Gauss sums see them: translated to their first point (arc_translate)
+// before piece_evaluate. Derived bound (u = 2^-24, per coordinate, docs/ARC_LENGTH.md):
+//   stored float points Q^_j within E of the exact Q_j (PiecesBound::piece_error, or 0 for
+//   pieces read back from the GPU); q_d = Q_0.xyz / Q_0.w in double; the GPU's
+//   q^ = fl(Q^_0.xyz / Q^_0.w) (division to 2.5 ulp) is within
+//   dq = d0 + 5u (|q_d| + d0), d0 = (E.xyz + |q_d| E.w) / (Q_0.w - E.w), of q_d.
+//   R_j = (Q_j.xyz - q^ Q_j.w, Q_j.w), the exact piece less q^: the same C' (translation).
+//   X_j.xyz = fl(Q^_j.xyz - fl(q^ Q^_j.w)) (fused or not) is within
+//   E~ = B + u (1 + 2u) (A + B) of R_j, with A = |Q_j.xyz - q_d Q_j.w| + dq Q_j.w >= |R_j|,
+//   B = E.xyz + (|q_d| + dq) E.w + u (|q_d| + dq)(Q_j.w + E.w) (the product's rounding,
+//   0 when Q^_j.w is exactly 1: E.w = 0 and Q_j.w = 1); X_j.w = Q^_j.w within E.w.
+//   Then PiecesBound's step 3 (de Casteljau, position, derivative) on X with the reference
+//   R: magnitudes |R| <= (A, w) level by level, |C - q^| <= |C - q_d| + dq, |h.xyz| and
+//   |d1 - d0| by dq |h.w| and dq |d1.w - d0.w| more than at q_d; N = h - h.w C and C' are
+//   those of the untranslated curve. Nothing in it is of the size |q_d| except through E
+//   (the stored points' own rounding) and the rational product's u |q^| w.
+class TranslatedPieces {
+ public:
+  // Non-explicit: every PiecesBound of the tests is used through it.
+  TranslatedPieces(const PiecesBound& bound) : degree_(bound.degree()) {  // NOLINT
+    for (std::size_t k = 0; k < bound.piece_count(); ++k) add(bound.piece(k), bound.piece_error(k));
+  }
+  // Pieces known exactly (read back from the GPU): E = 0.
+  TranslatedPieces(int degree, const std::vector<std::vector<Vec4>>& pieces) : degree_(degree) {
+    for (const auto& q : pieces) add(q, Vec4(0.0));
+  }
+  std::size_t piece_count() const { return pieces_.size(); }
+  const std::vector<Vec4>& piece(std::size_t k) const { return pieces_[k]; }
+  double r2(std::size_t k) const { return r2_[k]; }
+
+  // The reference C'(u) (double) and the bound on |piece_evaluate's C' - C'(u)| at the GPU's
+  // float u on the translated float piece (no parameter error: u is the GPU's own).
+  PiecesBound::Sample at_parameter(std::size_t k, float uf) const {
+    const double ut = uf;
+    const auto P = static_cast<std::size_t>(degree_);
+    const double p = degree_;
+    const Translated& t = translated_[k];
+    PiecesBound::Sample out;
+    const CurvePoint reference = rational_de_casteljau(pieces_[k], ut);
+    out.derivative = reference.d1;
+    const auto value = levels(t.points, ut);
+    const auto mag = levels(t.magnitude, ut);
+    const double g3 = gamma(3);
+    const Vec4& a = value[P][0];
+    const Vec4 ea = t.error + p * g3 * mag[P][0];
+    const Vec4& d0 = value[P - 1][0];
+    const Vec4& d1 = value[P - 1][1];
+    const Vec4 e0 = t.error + (p - 1) * g3 * mag[P - 1][0];
+    const Vec4 e1 = t.error + (p - 1) * g3 * mag[P - 1][1];
+    const double denominator = a.w - ea.w;
+    if (!(denominator > 0.0)) {
+      out.derivative_bound = Vec3(std::numeric_limits<double>::infinity());
+      return out;
+    }
+    // |C - q^| and the magnitudes at q^ (at most dq away from q_d).
+    const Vec3 abs_c = abs3(Vec3(a) / a.w) + t.dq;
+    Vec3 dc = (Vec3(ea) + abs_c * ea.w) / denominator;
+    dc += 5.0 * kU * (abs_c + dc);
+    const Vec4 diff = d1 - d0;
+    const Vec4 abs_diff = abs4(diff) + Vec4(t.dq * std::abs(diff.w), 0.0);
+    const Vec4 abs_h = p * abs_diff;
+    const Vec4 dh = p * (e0 + e1 + kU * abs_diff) + kU * abs_h;
+    const Vec4 h = p * diff;
+    const Vec3 numerator = Vec3(h) - h.w * (Vec3(a) / a.w);  // translation invariant
+    Vec3 dn = Vec3(dh) + (std::abs(h.w) + dh.w) * dc + abs_c * dh.w +
+              kU * (std::abs(h.w) + dh.w) * (abs_c + dc);
+    dn += kU * (abs3(numerator) + dn);
+    const Vec3 abs_c1 = abs3(numerator / a.w);
+    Vec3 dc1 = (dn + abs_c1 * ea.w) / denominator;
+    dc1 += 5.0 * kU * (abs_c1 + dc1);
+    // (No reference term: this bounds the GPU's C' against the exact one; the reference's
+    // double C' only scales the 10u |C'| of node_error.)
+    out.derivative_bound = 1.001 * dc1;
+    return out;
+  }
+
+ private:
+  struct Translated {
+    std::vector<Vec4> points;     // Q_j.xyz - q_d Q_j.w, Q_j.w
+    std::vector<Vec4> magnitude;  // A_j, Q_j.w
+    Vec4 error{0.0};              // max_j E~_j, E.w
+    Vec3 dq{0.0};
+  };
+  static double gamma(int k) { return k * kU / (1.0 - k * kU); }
+  static Vec4 abs4(const Vec4& v) {
+    return Vec4(std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w));
+  }
+  static Vec3 abs3(const Vec3& v) { return Vec3(std::abs(v.x), std::abs(v.y), std::abs(v.z)); }
+  static std::vector<std::vector<Vec4>> levels(const std::vector<Vec4>& q, double u) {
+    std::vector<std::vector<Vec4>> out{q};
+    for (std::size_t r = 1; r < q.size(); ++r) {
+      const std::vector<Vec4>& prev = out.back();
+      std::vector<Vec4> next(prev.size() - 1);
+      for (std::size_t i = 0; i < next.size(); ++i) next[i] = (1.0 - u) * prev[i] + u * prev[i + 1];
+      out.push_back(std::move(next));
+    }
+    return out;
+  }
+  void add(const std::vector<Vec4>& q, const Vec4& e) {
+    pieces_.push_back(q);
+    r2_.push_back(rational_bound(q).r2);
+    Translated t;
+    const Vec3 qd = Vec3(q[0]) / q[0].w;
+    const Vec3 aq = abs3(qd);
+    const Vec3 d0 = (Vec3(e) + aq * e.w) / (q[0].w - e.w);
+    t.dq = (d0 + 5.0 * kU * (aq + d0)) * (1.0 + 1e-9);
+    const Vec3 aq_gpu = aq + t.dq;
+    Vec3 worst(0.0);
+    for (const Vec4& point : q) {
+      const Vec3 moved = Vec3(point) - qd * point.w;
+      const Vec3 a = abs3(moved) + t.dq * point.w;
+      t.points.push_back(Vec4(moved, point.w));
+      t.magnitude.push_back(Vec4(a, point.w));
+      const bool unit_weight = e.w == 0.0 && point.w == 1.0;  // fl(q^ * 1) = q^ exactly
+      const Vec3 b = Vec3(e) + aq_gpu * e.w +
+                     (unit_weight ? Vec3(0.0) : kU * aq_gpu * (point.w + e.w) * (1.0 + kU));
+      worst = glm::max(worst, b + kU * (1.0 + 2.0 * kU) * (a + b));
+    }
+    t.error = Vec4(worst, e.w);
+    translated_.push_back(std::move(t));
+  }
+  int degree_ = 0;
+  std::vector<std::vector<Vec4>> pieces_;
+  std::vector<Translated> translated_;
+  std::vector<double> r2_;
+};
+
 struct LengthReport {
   double worst_fraction = 0.0;        // error / derived bound, over pieces and table entries
   double worst_relative = 0.0;        // |total_gpu - total_ref| / total_ref
@@ -95,7 +224,7 @@ struct LengthReport {
 
 // The evaluation part of the derived bound of the GPU's 8-point sum on [a, b] of piece k (the
 // file's header), less the 10u Q of the sum itself.
-double node_error(const PiecesBound& bound, std::size_t k, double r2, float a, float b,
+double node_error(const TranslatedPieces& bound, std::size_t k, double r2, float a, float b,
                   const GaussRule& rule) {
   // The nodes as the shader forms them (precise: no fusing).
   const float h = 0.5f * (b - a);
@@ -117,7 +246,7 @@ double node_error(const PiecesBound& bound, std::size_t k, double r2, float a, f
 // Measures `source` on the GPU and checks it against the double pieces of `bound` (the GPU's
 // frame). `truth`: a closed-form total, or NaN.
 LengthReport check_lengths(const gpu::ArcLength& arc, const gpu::CurveSource& source,
-                           const PiecesBound& bound, bool closed, const std::string& label,
+                           const TranslatedPieces& bound, bool closed, const std::string& label,
                            double truth = NAN) {
   LengthReport report;
   report.curves = 1;
@@ -384,7 +513,7 @@ struct SpacingReport {
 //   ref:   the reference's own bound at (piece, u)
 // and the end of an open curve at (last piece, u = 1).
 SpacingReport check_spacing(const gpu::ArcLength& arc, const gpu::CurveSource& source,
-                            const PiecesBound& bound, bool closed, const std::string& label,
+                            const TranslatedPieces& bound, bool closed, const std::string& label,
                             double divisions) {
   SpacingReport report;
   report.curves = 1;
@@ -514,6 +643,18 @@ TEST_F(ArcLengthGpuTest, long_curve_refines_like_the_reference) {
   std::printf("[ arc len  ] long random walk: panels a segment GPU %.2f, CPU %.2f (ratio %.3g)\n",
               gpu_per, cpu_per, gpu_per / cpu_per);
   EXPECT_LE(gpu_per, 2.0 * cpu_per);
+
+  // The same against the length of the GPU's own float pieces (read back, exact in double):
+  // what the arc-length passes add, without the float32 pieces' own rounding (u |P| of the
+  // points, which the bound above must carry and no evaluation can remove).
+  const gpu::ResidentPieces resident = gpu::ResidentPieces::bezier(gpu::CurveSource(curve, spec));
+  const std::vector<glm::vec4> all = resident.read_pieces();
+  std::vector<std::vector<Vec4>> own(resident.piece_count());
+  for (std::size_t k = 0; k < own.size(); ++k) own[k] = gpu_piece(all, 3, k);
+  const LengthReport mine =
+      check_lengths(arc, resident, TranslatedPieces(3, own), false, "random walk, own pieces");
+  mine.print("long random walk, the GPU's own float pieces");
+  EXPECT_EQ(mine.violations, 0u) << mine.first_violation;
 }
 
 TEST_F(ArcLengthGpuTest, even_spacing_against_the_reference) {
