@@ -48,6 +48,7 @@ struct ProjectOptions {
   std::string points;  // CSV x,y,z
   double tolerance = 1e-6;
   std::string backend = "cpu";
+  bool certified = false;  // a ninth column: the search's certificate
   std::string out;
   int device = -1;
   bool validation = false;

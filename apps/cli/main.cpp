@@ -123,7 +123,7 @@ CLI::App* add_project(CLI::App& app, vks::cli::ProjectOptions& project) {
   CLI::App* command =
       add_curve_command(app, "project",
                         "The nearest point of the track's curves to each query point: CSV rows "
-                        "query,curve,segment,u,x,y,z,distance,certified in the queries' order",
+                        "query,curve,segment,u,x,y,z,distance in the queries' order",
                         project.curve);
   command->add_option("--points", project.points, "CSV of query points with the header x,y,z")
       ->required();
@@ -137,6 +137,9 @@ CLI::App* add_project(CLI::App& app, vks::cli::ProjectOptions& project) {
                    "cpu (the double reference) or gpu (Vulkan compute, float32, a tree over the "
                    "segments)")
       ->capture_default_str();
+  command->add_flag("--certified", project.certified,
+                    "Add a column certified: distance - certified <= the true minimum (the "
+                    "tolerance, or more where the GPU's float32 search could not reach it)");
   add_device_and_output(*command, project.device,
                         "GPU backend: the Vulkan device index from 'vkspline info'",
                         project.validation, project.out);

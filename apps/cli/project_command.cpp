@@ -1,8 +1,10 @@
 // vkspline project TRACK --points FILE: the nearest point of the track's curves to each query
 // point (core/closest_point.hpp on the CPU, gpu::ClosestPoints on the GPU), as CSV rows
-// query,curve,segment,u,x,y,z,distance,certified in the queries' order, world coordinates.
-// certified: the search's bound, distance - certified <= the true minimum over the backend's
-// curve (the tolerance on the CPU; on the GPU the tolerance or more, docs/CLOSEST_POINT.md).
+// query,curve,segment,u,x,y,z,distance in the queries' order, world coordinates (the issue's
+// columns); --certified adds a ninth, the search's bound: distance - certified <= the true
+// minimum over the backend's curve (the tolerance on the CPU; on the GPU the tolerance or
+// more, docs/CLOSEST_POINT.md). stderr says how many queries ended above the tolerance and
+// the largest certificate.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -170,7 +172,9 @@ int run_project(const ProjectOptions& options) {
   std::optional<AtomicFile> file;
   if (!to_stdout) file.emplace(options.out, false);
   std::FILE* f = to_stdout ? stdout : file->file();
-  std::fputs("query,curve,segment,u,x,y,z,distance,certified\n", f);
+  std::fputs(options.certified ? "query,curve,segment,u,x,y,z,distance,certified\n"
+                               : "query,curve,segment,u,x,y,z,distance\n",
+             f);
   std::string line;
   for (std::size_t i = 0; i < best.size(); ++i) {
     const Nearest& n = best[i];
@@ -183,16 +187,28 @@ int run_project(const ProjectOptions& options) {
     }
     line += ",";
     put(line, n.distance);
-    line += ",";
-    put(line, n.certified);
+    if (options.certified) {
+      line += ",";
+      put(line, n.certified);
+    }
     line += "\n";
     std::fputs(line.c_str(), f);
   }
   if (file) file->commit();
+  // The GPU's certificate is a float no less than the tolerance rounded to float.
+  const double limit = std::max(options.tolerance, double(static_cast<float>(options.tolerance)));
+  std::size_t above = 0;
+  double largest = 0.0;
+  for (const Nearest& n : best) {
+    if (n.certified > limit) ++above;
+    largest = std::max(largest, n.certified);
+  }
   std::fprintf(stderr, "%s: %zu quer%s, %zu curve(s) (backend %s, tolerance %g)%s%s\n",
                options.curve.track.c_str(), queries.size(), queries.size() == 1 ? "y" : "ies",
                loaded.curves.size(), options.backend.c_str(), options.tolerance,
                to_stdout ? "" : " written to ", to_stdout ? "" : options.out.c_str());
+  std::fprintf(stderr, "certified: %zu quer%s above the tolerance, the largest certificate %g\n",
+               above, above == 1 ? "y" : "ies", largest);
   return 0;
 }
 

@@ -62,8 +62,13 @@ case $test_name in
     printf 'x,y,z\n3,4,0\n1,0,0\n\n0,0,2\n0.6,0.8,0\n-2,1,1.5\n' >"$work/q.csv"
     "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/q.csv" \
       --tolerance 1e-9 --out "$work/p.csv" 2>"$work/err" || fail "project: $(cat "$work/err")"
-    [[ $(head -n 1 "$work/p.csv") == "query,curve,segment,u,x,y,z,distance,certified" ]] ||
+    # The issue's columns exactly, by default.
+    [[ $(head -n 1 "$work/p.csv") == "query,curve,segment,u,x,y,z,distance" ]] ||
       fail "header: $(head -n 1 "$work/p.csv")"
+    awk -F, 'NF != 8 { print "line " NR ": " NF " fields"; bad = 1 } END { exit bad }' \
+      "$work/p.csv" || fail "rows without --certified must have 8 fields"
+    grep -q '^certified: 0 queries above the tolerance, the largest certificate 1e-09$' \
+      "$work/err" || fail "stderr should give the certificates: $(cat "$work/err")"
     [[ $(tail -n +2 "$work/p.csv" | cut -d, -f1 | tr '\n' ' ') == "0 1 2 3 4 " ]] ||
       fail "rows not in the queries' order: $(cat "$work/p.csv")"
     # The closed forms |r - |q - c|| and sqrt(dz^2 + (rho - r)^2) for the unit circle.
@@ -75,6 +80,18 @@ case $test_name in
     awk -F, 'NR == 5 { dx = $5 - 0.6; dy = $6 - 0.8; if (dx * dx + dy * dy + $7 * $7 > 1e-18)
       { print "on-curve query: point " $5 "," $6 "," $7; exit 1 } }' "$work/p.csv" ||
       fail "the on-curve query's point is not the query"
+    # --certified: the same rows with a ninth column, the certificate (the tolerance on the CPU).
+    "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/q.csv" \
+      --tolerance 1e-9 --certified --out "$work/c.csv" 2>"$work/err" ||
+      fail "project --certified: $(cat "$work/err")"
+    [[ $(head -n 1 "$work/c.csv") == "query,curve,segment,u,x,y,z,distance,certified" ]] ||
+      fail "--certified header: $(head -n 1 "$work/c.csv")"
+    [[ $(cut -d, -f1-8 "$work/c.csv" | tail -n +2) == $(tail -n +2 "$work/p.csv") ]] ||
+      fail "--certified changed the first eight columns"
+    awk -F, 'NR > 1 && $9 != 1e-09 { print "query " $1 ": certified " $9; bad = 1 }
+      END { exit bad }' "$work/c.csv" || fail "the CPU's certificate is its tolerance"
+    "$vkspline" project --help >"$work/help" || fail "project --help"
+    grep -q -- '--certified' "$work/help" || fail "--help does not name --certified"
     echo "project_rows_follow_the_queries: ok"
     ;;
   project_bad_points_file_exits_2_naming_the_line)
@@ -102,9 +119,12 @@ case $test_name in
     for b in "cpu 1e-12" "gpu 1e-4"; do
       set -- $b
       "$vkspline" project "$source_dir/tracks/nurbs_circle.json" --points "$work/q.csv" \
-        --tolerance $2 --backend $1 --out "$work/$1.csv" 2>"$work/err" ||
+        --tolerance $2 --backend $1 --certified --out "$work/$1.csv" 2>"$work/err" ||
         fail "project --backend $1: $(cat "$work/err")"
     done
+    # The circle at 1e-4 is above the float floor: every GPU query reaches the tolerance.
+    grep -q '^certified: 0 queries above the tolerance' "$work/err" ||
+      fail "gpu certificates: $(cat "$work/err")"
     paste -d, "$work/cpu.csv" "$work/gpu.csv" | awk -F, 'NR > 1 {
       u = 2 ^ -24; dc = $8; dg = $17; cert = $18; E = 4e-6;
       qn = 0; if ($1 == 1) qn = 2; if ($1 == 3) qn = 5; if ($1 == 4) qn = 2.7; if ($1 >= 5) qn = 1;
