@@ -6,10 +6,15 @@
 // within 3 helix radii, a third up to 30), tolerance 1e-3 (1e-5 of the curve's extent). Counters:
 // queries_per_second (the GPU: the pass's wall time, upload, tree build, dispatch and
 // readback included; the CPU: one thread), segments_examined_per_query (segments whose
-// u-intervals were searched) and, on the GPU, uncertified (queries whose certificate came out
-// above the tolerance). The CPU runs fewer queries: it is the reference, not a contender.
+// u-intervals were searched, all passes) and, on the GPU, uncertified (queries whose
+// certificate came out above the tolerance), rounding_limited (those of them above it only
+// where float rounding stops the halving), unfinished (work still pending when the passes ran
+// out) and passes (the most dispatches a query took: the first, then the resumptions). The
+// closest_points/gpu_tree_one_pass run is the tree without the resumption, the earlier
+// behaviour. The CPU runs fewer queries: it is the reference, not a contender.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -49,12 +54,16 @@ std::vector<Vec3> queries_near(const std::vector<Vec3>& points, std::size_t coun
   return out;
 }
 
-void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t count) {
+void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t count,
+                std::uint32_t max_passes) {
   const std::vector<Vec3> points = helix_points(BasisType::BSpline, kSegments);
   const std::vector<Vec3> queries = queries_near(points, count);
   const Spline spline(points, CurveSpec{BasisType::BSpline, kDefaultTension, false});
   double examined = 0.0;
   double uncertified = 0.0;
+  double rounding = 0.0;
+  double unfinished = 0.0;
+  double passes = 0.0;
   std::vector<double> seconds;
   if (gpu) {
     if (!gpu_started()) {
@@ -70,16 +79,23 @@ void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t co
     for (auto _ : state) {
       const auto start = std::chrono::steady_clock::now();
       const std::vector<gpu::GpuClosestResult> rows =
-          pass.find_raw(pieces, queries, {.tolerance = kTolerance, .use_tree = use_tree});
+          pass.find_raw(pieces, queries,
+                        {.tolerance = kTolerance, .use_tree = use_tree, .max_passes = max_passes});
       const double s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       state.SetIterationTime(s);
       seconds.push_back(s);
       examined = 0.0;
       uncertified = 0.0;
+      rounding = 0.0;
+      unfinished = 0.0;
+      passes = 0.0;
       for (const gpu::GpuClosestResult& r : rows) {
         examined += r.segments_examined;
         if (r.certified > kTolerance * (1 + 1e-6)) uncertified += 1.0;
+        if (r.status == VKS_CLOSEST_ROUNDING) rounding += 1.0;
+        if (r.status == VKS_CLOSEST_UNFINISHED) unfinished += 1.0;
+        passes = std::max(passes, static_cast<double>(r.passes));
       }
     }
   } else {
@@ -105,7 +121,12 @@ void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t co
   state.counters["segments_examined_per_query"] = examined / n;
   state.counters["segments"] = static_cast<double>(kSegments);
   state.counters["queries"] = n;
-  if (gpu) state.counters["uncertified"] = uncertified;
+  if (gpu) {
+    state.counters["uncertified"] = uncertified;
+    state.counters["rounding_limited"] = rounding;
+    state.counters["unfinished"] = unfinished;
+    state.counters["passes"] = passes;
+  }
 }
 
 std::size_t gpu_tree_queries() {
@@ -118,18 +139,24 @@ std::size_t gpu_tree_queries() {
 const bool kRegistered = [] {
   // 1e6 queries take minutes on lavapipe (set VKSPLINE_FENCE_TIMEOUT_MS above 60000 there):
   // VKS_BENCH_CLOSEST_QUERIES sets the GPU tree's count (default 1e6).
+  const std::uint32_t all = gpu::ClosestPointsOptions{}.max_passes;
   benchmark::RegisterBenchmark("closest_points/gpu_tree/S=100000", bm_closest, true, true,
-                               gpu_tree_queries())
+                               gpu_tree_queries(), all)
+      ->UseManualTime()
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("closest_points/gpu_tree_one_pass/S=100000", bm_closest, true, true,
+                               gpu_tree_queries(), std::uint32_t{1})
       ->UseManualTime()
       ->Iterations(1)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("closest_points/gpu_brute_force/S=100000/Q=10000", bm_closest, true,
-                               false, std::size_t{10000})
+                               false, std::size_t{10000}, all)
       ->UseManualTime()
       ->Iterations(1)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("closest_points/cpu_reference/S=100000/Q=2000", bm_closest, false,
-                               false, std::size_t{2000})
+                               false, std::size_t{2000}, all)
       ->UseManualTime()
       ->Iterations(1)
       ->Unit(benchmark::kMillisecond);

@@ -1,5 +1,6 @@
 #include "vkspline/gpu/closest_points.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
@@ -20,7 +21,7 @@
 
 namespace vks::gpu {
 
-static_assert(sizeof(GpuClosestResult) == 32);
+static_assert(sizeof(GpuClosestResult) == 48);
 static_assert(sizeof(layout::GpuBoxNode) == 32);
 static_assert(sizeof(layout::ClosestTreePush) == 32);
 static_assert(sizeof(layout::ClosestQueryPush) == 32);
@@ -29,6 +30,11 @@ struct ClosestPoints::Pipelines {
   ComputePipeline tree;
   ComputePipeline query;
 };
+
+std::uint32_t default_step_budget(const Context& context) {
+  return context.device_info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? VKS_CLOSEST_STEP_BUDGET
+                                                                   : VKS_CLOSEST_STEP_BUDGET_GPU;
+}
 
 ClosestPoints::ClosestPoints(Context& context) : context_(&context) {}
 ClosestPoints::~ClosestPoints() = default;
@@ -39,7 +45,8 @@ ClosestPoints::Pipelines& ClosestPoints::pipelines(int degree) {
   }
   auto& slot = pipelines_[static_cast<std::size_t>(degree)];
   if (!slot) {
-    const std::uint32_t specialization[] = {0u, static_cast<std::uint32_t>(degree)};
+    const std::uint32_t specialization[] = {0u, static_cast<std::uint32_t>(degree),
+                                            default_step_budget(*context_)};
     slot.reset(
         new Pipelines{ComputePipeline(*context_, kClosestTreeComp, VKS_CLOSEST_TREE_BINDING_COUNT,
                                       sizeof(layout::ClosestTreePush), specialization),
@@ -104,6 +111,7 @@ std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
   const VkDeviceSize tree_bytes = 2 * leaf_first * sizeof(layout::GpuBoxNode);
   check_range(*context_, tree_bytes, "the tree's nodes");
   check_range(*context_, queries.size() * sizeof(GpuClosestResult), "the results");
+  if (options.max_passes == 0) throw_bad_input("the closest points' max_passes must be >= 1");
 
   Pipelines& pipes = pipelines(pieces.degree());
   Buffer tree(*context_, tree_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
@@ -112,6 +120,9 @@ std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
   Buffer results(*context_, queries.size() * sizeof(GpuClosestResult),
                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                  MemoryUse::DeviceLocal);
+  // The first pass keeps no state: its state and slots bindings are a placeholder.
+  const Buffer placeholder(*context_, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                           MemoryUse::DeviceLocal);
   DescriptorPool descriptors(*context_, {&pipes.tree, &pipes.query});
   const VkDescriptorSet tree_set =
       descriptors.allocate(pipes.tree, {{VKS_CLOSEST_TREE_BINDING_PIECES, pieces.pieces_buffer()},
@@ -120,7 +131,17 @@ std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
       descriptors.allocate(pipes.query, {{VKS_CLOSEST_BINDING_PIECES, pieces.pieces_buffer()},
                                          {VKS_CLOSEST_BINDING_TREE, tree.get()},
                                          {VKS_CLOSEST_BINDING_QUERIES, query_buffer.get()},
-                                         {VKS_CLOSEST_BINDING_RESULTS, results.get()}});
+                                         {VKS_CLOSEST_BINDING_RESULTS, results.get()},
+                                         {VKS_CLOSEST_BINDING_STATE, placeholder.get()},
+                                         {VKS_CLOSEST_BINDING_SLOTS, placeholder.get()}});
+  layout::ClosestQueryPush qp{};
+  qp.query_count = static_cast<std::uint32_t>(queries.size());
+  qp.leaf_first = static_cast<std::uint32_t>(leaf_first);
+  qp.segment_count = static_cast<std::uint32_t>(segments);
+  qp.use_tree = options.use_tree ? 1u : 0u;
+  qp.tolerance = static_cast<float>(options.tolerance);
+  qp.mode = 0;
+  qp.step_limit = options.step_limit;
   context_->submit_and_wait([&](VkCommandBuffer cb) {
     layout::ClosestTreePush tp{};
     tp.mode = 0;
@@ -137,15 +158,66 @@ std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
       vkCmdDispatch(cb, groups_for(first), 1, 1);
     }
     compute_barrier(cb);
-    layout::ClosestQueryPush qp{};
-    qp.query_count = static_cast<std::uint32_t>(queries.size());
-    qp.leaf_first = static_cast<std::uint32_t>(leaf_first);
-    qp.segment_count = static_cast<std::uint32_t>(segments);
-    qp.use_tree = options.use_tree ? 1u : 0u;
-    qp.tolerance = static_cast<float>(options.tolerance);
     pipes.query.bind(cb, query_set, &qp);
     vkCmdDispatch(cb, groups_for(queries.size()), 1, 1);
   });
+  read_device_buffer(*context_, results.get(), rows.data(), rows.size() * sizeof(GpuClosestResult));
+  if (options.max_passes == 1) return rows;
+
+  // Resumption: the queries the budget stopped, in slots of a state buffer sized for them
+  // (in chunks where they pass maxStorageBufferRange), until none is left or max_passes.
+  std::vector<std::uint32_t> unfinished;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].status == VKS_CLOSEST_UNFINISHED)
+      unfinished.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (unfinished.empty()) return rows;
+  constexpr VkDeviceSize kStateBytes = VKS_CLOSEST_STATE_WORDS * sizeof(std::uint32_t);
+  const std::size_t chunk = static_cast<std::size_t>(
+      std::min<VkDeviceSize>(context_->limits().maxStorageBufferRange / kStateBytes, max_items));
+  for (std::size_t first = 0; first < unfinished.size(); first += chunk) {
+    const std::size_t count = std::min(chunk, unfinished.size() - first);
+    std::vector<std::uint32_t> slot_words(count + 1, 0u);
+    std::copy_n(unfinished.begin() + static_cast<std::ptrdiff_t>(first), count,
+                slot_words.begin() + 1);
+    const Buffer slots =
+        upload_device_local(*context_, std::as_bytes(std::span(slot_words)),
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const Buffer state(*context_, count * kStateBytes,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                       MemoryUse::DeviceLocal);
+    const VkDescriptorSet resume_set =
+        descriptors.allocate(pipes.query, {{VKS_CLOSEST_BINDING_PIECES, pieces.pieces_buffer()},
+                                           {VKS_CLOSEST_BINDING_TREE, tree.get()},
+                                           {VKS_CLOSEST_BINDING_QUERIES, query_buffer.get()},
+                                           {VKS_CLOSEST_BINDING_RESULTS, results.get()},
+                                           {VKS_CLOSEST_BINDING_STATE, state.get()},
+                                           {VKS_CLOSEST_BINDING_SLOTS, slots.get()}});
+    layout::ClosestQueryPush rp = qp;
+    rp.mode = 1;
+    rp.query_count = static_cast<std::uint32_t>(count);
+    for (std::uint32_t pass = 2; pass <= options.max_passes; ++pass) {
+      context_->submit_and_wait([&](VkCommandBuffer cb) {
+        // The earlier passes' and readbacks' uses before the counter's reset and this pass.
+        memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                           VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
+        if (pass == 2) vkCmdFillBuffer(cb, state.get(), 0, VK_WHOLE_SIZE, 0u);
+        vkCmdFillBuffer(cb, slots.get(), 0, sizeof(std::uint32_t), 0u);
+        memory_barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+        pipes.query.bind(cb, resume_set, &rp);
+        vkCmdDispatch(cb, groups_for(count), 1, 1);
+      });
+      std::uint32_t left = 0;
+      read_device_buffer(*context_, slots.get(), &left, sizeof left);
+      if (left == 0) break;
+    }
+  }
   read_device_buffer(*context_, results.get(), rows.data(), rows.size() * sizeof(GpuClosestResult));
   return rows;
 }
@@ -165,6 +237,8 @@ std::vector<GpuClosestPoint> ClosestPoints::find(const CurveSource& source,
     g.nearest.distance = glm::length(g.nearest.point - queries[i]);
     g.certified = r.certified;
     g.segments_examined = r.segments_examined;
+    g.status = r.status;
+    g.passes = r.passes;
   }
   return out;
 }

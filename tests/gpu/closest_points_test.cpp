@@ -396,8 +396,13 @@ TEST_F(ClosestPointsTest, budget_exhausted_is_accounted_for) {
   gpu::ClosestPoints pass(context());
   const double tol = 1e-4;
   for (const bool use_tree : {true, false}) {
+    // One pass of lavapipe's budget (on every device), no resumption.
     const std::vector<gpu::GpuClosestResult> gpu =
-        pass.find_raw(*c.source, queries, {.tolerance = tol, .use_tree = use_tree});
+        pass.find_raw(*c.source, queries,
+                      {.tolerance = tol,
+                       .use_tree = use_tree,
+                       .max_passes = 1,
+                       .step_limit = VKS_CLOSEST_STEP_BUDGET});
     std::size_t ran_out = 0;
     for (std::size_t i = 0; i < queries.size(); ++i) {
       const gpu::GpuClosestResult& g = gpu[i];
@@ -406,11 +411,69 @@ TEST_F(ClosestPointsTest, budget_exhausted_is_accounted_for) {
       const double e_cpu = eval_bound(c.bound, cpu[i].segment, static_cast<float>(cpu[i].u));
       EXPECT_LE(g.distance, cpu[i].distance + g.certified + e_cpu + eps)
           << i << " tree " << use_tree << " d " << g.distance << " certified " << g.certified;
-      if (g.certified > tol) ++ran_out;
+      if (g.certified > tol) {
+        ++ran_out;
+        EXPECT_EQ(g.status, VKS_CLOSEST_UNFINISHED) << i << " tree " << use_tree;
+      }
       std::printf("[ measured ] budget run out (%s): d %.6g, d* %.6g, certified %.6g\n",
                   use_tree ? "tree" : "brute force", g.distance, cpu[i].distance, g.certified);
     }
     EXPECT_GE(ran_out, 1u) << "the budget was meant to run out (tree " << use_tree << ")";
+  }
+}
+
+// The resumption: a first pass that cannot finish (a dense helix, queries up to 30 radii off
+// it that tie with many segments, a budget of 64 steps a pass), then further passes resuming
+// the saved searches. Every query must end certified to the tolerance (the curve's
+// coordinates are small, so no float floor is in the way) and agree with the CPU reference
+// within the guarantee both ways; without the resumption the certificates stay above the
+// tolerance.
+TEST_F(ClosestPointsTest, resumption_finishes_every_query_to_its_tolerance) {
+  std::vector<Vec3> points;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.25 * i;
+    points.emplace_back(std::cos(t), std::sin(t), 0.01 * t);
+  }
+  const Case c = catmull_rom_case(context(), points, 0.5, false, "dense helix");
+  std::vector<Vec3> queries;
+  for (int i = 0; i < 48; ++i) {
+    const double r = i % 3 == 0 ? 0.0 : i % 3 == 1 ? 3.0 : 30.0;
+    const double t = 0.37 * i;
+    queries.emplace_back(r * std::cos(1.3 * t), r * std::sin(0.7 * t), 0.5 + 0.02 * i);
+  }
+  const std::vector<ClosestPoint> cpu = closest_points(c.reference, queries, {.tolerance = 1e-12});
+  gpu::ClosestPoints pass(context());
+  const double tol = 1e-4;
+  const double tol_f = static_cast<float>(tol);
+  for (const bool use_tree : {true, false}) {
+    const gpu::ClosestPointsOptions one{
+        .tolerance = tol, .use_tree = use_tree, .max_passes = 1, .step_limit = 64};
+    std::size_t first_unfinished = 0;
+    for (const gpu::GpuClosestResult& g : pass.find_raw(*c.source, queries, one)) {
+      if (g.status == VKS_CLOSEST_UNFINISHED) ++first_unfinished;
+    }
+    EXPECT_GE(first_unfinished, queries.size() / 2) << "the first pass was meant not to finish";
+    gpu::ClosestPointsOptions resumed = one;
+    resumed.max_passes = 1000;
+    const std::vector<gpu::GpuClosestResult> gpu = pass.find_raw(*c.source, queries, resumed);
+    std::uint32_t most_passes = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const gpu::GpuClosestResult& g = gpu[i];
+      const Vec3 p(g.point[0], g.point[1], g.point[2]);
+      const double eps = 16.0 * kU * (glm::length(queries[i]) + glm::length(p) + g.distance);
+      const double e_cpu = eval_bound(c.bound, cpu[i].segment, static_cast<float>(cpu[i].u));
+      const double e_gpu = eval_bound(c.bound, g.segment, g.u);
+      EXPECT_EQ(g.status, VKS_CLOSEST_CERTIFIED) << i << " tree " << use_tree;
+      EXPECT_LE(g.certified, tol_f) << i << " tree " << use_tree;
+      EXPECT_LE(g.distance, cpu[i].distance + tol_f + e_cpu + eps) << i << " tree " << use_tree;
+      EXPECT_GE(g.distance, cpu[i].distance - 1e-12 - e_gpu - eps) << i << " tree " << use_tree;
+      most_passes = std::max(most_passes, g.passes);
+    }
+    std::printf(
+        "[ measured ] resumption (%s, 64 steps a pass): %zu of %zu queries unfinished "
+        "after the first pass; the most passes %u\n",
+        use_tree ? "tree" : "brute force", first_unfinished, queries.size(), most_passes);
+    EXPECT_GT(most_passes, 1u);
   }
 }
 

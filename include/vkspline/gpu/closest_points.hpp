@@ -16,10 +16,13 @@
 // true optimum. certified is the tolerance unless something was left unrefined: an interval
 // at the finest level, one whose bound is limited by float rounding (then certified exceeds
 // the tolerance by at most those rounding terms, a few hundred u of the curve's coordinates),
-// or what was pending when the query's budget of loop iterations ran out
-// (VKS_CLOSEST_STEP_BUDGET: lavapipe silently ends every loop once the 8 lanes of a subgroup
-// have run 65535 iterations together, so the shader stops first and accounts for what it
-// left). Weights spread widely within a piece can make certified vacuous.
+// or what was still pending when max_passes ran out. A pass gives each query a budget of loop
+// iterations (default_step_budget: lavapipe silently ends every loop once the 8 lanes of a
+// subgroup have run 65535 iterations together, so the shader stops first); the queries it
+// stops are run again by further passes, each resuming its saved search (pending nodes and
+// intervals) with the best point so far as the upper bound, until each is certified to the
+// tolerance or limited by rounding (`status` says which). Weights spread widely within a
+// piece can make certified vacuous.
 #pragma once
 
 #include <array>
@@ -47,7 +50,20 @@ struct ClosestPointsOptions {
   // false: every segment's leaf box is tested in turn (the brute force the benchmark
   // compares the tree with).
   bool use_tree = true;
+  // Dispatches at most: the first over every query, each further one over the queries the
+  // budget stopped (status VKS_CLOSEST_UNFINISHED), resuming their saved searches. 1: no
+  // resumption. >= 1.
+  std::uint32_t max_passes = 256;
+  // Tests: caps the loop iterations a query takes a pass (0: the device's budget,
+  // default_step_budget).
+  std::uint32_t step_limit = 0;
 };
+
+// The loop iterations a query may take a pass on this device: VKS_CLOSEST_STEP_BUDGET
+// (lavapipe's limit, closest_point_layout.h) on a CPU device (VkPhysicalDeviceProperties::
+// deviceType CPU), VKS_CLOSEST_STEP_BUDGET_GPU elsewhere (no such limit is known on real GPUs;
+// it bounds one pass's longest invocation).
+std::uint32_t default_step_budget(const Context& context);
 
 // One answer in world coordinates.
 struct GpuClosestPoint {
@@ -56,6 +72,10 @@ struct GpuClosestPoint {
   ClosestPoint nearest;
   double certified = 0.0;  // the shader's bound: distance <= true minimum + certified (+ E)
   std::uint32_t segments_examined = 0;
+  // VKS_CLOSEST_CERTIFIED (certified is the tolerance), VKS_CLOSEST_ROUNDING (above it only
+  // where float rounding stops the halving) or VKS_CLOSEST_UNFINISHED (max_passes ran out).
+  std::uint32_t status = VKS_CLOSEST_CERTIFIED;
+  std::uint32_t passes = 0;  // dispatches that worked on the query
 };
 
 // Owns the pipelines (one pair per degree, built on first use). Calls block until their GPU
@@ -72,9 +92,13 @@ class ClosestPoints {
   // uniform cubic is converted to pieces first (ResidentPieces::bezier: a pipeline, 64 bytes
   // a segment and a submission). Costs a tree buffer (64 bytes per leaf slot, the segment
   // count rounded up to a power of two), the queries' upload (16 bytes each, a staging copy
-  // and a wait), a results buffer (32 bytes each), one submission (the tree's 1 + log2 levels
-  // and the queries' dispatch) and wait, and the readback. Throws Error(BadInput) for a
-  // source of another context, a tolerance not finite and > 0, or a query not finite;
+  // and a wait), a results buffer (48 bytes each), one submission (the tree's 1 + log2 levels
+  // and the queries' dispatch) and wait, and the readback; then, for the U queries the budget
+  // stopped, a state buffer of 576 bytes each (in chunks of maxStorageBufferRange) and a slot
+  // list (4 bytes each), one submission, wait and 4-byte readback a further pass (the first
+  // starts those searches over from their best point, the rest resume them), and a second
+  // readback of the results. Throws Error(BadInput) for a source of another context, a
+  // tolerance not finite and > 0, max_passes 0, or a query not finite;
   // Error(LimitExceeded) for more than 2^30 segments or more queries than one dispatch takes
   // (maxComputeWorkGroupCount x 64), or a buffer past maxStorageBufferRange; VulkanError.
   std::vector<GpuClosestResult> find_raw(const CurveSource& source, std::span<const Vec3> queries,
