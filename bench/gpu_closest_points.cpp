@@ -9,7 +9,8 @@
 // u-intervals were searched, all passes) and, on the GPU, uncertified (queries whose
 // certificate came out above the tolerance), rounding_limited (those of them above it only
 // where float rounding stops the halving), unfinished (work still pending when the passes ran
-// out) and passes (the most dispatches a query took: the first, then the resumptions). The
+// out), passes (the most dispatches a query took: the first, then the resumptions) and
+// worst_certified_over_tolerance (the largest certificate in tolerances). The
 // closest_points/gpu_tree_one_pass run is the tree without the resumption, the earlier
 // behaviour. The CPU runs fewer queries: it is the reference, not a contender.
 #include <benchmark/benchmark.h>
@@ -64,6 +65,7 @@ void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t co
   double rounding = 0.0;
   double unfinished = 0.0;
   double passes = 0.0;
+  double worst = 0.0;
   std::vector<double> seconds;
   if (gpu) {
     if (!gpu_started()) {
@@ -96,6 +98,7 @@ void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t co
         if (r.status == VKS_CLOSEST_ROUNDING) rounding += 1.0;
         if (r.status == VKS_CLOSEST_UNFINISHED) unfinished += 1.0;
         passes = std::max(passes, static_cast<double>(r.passes));
+        worst = std::max(worst, r.certified / kTolerance);
       }
     }
   } else {
@@ -126,6 +129,7 @@ void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t co
     state.counters["rounding_limited"] = rounding;
     state.counters["unfinished"] = unfinished;
     state.counters["passes"] = passes;
+    state.counters["worst_certified_over_tolerance"] = worst;
   }
 }
 
