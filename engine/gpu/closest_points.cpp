@@ -74,7 +74,7 @@ void check_range(const Context& context, VkDeviceSize bytes, const std::string& 
 std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
                                                       std::span<const Vec3> queries,
                                                       const ClosestPointsOptions& options) {
-  const detail::Stage stage("closest points");
+  const detail::Stage stage("finding closest points");
   source.check_context(*context_);
   if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
     throw_bad_input("the closest points' tolerance must be finite and > 0, got " +

@@ -36,7 +36,7 @@ const ComputePipeline& BoundsPass::pipeline(int degree) {
 }
 
 std::vector<GpuSegmentBounds> BoundsPass::segment_bounds(const CurveSource& source) {
-  const detail::Stage stage("curve bounds");
+  const detail::Stage stage("computing curve bounds");
   source.check_context(*context_);
   std::optional<ResidentPieces> converted;
   if (!source.is_pieces()) converted.emplace(ResidentPieces::bezier(source));
