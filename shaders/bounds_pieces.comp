@@ -107,6 +107,9 @@ void main() {
   for (uint axis = 0u; axis < 3u; ++axis) {
     candidate(piece, axis, 0.0);
     candidate(piece, axis, 1.0);
+    // A flat hull: the coordinate is constant on the piece; its derivative's float
+    // coefficients would be rounding noise, bisected to the deepest level for nothing.
+    if (hull_lo[axis] == hull_hi[axis]) continue;
     float c[VKS_BOUNDS_COEFFICIENTS];
     for (uint kk = 0u; kk < VKS_BOUNDS_COEFFICIENTS; ++kk) c[kk] = 0.0;
     for (uint kk = 0u; kk < n; ++kk) {
@@ -128,7 +131,7 @@ void main() {
     uint top = 1u;
     // Depth first, two pushes a pop: at most MAX_LEVEL + 1 pending; each pop either ends an
     // interval or splits it, and a split never passes the deepest level.
-    for (uint step = 0u; step < 65536u; ++step) {
+    for (uint step = 0u; step < VKS_BOUNDS_AXIS_STEPS; ++step) {
       if (top == 0u) break;
       --top;
       const float a = stack_a[top];
@@ -159,6 +162,17 @@ void main() {
       stack_a[top + 1u] = a;
       stack_level[top + 1u] = level + 1u;
       top += 2u;
+    }
+    // Intervals left when the steps ran out: the hull's faces (u = -1), which contain the piece.
+    if (top != 0u) {
+      if (hull_lo[axis] < g_lo[axis]) {
+        g_lo[axis] = hull_lo[axis];
+        g_lo_u[axis] = -1.0;
+      }
+      if (hull_hi[axis] > g_hi[axis]) {
+        g_hi[axis] = hull_hi[axis];
+        g_hi_u[axis] = -1.0;
+      }
     }
   }
 

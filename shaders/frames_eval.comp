@@ -37,8 +37,11 @@ void main() {
   float u = 0.0;
   float s = pc.arc_length;
   if (i < pc.count) {
-    segment = samples[i].segment;
-    u = samples[i].u;
+    // A bad sample (the samples buffer is the caller's) reads its nearest piece, never
+    // outside the pieces buffer; the host checks host-side samples itself.
+    segment = min(samples[i].segment, pc.piece_count - 1u);
+    const float su = samples[i].u;
+    u = su >= 0.0 ? min(su, 1.0) : 0.0;
     s = samples[i].s;
   }
   Piece piece;

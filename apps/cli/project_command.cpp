@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "core/atomic_file.hpp"
+#include "sample_writer.hpp"
 #include "vkspline/core/closest_point.hpp"
 #include "vkspline/core/error.hpp"
 
@@ -169,12 +169,12 @@ int run_project(const ProjectOptions& options) {
   best = project_cpu(loaded.curves, queries, options.tolerance);
 #endif
   const bool to_stdout = options.out.empty() || options.out == "-";
-  std::optional<AtomicFile> file;
-  if (!to_stdout) file.emplace(options.out, false);
-  std::FILE* f = to_stdout ? stdout : file->file();
-  std::fputs(options.certified ? "query,curve,segment,u,x,y,z,distance,certified\n"
-                               : "query,curve,segment,u,x,y,z,distance\n",
-             f);
+  // A file appears complete at finish() or not at all; a failed write (a full disk, a closed
+  // pipe) on a file or standard output is an error, not a silent truncation.
+  BufferedOutput out(options.out, false);
+  const char* header = options.certified ? "query,curve,segment,u,x,y,z,distance,certified\n"
+                                         : "query,curve,segment,u,x,y,z,distance\n";
+  out.put(header, std::char_traits<char>::length(header));
   std::string line;
   for (std::size_t i = 0; i < best.size(); ++i) {
     const Nearest& n = best[i];
@@ -192,9 +192,9 @@ int run_project(const ProjectOptions& options) {
       put(line, n.certified);
     }
     line += "\n";
-    std::fputs(line.c_str(), f);
+    out.put(line.data(), line.size());
   }
-  if (file) file->commit();
+  out.finish();
   // The GPU's certificate is a float no less than the tolerance rounded to float.
   const double limit = std::max(options.tolerance, double(static_cast<float>(options.tolerance)));
   std::size_t above = 0;

@@ -3,11 +3,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <span>
 #include <string>
-#include <system_error>
 
 #include "commands.hpp"
 #include "sample_writer.hpp"
@@ -54,7 +52,8 @@ class SpacedWriter {
   std::uint64_t rows_ = 0;
 };
 
-// The writer exists from the first row on; a run that fails removes the file it started.
+// The writer exists from the first row on; a run that fails drops it (and its temporary
+// file), leaving the destination as it was.
 class LazyOutput {
  public:
   explicit LazyOutput(std::string path) : path_(std::move(path)) {}
@@ -65,14 +64,9 @@ class LazyOutput {
   void finish() { get().finish(); }
   std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
   bool to_stdout() const { return path_.empty() || path_ == "-"; }
-  void discard() noexcept {
-    const bool created = writer_.has_value();
-    writer_.reset();
-    if (created && !to_stdout()) {
-      std::error_code ignored;
-      std::filesystem::remove(path_, ignored);
-    }
-  }
+  // Dropping the writer drops its temporary file: the destination keeps what it held
+  // before (or stays absent), and a device written in place is left alone.
+  void discard() noexcept { writer_.reset(); }
 
  private:
   std::string path_;

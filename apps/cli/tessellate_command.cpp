@@ -1,11 +1,9 @@
 #include <charconv>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 
 #include "commands.hpp"
 #include "sample_writer.hpp"
@@ -51,8 +49,8 @@ struct Totals {
   std::size_t clamped = 0;  // tess: segments that needed more than 2^24 lines
 };
 
-// The writer is created only when the first row is ready, and a run that fails afterwards
-// removes the file it started, so an error never leaves a half-written CSV behind.
+// The writer is created only when the first row is ready; a run that fails afterwards drops
+// it, so an error never leaves a half-written CSV behind, nor removes what was there.
 class LazyOutput {
  public:
   explicit LazyOutput(std::string path) : path_(std::move(path)) {}
@@ -63,14 +61,9 @@ class LazyOutput {
   void finish() { get().finish(); }
   std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
   bool to_stdout() const { return path_.empty() || path_ == "-"; }
-  void discard() noexcept {
-    const bool created = writer_.has_value();
-    writer_.reset();
-    if (created && !to_stdout()) {
-      std::error_code ignored;
-      std::filesystem::remove(path_, ignored);
-    }
-  }
+  // Dropping the writer drops its temporary file: the destination keeps what it held
+  // before (or stays absent), and a device written in place is left alone.
+  void discard() noexcept { writer_.reset(); }
 
  private:
   std::string path_;

@@ -78,8 +78,17 @@ Poly derivative_numerator(std::span<const Vec4> q, int axis) {
 // Parameters where axis' extremes may lie: the ends of every interval where N keeps one sign
 // (x monotone there), and inside each leaf of width <= kRootWidth a refined sign change or
 // the midpoint.
-void extreme_candidates(const Poly& full, const Poly& f, double a, double b,
-                        std::vector<double>& out) {
+// Intervals one axis may visit; past it the axis takes its hull faces (always outside the
+// curve). Only a derivative made of rounding noise (a coordinate constant to the last bits,
+// whose hull is not quite flat) comes near it: a real one has at most 2p - 2 roots, each
+// isolated in about 2 log2(1 / kRootWidth) = 60 visits.
+constexpr std::size_t kAxisVisits = std::size_t{1} << 16;
+
+// false when the visits ran out (`budget` counts them down).
+bool extreme_candidates(const Poly& full, const Poly& f, double a, double b,
+                        std::vector<double>& out, std::size_t& budget) {
+  if (budget == 0) return false;
+  --budget;
   bool nonneg = true;
   bool nonpos = true;
   for (std::size_t i = 0; i < f.n; ++i) {
@@ -89,7 +98,7 @@ void extreme_candidates(const Poly& full, const Poly& f, double a, double b,
   if (nonneg || nonpos) {
     out.push_back(a);
     out.push_back(b);
-    return;
+    return true;
   }
   if (b - a <= kRootWidth) {
     out.push_back(a);
@@ -115,14 +124,14 @@ void extreme_candidates(const Poly& full, const Poly& f, double a, double b,
     } else {
       out.push_back(0.5 * (a + b));
     }
-    return;
+    return true;
   }
   Poly left;
   Poly right;
   bernstein_halves(f, left, right);
   const double mid = 0.5 * (a + b);
-  extreme_candidates(full, left, a, mid, out);
-  extreme_candidates(full, right, mid, b, out);
+  return extreme_candidates(full, left, a, mid, out, budget) &&
+         extreme_candidates(full, right, mid, b, out, budget);
 }
 
 void check_points(std::span<const Vec4> points, const char* what) {
@@ -168,15 +177,30 @@ AxisBox hull_box(std::span<const Vec4> points) {
 
 AxisBox tight_box(std::span<const Vec4> points) {
   check_points(points, "tight_box");
+  const AxisBox hull = hull_box(points);
   std::vector<double> us{0.0, 1.0};
+  bool use_hull[3] = {false, false, false};
   for (int axis = 0; axis < 3; ++axis) {
+    // A flat hull: the coordinate is constant on the piece (it lies in the hull), and its
+    // derivative's coefficients would be rounding noise to bisect for nothing.
+    if (hull.lo[axis] == hull.hi[axis]) {
+      use_hull[axis] = true;
+      continue;
+    }
     const Poly n = derivative_numerator(points, axis);
-    extreme_candidates(n, n, 0.0, 1.0, us);
+    std::size_t budget = kAxisVisits;
+    use_hull[axis] = !extreme_candidates(n, n, 0.0, 1.0, us, budget);
   }
   std::sort(us.begin(), us.end());
   us.erase(std::unique(us.begin(), us.end()), us.end());
   AxisBox box = AxisBox::empty();
   for (const double u : us) box.include(rational_bezier_derivatives(points, u, 0)[0]);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (use_hull[axis]) {
+      box.lo[axis] = hull.lo[axis];
+      box.hi[axis] = hull.hi[axis];
+    }
+  }
   return box;
 }
 

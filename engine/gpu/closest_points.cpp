@@ -187,13 +187,15 @@ std::vector<GpuClosestResult> ClosestPoints::find_raw(const CurveSource& source,
     const Buffer state(*context_, count * kStateBytes,
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                        MemoryUse::DeviceLocal);
-    const VkDescriptorSet resume_set =
-        descriptors.allocate(pipes.query, {{VKS_CLOSEST_BINDING_PIECES, pieces.pieces_buffer()},
-                                           {VKS_CLOSEST_BINDING_TREE, tree.get()},
-                                           {VKS_CLOSEST_BINDING_QUERIES, query_buffer.get()},
-                                           {VKS_CLOSEST_BINDING_RESULTS, results.get()},
-                                           {VKS_CLOSEST_BINDING_STATE, state.get()},
-                                           {VKS_CLOSEST_BINDING_SLOTS, slots.get()}});
+    // Each chunk's own set, from its own pool (the first pool holds the first pass's two).
+    DescriptorPool resume_descriptors(*context_, {&pipes.query});
+    const VkDescriptorSet resume_set = resume_descriptors.allocate(
+        pipes.query, {{VKS_CLOSEST_BINDING_PIECES, pieces.pieces_buffer()},
+                      {VKS_CLOSEST_BINDING_TREE, tree.get()},
+                      {VKS_CLOSEST_BINDING_QUERIES, query_buffer.get()},
+                      {VKS_CLOSEST_BINDING_RESULTS, results.get()},
+                      {VKS_CLOSEST_BINDING_STATE, state.get()},
+                      {VKS_CLOSEST_BINDING_SLOTS, slots.get()}});
     layout::ClosestQueryPush rp = qp;
     rp.mode = 1;
     rp.query_count = static_cast<std::uint32_t>(count);

@@ -78,6 +78,18 @@ const ComputePipeline& Framer::eval_pipeline(int degree) {
 FrameBuffer Framer::frames(const CurveSource& source, std::span<const GpuSpacedPoint> samples,
                            double length, const CurveFrameOptions& options) {
   if (samples.empty()) throw_bad_input("Framer::frames: no samples to evaluate the frames at");
+  // The CPU reference's checks (curve_frames), so both refuse the same samples.
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const GpuSpacedPoint& p = samples[i];
+    if (p.segment >= source.segment_count() || !(p.u >= 0.0f && p.u <= 1.0f) ||
+        !std::isfinite(p.s)) {
+      throw_bad_input("Framer::frames: sample " + std::to_string(i) + " (segment " +
+                      std::to_string(p.segment) + ", u " + std::to_string(p.u) + ", s " +
+                      std::to_string(p.s) + ") is not on the curve of " +
+                      std::to_string(source.segment_count()) +
+                      " segments: segment < count, u in [0, 1], s finite");
+    }
+  }
   const Buffer uploaded =
       upload_device_local(*context_, std::as_bytes(samples), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   return frames(source, uploaded.get(), samples.size(), length, options);
@@ -168,6 +180,7 @@ FrameBuffer Framer::run(const CurveSource& source, VkBuffer pieces, int degree, 
   push.arc_length = static_cast<float>(length);
   push.zero_curvature = static_cast<float>(options.zero_curvature);
   push.distribute = distribute ? 1u : 0u;
+  push.piece_count = static_cast<std::uint32_t>(source.segment_count());
 
   const std::uint64_t max_groups = context_->limits().maxComputeWorkGroupCount[0];
   // One per-sample pass over `items` in dispatches of at most max_groups groups.

@@ -108,6 +108,8 @@ DescriptorPool::DescriptorPool(Context& context, std::uint32_t max_sets,
   create.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
   create.pPoolSizes = sizes.data();
   pool_ = VKS_CREATE(UniqueDescriptorPool, vkCreateDescriptorPool, device_, create);
+  sets_left_ = max_sets;
+  sizes_left_.assign(sizes.begin(), sizes.end());
 }
 
 namespace {
@@ -150,6 +152,22 @@ VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, std::uint
     throw Error(ErrorCode::Internal, "a descriptor set of " + std::to_string(binding_count) +
                                          " bindings was given " + std::to_string(bindings.size()));
   }
+  // Past the pool's size a driver may return VK_ERROR_OUT_OF_POOL_MEMORY or, like lavapipe,
+  // allocate anyway: a pass that undersizes its pool would work here and fail on a discrete
+  // GPU. So the pool counts what allocate() takes and refuses itself, on every driver.
+  VkDescriptorPoolSize* left = nullptr;
+  for (VkDescriptorPoolSize& size : sizes_left_) {
+    if (size.type == type) left = &size;
+  }
+  if (sets_left_ == 0 ||
+      (binding_count > 0 && (left == nullptr || left->descriptorCount < binding_count))) {
+    throw Error(ErrorCode::Internal,
+                "a descriptor pool is too small for the sets allocated from it (" +
+                    std::to_string(sets_left_) + " sets left, a set of " +
+                    std::to_string(binding_count) + " descriptors asked): size it for every set");
+  }
+  --sets_left_;
+  if (left != nullptr) left->descriptorCount -= binding_count;
   VkDescriptorSetAllocateInfo allocate{};
   allocate.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
   allocate.descriptorPool = pool_.get();

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <span>
+#include <vector>
 
 #include "vkspline/gpu/unique.hpp"
 
@@ -85,6 +86,9 @@ class DescriptorPool {
  private:
   VkDevice device_;
   UniqueDescriptorPool pool_;
+  // What allocate() may still take: sets, and descriptors of each type.
+  std::uint32_t sets_left_ = 0;
+  std::vector<VkDescriptorPoolSize> sizes_left_;
 };
 
 }  // namespace vks::gpu

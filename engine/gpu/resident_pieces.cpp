@@ -207,9 +207,10 @@ ResidentPieces ResidentPieces::bezier(const CurveSource& source) {
 
   const ComputePipeline pipeline(context, kBezierPiecesComp, VKS_BEZIER_BINDING_COUNT,
                                  sizeof(layout::BezierPiecesPush));
-  const auto groups =
-      static_cast<std::uint32_t>((out.piece_count_ + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE);
-  if (groups > context.limits().maxComputeWorkGroupCount[0]) {
+  const std::uint64_t group_count =
+      (static_cast<std::uint64_t>(out.piece_count_) + VKS_WORKGROUP_SIZE - 1) / VKS_WORKGROUP_SIZE;
+  const auto groups = static_cast<std::uint32_t>(group_count);
+  if (group_count > context.limits().maxComputeWorkGroupCount[0]) {
     throw_limit(std::to_string(out.piece_count_) +
                 " segments need more workgroups than this device dispatches at once: split the "
                 "curve into several");

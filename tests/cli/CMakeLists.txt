@@ -21,11 +21,6 @@ foreach(name
     prints_its_version
     bases_are_the_clis
     outputs_are_never_half_written
-    resample_spaces_points_by_arc_length
-    measure_reports_the_circle_exactly
-    measure_agrees_between_backends
-    frames_of_the_circle
-    frames_agree_between_backends
     project_rows_follow_the_queries
     project_bad_points_file_exits_2_naming_the_line)
   add_test(NAME cli_${name}
@@ -48,7 +43,14 @@ foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_on
              gpu_tessellates_nurbs_and_parameterized_catmull_rom
              gpu_keeps_its_precision_far_from_the_origin
              gpu_splits_curves_longer_than_a_buffer
-             project_gpu_agrees_with_cpu_within_the_guarantee)
+             project_gpu_agrees_with_cpu_within_the_guarantee
+             # the geometry queries' tests compare both backends (their CPU side alone is
+             # core_tests' and runs in the sanitizer build there)
+             resample_spaces_points_by_arc_length
+             measure_reports_the_circle_exactly
+             measure_agrees_between_backends
+             frames_of_the_circle
+             frames_agree_between_backends)
   add_test(NAME cli_${name}
            COMMAND bash ${cli_test_script} ${name} $<TARGET_FILE:vkspline> ${PROJECT_SOURCE_DIR}
                    ${VKSPLINE_USC_TRACKS} $<TARGET_FILE:cli_rows_check>)

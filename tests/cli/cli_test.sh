@@ -610,6 +610,15 @@ PY
     grep -q 'injected failure' "$work/err" || fail "the message: $(cat "$work/err")"
     [[ $(sha256sum <"$out") == "$good" ]] || fail "a failed write replaced the previous file"
     (($(leftovers) == 0)) || fail "a temporary file is left: $(ls -A "$work")"
+    # The same for the commands that write their first row late (tessellate, resample): a
+    # failed run drops its writer and leaves the previous file as it was.
+    for command in "tessellate $track --max-length 0.05" "resample $track --spacing 0.05"; do
+      VKSPLINE_TEST_FAIL_WRITE_AFTER_BYTES=100 "$vkspline" $command --out "$out" >/dev/null \
+        2>"$work/err"; rc=$?
+      ((rc == 1)) || fail "${command%% *}: an injected write failure exited $rc, expected 1"
+      [[ $(sha256sum <"$out") == "$good" ]] || fail "${command%% *}: a failed write removed or replaced the previous file"
+      (($(leftovers) == 0)) || fail "${command%% *}: a temporary file is left: $(ls -A "$work")"
+    done
     # A full disk: a device is written in place (never replaced), the error says so.
     "$vkspline" sample "$track" -n 64 --out /dev/full >/dev/null 2>"$work/err" && fail "/dev/full accepted"
     grep -qi 'no space' "$work/err" || fail "/dev/full: $(cat "$work/err")"

@@ -80,6 +80,7 @@ struct Report {
   double inward = 0.0;   // short of it, of P_sup + S
   double hull = 0.0;
   std::size_t faces = 0;
+  std::size_t hull_faces = 0;  // tight faces that fell back to the hull (u = -1)
   std::size_t violations = 0;
   std::string first;
 };
@@ -104,23 +105,39 @@ void check(gpu::BoundsPass& pass, const BoundsCase& c, Report& r) {
     for (int a = 0; a < 3; ++a) {
       const double s = coefficient_error(c.bound, k, a) / (w_min * w_min) +
                        rb.r2 * std::ldexp(1.0, -2 * VKS_BOUNDS_MAX_LEVEL) / 8.0;
-      const double p_hi = c.bound.at_parameter(k, g.tight_hi_u[a]).position_bound[a];
-      const double p_lo = c.bound.at_parameter(k, g.tight_lo_u[a]).position_bound[a];
+      // u = -1: the axis's search ran out of steps and took the hull's face (checked below).
+      const bool hull_hi_face = g.tight_hi_u[a] < 0.0f;
+      const bool hull_lo_face = g.tight_lo_u[a] < 0.0f;
+      const double p_hi =
+          hull_hi_face ? 0.0 : c.bound.at_parameter(k, g.tight_hi_u[a]).position_bound[a];
+      const double p_lo =
+          hull_lo_face ? 0.0 : c.bound.at_parameter(k, g.tight_lo_u[a]).position_bound[a];
       const double sup_hi = std::max(p_sup[a], p_hi);
       const double sup_lo = std::max(p_sup[a], p_lo);
       const double tiny = 1e-15 * (1.0 + std::abs(tight.hi[a]) + std::abs(tight.lo[a]));
       const double out_hi = g.tight_hi[a] - tight.hi[a];  // > 0: the GPU's face outside
       const double out_lo = tight.lo[a] - g.tight_lo[a];
-      const bool ok = out_hi <= p_hi + tiny && -out_hi <= sup_hi + s + tiny &&
-                      out_lo <= p_lo + tiny && -out_lo <= sup_lo + s + tiny;
-      r.faces += 2;
-      r.outward = std::max({r.outward, out_hi / (p_hi + tiny), out_lo / (p_lo + tiny)});
-      r.inward = std::max({r.inward, -out_hi / (sup_hi + s + tiny), -out_lo / (sup_lo + s + tiny)});
-      // Hull: the division of pieces within their error.
+      // Hull faces: the GPU's hull face itself, so outside the piece to its own error.
       const Vec4& e = c.bound.piece_error(k);
       const double x = std::max(std::abs(hull.lo[a]), std::abs(hull.hi[a]));
       // No bound where the pieces' weight error reaches the weight itself (then none exists).
       const double hb = w_min > 0.0 ? (e[a] + x * e.w) / w_min + 3.0 * kU * x + tiny : 1e300;
+      const bool ok_hi = hull_hi_face ? g.tight_hi[a] == g.hull_hi[a] && -out_hi <= hb
+                                      : out_hi <= p_hi + tiny && -out_hi <= sup_hi + s + tiny;
+      const bool ok_lo = hull_lo_face ? g.tight_lo[a] == g.hull_lo[a] && -out_lo <= hb
+                                      : out_lo <= p_lo + tiny && -out_lo <= sup_lo + s + tiny;
+      const bool ok = ok_hi && ok_lo;
+      r.hull_faces += (hull_hi_face ? 1 : 0) + (hull_lo_face ? 1 : 0);
+      r.faces += 2;
+      if (!hull_hi_face) {
+        r.outward = std::max(r.outward, out_hi / (p_hi + tiny));
+        r.inward = std::max(r.inward, -out_hi / (sup_hi + s + tiny));
+      }
+      if (!hull_lo_face) {
+        r.outward = std::max(r.outward, out_lo / (p_lo + tiny));
+        r.inward = std::max(r.inward, -out_lo / (sup_lo + s + tiny));
+      }
+      // Hull: the division of pieces within their error.
       const double hd =
           std::max(std::abs(g.hull_lo[a] - hull.lo[a]), std::abs(g.hull_hi[a] - hull.hi[a]));
       r.hull = std::max(r.hull, hd / hb);
@@ -193,6 +210,39 @@ TEST_F(CurveBoundsTest, every_curve_kind_within_the_derived_bound) {
       "[ measured ] bounds, %zu tight faces: outward %.3f of P, inward %.3f of P_sup + S; hull "
       "%.3f of its bound\n",
       r.faces, r.outward, r.inward, r.hull);
+}
+
+// A rational curve in the plane x = 5, weights 0.55..1.7: every piece's x is constant, so
+// its derivative's coefficients are zero up to rounding. The flat-hull rule skips x (its faces
+// are the constant), and y and z must still be exact on every piece, with the pieces run 8 to
+// a call as lavapipe does. (A derivative of pure noise would bisect to the deepest level;
+// the per-axis step budget stops it there and takes the hull's faces, so that it cannot use up
+// llvmpipe's 65535 loop iterations a call and cut the other lanes' searches, docs/LAVAPIPE.md.
+// No curve found here reaches that budget: these float coefficients keep one sign.)
+TEST_F(CurveBoundsTest, a_noisy_axis_leaves_the_other_axes_and_pieces_exact) {
+  gpu::BoundsPass pass(context());
+  std::vector<Vec3> points;
+  std::vector<double> weights;
+  for (int i = 0; i < 20; ++i) {
+    const double t = 0.7 * i;
+    points.emplace_back(5.0, 3.0 * std::cos(t), 2.0 * std::sin(1.3 * t));
+    weights.push_back(i % 3 == 0 ? 1.0 : (i % 3 == 1 ? 0.55 : 1.7));
+  }
+  const NurbsCurve curve(3, points, weights, clamped_knots(3, points.size()));
+  BoundsCase c;
+  c.label = "plane x = 5, weights 0.55..1.7";
+  c.pieces = std::make_unique<gpu::ResidentPieces>(
+      gpu::ResidentPieces::nurbs(context(), curve, false, Vec3(0.0)));
+  c.source = std::make_unique<gpu::CurveSource>(*c.pieces);
+  c.bound = PiecesBound::nurbs(curve);
+  ASSERT_GE(c.bound.piece_count(), 16u) << "two calls' worth of pieces";
+  Report r;
+  check(pass, c, r);
+  EXPECT_EQ(r.violations, 0u) << r.first;
+  std::printf(
+      "[ measured ] noisy axis: %zu tight faces, %zu from the hull; outward %.3f, "
+      "inward %.3f\n",
+      r.faces, r.hull_faces, r.outward, r.inward);
 }
 
 TEST_F(CurveBoundsTest, bundled_tracks_and_the_world_frame) {

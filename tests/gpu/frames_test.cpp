@@ -21,6 +21,7 @@
 #include "pieces_bound.hpp"
 #include "vkspline/core/catmull_rom_param.hpp"
 #include "vkspline/core/curve_frames.hpp"
+#include "vkspline/core/error.hpp"
 #include "vkspline/core/nurbs.hpp"
 #include "vkspline/core/spline.hpp"
 #include "vkspline/core/track.hpp"
@@ -751,6 +752,35 @@ TEST_F(FramesTest, gpu_frenet_is_undefined_on_an_arc_flatter_than_the_length_rul
   EXPECT_EQ(report.frenet, 0u);
   EXPECT_EQ(report.compared, cpu.samples.size());
   for (const FrameSample& f : cpu.samples) EXPECT_GT(f.curvature, 1e-4);
+}
+
+// Host samples get the CPU reference's checks: a segment past the curve, a u outside [0, 1]
+// (NaN too) or a non-finite s is refused naming the sample, before anything is uploaded; a
+// valid list runs.
+TEST_F(FramesTest, host_samples_off_the_curve_are_refused) {
+  std::vector<Vec3> points;
+  for (int i = 0; i < 8; ++i) points.emplace_back(i, 0.3 * i * i, 0.1 * i);
+  const gpu::ResidentCurve resident(context(), points);
+  const CurveSpec spec{BasisType::CatmullRom, 0.5, false};
+  const gpu::CurveSource source(resident, spec);
+  gpu::Framer framer(context());
+  const std::vector<FrameParameter> good = {{0, 0.0, 0.0}, {2, 0.5, 3.0}, {4, 1.0, 9.0}};
+  EXPECT_EQ(framer.frames(source, gpu::spaced_points(good), 10.0).count(), good.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const FrameParameter bad : {FrameParameter{5, 0.5, 4.0}, FrameParameter{1, 1.5, 4.0},
+                                   FrameParameter{1, nan, 4.0}, FrameParameter{1, 0.5, nan}}) {
+    std::vector<FrameParameter> samples = good;
+    samples[1] = bad;
+    const std::uint64_t uploaded = context().bytes_uploaded();
+    try {
+      framer.frames(source, gpu::spaced_points(samples), 10.0);
+      ADD_FAILURE() << "sample (" << bad.segment << ", " << bad.u << ", " << bad.s << ") accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::BadInput);
+      EXPECT_NE(std::string(e.what()).find("sample 1"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(context().bytes_uploaded(), uploaded) << "refused before the upload";
+  }
 }
 
 // The scan on its own: enough samples for three levels (> 256^2) on a loop-shaped open

@@ -51,8 +51,10 @@ inline constexpr double kRootWidth = 1e-9;
 // The box of the Cartesian control points Q_j.xyz / Q_j.w. Precondition: every w > 0 (the
 // pieces of a valid NurbsCurve). Throws Error(BadInput) for no points.
 AxisBox hull_box(std::span<const Vec4> points);
-// The box of the piece itself over u in [0, 1] (see above). Throws Error(BadInput) for no
-// points or more than kMaxNurbsDegree + 1.
+// The box of the piece itself over u in [0, 1] (see above). An axis whose hull is flat (the
+// coordinate constant on the piece) takes the hull's faces, and so does one whose root search
+// passes 2^16 intervals (a derivative made only of rounding noise): the hull always contains
+// the piece. Throws Error(BadInput) for no points or more than kMaxNurbsDegree + 1.
 AxisBox tight_box(std::span<const Vec4> points);
 
 // Per segment and for the whole curve, both boxes.

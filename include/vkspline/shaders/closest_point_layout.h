@@ -12,6 +12,11 @@
 #define VKS_BOUNDS_BINDING_COUNT 2
 // The tight box's root isolation halves u-intervals down to 2^-VKS_BOUNDS_MAX_LEVEL.
 #define VKS_BOUNDS_MAX_LEVEL 20
+// Intervals one axis's search may pop on the GPU; past it (a derivative of rounding noise) the
+// axis takes its hull faces, recorded with u = -1. It keeps an invocation's loops, all axes
+// together, far below llvmpipe's 65535 iterations a call (docs/LAVAPIPE.md), past which every
+// loop of the 8 lanes it runs together would end silently.
+#define VKS_BOUNDS_AXIS_STEPS 2048u
 
 // closest_tree.comp: the implicit tree's leaves (mode 0) or one level of unions (mode 1).
 #define VKS_CLOSEST_TREE_BINDING_PIECES 0

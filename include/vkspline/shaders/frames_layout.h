@@ -63,8 +63,8 @@ struct FramesPush {
   uint method;       // VKS_FRAMES_METHOD_*
   float arc_length;  // the curve's arc length (the holonomy's s / length; the Frenet test)
   float zero_curvature;
-  uint distribute;  // 1: spread the holonomy (closed curves, RMF)
-  uint pad0;
+  uint distribute;   // 1: spread the holonomy (closed curves, RMF)
+  uint piece_count;  // a sample's segment is clamped below it, its u to [0, 1] (NaN: 0)
 };
 
 // Bindings of frames_scan_blocks / frames_scan_apply (set 0): the same multi-level scan as
