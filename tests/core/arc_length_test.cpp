@@ -11,9 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/nurbs.hpp"
+#include "vkspline/core/spline.hpp"
 
 namespace vks {
 namespace {
@@ -159,6 +161,41 @@ TEST(PiecesArcLength, a_single_panel_bound_holds_for_few_points) {
                 table.panels(0)[0].certified ? "disk" : "R1");
     EXPECT_LE(error, table.bound() + rounding(1.0));
   }
+}
+
+// A helix (r cos t, r sin t, c t) has length 2 pi sqrt(r^2 + c^2) a turn. Cubic Hermite
+// segments through N points of a turn with the exact tangents approximate it to O(h^4), so
+// their length (the reference, whose own bound is far below) closes on the helix's by about
+// 16x each time N doubles.
+TEST(PiecesArcLength, hermite_helix_converges_to_the_helix_length) {
+  const double r = 2.0;
+  const double c = 0.5;
+  const double exact = 2.0 * std::numbers::pi * std::sqrt(r * r + c * c);
+  double previous = 0.0;
+  for (int n : {8, 16, 32, 64}) {
+    std::vector<Vec3> list;  // Hermite: p0, t0, p1, t1, ... (tangents in the segment's u)
+    const double dt = 2.0 * std::numbers::pi / n;
+    for (int i = 0; i <= n; ++i) {
+      const double t = i * dt;
+      list.emplace_back(r * std::cos(t), r * std::sin(t), c * t);
+      list.push_back(dt * Vec3(-r * std::sin(t), r * std::cos(t), c));
+    }
+    const Spline spline(list, CurveSpec{BasisType::Hermite, kDefaultTension, false});
+    std::vector<Segment> segments;
+    for (std::size_t k = 0; k < spline.segment_count(); ++k) segments.push_back(spline.bezier(k));
+    const std::vector<BezierPiece> pieces = polynomial_pieces(segments);
+    const PiecesArcLength table(pieces, false);
+    const double error = std::abs(table.length() - exact);
+    std::printf("[ measured ] Hermite helix, %2d points a turn: length error %.3e (%.2e "
+                "relative), the reference's bound %.1e\n",
+                n, error, error / exact, table.bound());
+    EXPECT_LT(table.bound(), 1e-3 * error) << "the quadrature must not be what is measured";
+    if (previous > 0.0) {
+      EXPECT_GT(previous / error, 12.0) << n << " points a turn";
+    }
+    previous = error;
+  }
+  EXPECT_LT(previous / exact, 1e-6);
 }
 
 TEST(PiecesArcLength, cusp_against_composite_simpson) {
