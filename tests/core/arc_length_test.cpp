@@ -186,9 +186,10 @@ TEST(PiecesArcLength, hermite_helix_converges_to_the_helix_length) {
     const std::vector<BezierPiece> pieces = polynomial_pieces(segments);
     const PiecesArcLength table(pieces, false);
     const double error = std::abs(table.length() - exact);
-    std::printf("[ measured ] Hermite helix, %2d points a turn: length error %.3e (%.2e "
-                "relative), the reference's bound %.1e\n",
-                n, error, error / exact, table.bound());
+    std::printf(
+        "[ measured ] Hermite helix, %2d points a turn: length error %.3e (%.2e "
+        "relative), the reference's bound %.1e\n",
+        n, error, error / exact, table.bound());
     EXPECT_LT(table.bound(), 1e-3 * error) << "the quadrature must not be what is measured";
     if (previous > 0.0) {
       EXPECT_GT(previous / error, 12.0) << n << " points a turn";
