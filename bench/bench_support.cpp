@@ -13,6 +13,17 @@
 
 namespace vks::bench {
 
+namespace {
+bool g_quick = false;
+}  // namespace
+
+bool quick_mode() {
+  return g_quick;
+}
+void set_quick_mode(bool quick) {
+  g_quick = quick;
+}
+
 Plan make_plan(bool quick) {
   Plan plan;
   plan.quick = quick;

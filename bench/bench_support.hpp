@@ -60,6 +60,10 @@ struct Plan {
   std::vector<std::uint32_t> adaptive_items;
 };
 Plan make_plan(bool quick);
+// Whether vkspline_bench runs the quick plan (set by main before the benchmarks run), for the
+// benchmarks registered outside it.
+bool quick_mode();
+void set_quick_mode(bool quick);
 
 // The benchmark name: "<path>/<basis>/<segments>x<samples>[/<suffix>]"; the plot script
 // parses it, and every run also reports segments and samples_per_segment as counters.

@@ -99,6 +99,7 @@ void bm_lengths(benchmark::State& state) {
     state.SkipWithError("no GPU");
     return;
   }
+  if (skip_query_benchmark_in_quick_plan(state)) return;
   try {
     gpu::Context& context = gpu_context();
     const TrackCurve track = track_curve();
@@ -142,6 +143,7 @@ void bm_spacing(benchmark::State& state) {
     state.SkipWithError("no GPU");
     return;
   }
+  if (skip_query_benchmark_in_quick_plan(state)) return;
   try {
     gpu::Context& context = gpu_context();
     const TrackCurve track = track_curve();

@@ -57,6 +57,7 @@ std::vector<Vec3> queries_near(const std::vector<Vec3>& points, std::size_t coun
 
 void bm_closest(benchmark::State& state, bool gpu, bool use_tree, std::size_t count,
                 std::uint32_t max_passes) {
+  if (gpu_started() && skip_query_benchmark_in_quick_plan(state)) return;
   const std::vector<Vec3> points = helix_points(BasisType::BSpline, kSegments);
   const std::vector<Vec3> queries = queries_near(points, count);
   const Spline spline(points, CurveSpec{BasisType::BSpline, kDefaultTension, false});

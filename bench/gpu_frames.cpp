@@ -43,6 +43,7 @@ void bm_frames(benchmark::State& state, CurveFrameMethod method) {
     state.SkipWithError("no GPU");
     return;
   }
+  if (skip_query_benchmark_in_quick_plan(state)) return;
   gpu::Context& context = gpu_context();
   const std::vector<Vec3> points = helix_points(BasisType::BSpline, kSegments);
   const CurveSpec spec{BasisType::BSpline, kDefaultTension, false};

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "gpu/detail/timing.hpp"
 #include "vkspline/gpu/context.hpp"
 #include "vkspline/gpu/evaluator.hpp"
@@ -25,6 +26,20 @@ inline double ns_of(const gpu::detail::GpuTime& t) {
 }
 
 double median(std::vector<double> values);
+
+// The geometry queries' benchmarks (gpu_arc_length.cpp, gpu_frames.cpp, gpu_closest_points.cpp)
+// run at 1e5 segments in every plan, minutes on a CPU device: in the quick plan there they
+// skip (with this error) so that `scripts/bench.sh --quick` stays within its two minutes; on a
+// GPU they run. Call after gpu_started().
+inline bool skip_query_benchmark_in_quick_plan(benchmark::State& state) {
+  if (!quick_mode() || gpu_context().device_info().type != VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    return false;
+  }
+  state.SkipWithError(
+      "the quick plan leaves the query benchmarks out on a CPU device: run "
+      "vkspline_bench without --quick");
+  return true;
+}
 
 // Called by stop_gpu(): destroys the adaptive paths' GPU objects before the context.
 void stop_gpu_adaptive();

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
   const Plan plan = make_plan(quick);
+  set_quick_mode(quick);
   if (list_plan) {
     std::cout << (quick ? "quick" : "full") << " mode, sizes (segments x samples):";
     for (const Size& size : plan.sizes) std::cout << " " << size.segments << "x" << size.samples;
