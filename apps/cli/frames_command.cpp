@@ -146,12 +146,11 @@ void frames_gpu(const std::vector<ReferenceCurve>& curves, const FramesOptions& 
     const gpu::SpacedPoints points = arc.space(lengths, options.spacing);
     const gpu::FrameBuffer frames =
         framer.frames(pieces, points.buffer(), points.count(), lengths.length(), frame);
-    const std::vector<gpu::GpuSpacedPoint> at = points.read();
+    // Frame i is at point i, numbered in order along the curve: s = i D in double, and the
+    // end of an open curve (the last point) is the length itself. Only the frames come back.
     const std::vector<gpu::GpuFrame> out = frames.read();
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      // s = i D in double; the end of an open curve (the last point) is the length itself.
-      const double s =
-          std::min(static_cast<double>(at[i].index) * options.spacing, lengths.length());
+    for (std::size_t i = 0; i < points.count(); ++i) {
+      const double s = std::min(static_cast<double>(i) * options.spacing, lengths.length());
       const gpu::GpuFrame& f = out[i];
       rows.row(c, s, frames.origin(), f.position, f.tangent, f.normal, f.binormal, f.curvature,
                f.torsion);
@@ -164,13 +163,8 @@ void frames_gpu(const std::vector<ReferenceCurve>& curves, const FramesOptions& 
 }  // namespace
 
 int run_frames(const FramesOptions& options) {
-  const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
-  }
-#ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
-#endif
+  // Unused where the GPU backend is not built: gpu_backend() has refused gpu there.
+  [[maybe_unused]] const bool gpu = gpu_backend(options.backend);
   if (!(options.spacing > 0.0) || !std::isfinite(options.spacing)) {
     throw_bad_input("--spacing must be finite and > 0");
   }

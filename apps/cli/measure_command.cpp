@@ -168,13 +168,7 @@ std::string as_text(const MeasureOptions& options, const std::vector<ReferenceCu
 }  // namespace
 
 int run_measure(const MeasureOptions& options) {
-  const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
-  }
-#ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
-#endif
+  const bool gpu = gpu_backend(options.backend);
   const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
   std::vector<Measured> measured;
 #ifdef VKSPLINE_HAVE_GPU

@@ -148,13 +148,8 @@ void put(std::string& line, double v) {
 }  // namespace
 
 int run_project(const ProjectOptions& options) {
-  const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
-  }
-#ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
-#endif
+  // Unused where the GPU backend is not built: gpu_backend() has refused gpu there.
+  [[maybe_unused]] const bool gpu = gpu_backend(options.backend);
   if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
     throw_bad_input("--tolerance must be finite and > 0");
   }

@@ -52,28 +52,9 @@ class SpacedWriter {
   std::uint64_t rows_ = 0;
 };
 
-// The writer exists from the first row on; a run that fails drops it (and its temporary
-// file), leaving the destination as it was.
-class LazyOutput {
- public:
-  explicit LazyOutput(std::string path) : path_(std::move(path)) {}
-  SpacedWriter& get() {
-    if (!writer_) writer_.emplace(path_);
-    return *writer_;
-  }
-  void finish() { get().finish(); }
-  std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
-  bool to_stdout() const { return path_.empty() || path_ == "-"; }
-  // Dropping the writer drops its temporary file: the destination keeps what it held
-  // before (or stays absent), and a device written in place is left alone.
-  void discard() noexcept { writer_.reset(); }
+using Output = LazyOutput<SpacedWriter>;
 
- private:
-  std::string path_;
-  std::optional<SpacedWriter> writer_;
-};
-
-void resample_cpu(const std::vector<ReferenceCurve>& curves, double spacing, LazyOutput& out) {
+void resample_cpu(const std::vector<ReferenceCurve>& curves, double spacing, Output& out) {
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const std::vector<BezierPiece> pieces = curves[c].pieces();
     const PiecesArcLength table(pieces, curves[c].closed);
@@ -96,7 +77,7 @@ double shortest(float value) {
 }
 
 void resample_gpu(const std::vector<ReferenceCurve>& curves, const ResampleOptions& options,
-                  LazyOutput& out) {
+                  Output& out) {
   const auto context = open_context(options.device, options.validation);
   const gpu::ArcLength arc(*context);
   for (std::size_t c = 0; c < curves.size(); ++c) {
@@ -133,15 +114,10 @@ int run_resample(const ResampleOptions& options) {
     throw_bad_input("--spacing must be a finite length > 0, got " +
                     std::to_string(options.spacing));
   }
-  const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
-  }
-#ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
-#endif
+  // Unused where the GPU backend is not built: gpu_backend() has refused gpu there.
+  [[maybe_unused]] const bool gpu = gpu_backend(options.backend);
   const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
-  LazyOutput out(options.out);
+  Output out(options.out);
   try {
 #ifdef VKSPLINE_HAVE_GPU
     if (gpu)

@@ -141,13 +141,7 @@ int run_sample(const SampleOptions& options) {
     throw_bad_input("--per-segment must be at most 16777216 (2^24)");
   }
   const SampleFormat format = parse_format(options.format);
-  const bool gpu = options.backend == "gpu";
-  if (!gpu && options.backend != "cpu") {
-    throw_bad_input("unknown backend '" + options.backend + "'; expected cpu or gpu");
-  }
-#ifndef VKSPLINE_HAVE_GPU
-  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
-#endif
+  const bool gpu = gpu_backend(options.backend);
   if (format == SampleFormat::Bin && (options.out.empty() || options.out == "-") &&
       isatty(STDOUT_FILENO)) {
     throw_bad_input("--format bin writes binary: give --out FILE");

@@ -8,6 +8,8 @@
 #include <span>
 #include <stdexcept>
 
+#include "vkspline/core/error.hpp"
+
 namespace vks::cli {
 namespace {
 
@@ -156,6 +158,17 @@ void VertexWriter::row(std::size_t curve, std::size_t segment, double u, const V
   }
   put_csv_line<float>(out_, curve, segment, u, std::span<const float>(p, 3));
   ++rows_;
+}
+
+bool gpu_backend(const std::string& backend) {
+  const bool gpu = backend == "gpu";
+  if (!gpu && backend != "cpu") {
+    throw_bad_input("unknown backend '" + backend + "'; expected cpu or gpu");
+  }
+#ifndef VKSPLINE_HAVE_GPU
+  if (gpu) throw_bad_input("this vkspline was built without the GPU backend");
+#endif
+  return gpu;
 }
 
 }  // namespace vks::cli

@@ -81,4 +81,31 @@ class VertexWriter {
   std::uint64_t rows_ = 0;
 };
 
+// A writer made only when the first row is ready (so a run refused before it writes creates
+// no file); a run that fails afterwards calls discard(), which drops the writer and with it
+// its temporary file: the destination keeps what it held before (or stays absent), and a
+// device written in place is left alone. Writer: constructible from the path, with finish()
+// and rows().
+template <typename Writer>
+class LazyOutput {
+ public:
+  explicit LazyOutput(std::string path) : path_(std::move(path)) {}
+  Writer& get() {
+    if (!writer_) writer_.emplace(path_);
+    return *writer_;
+  }
+  void finish() { get().finish(); }
+  std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
+  bool to_stdout() const { return path_.empty() || path_ == "-"; }
+  void discard() noexcept { writer_.reset(); }
+
+ private:
+  std::string path_;
+  std::optional<Writer> writer_;
+};
+
+// The --backend of the commands that take cpu or gpu: true for gpu. Throws Error(BadInput)
+// for another name, or for gpu in a vkspline built without the GPU backend.
+bool gpu_backend(const std::string& backend);
+
 }  // namespace vks::cli

@@ -21,6 +21,8 @@
 namespace vks::cli {
 namespace {
 
+using Output = LazyOutput<VertexWriter>;
+
 SubdivisionOptions subdivision_options(const TessellateOptions& options) {
   const int modes =
       (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) + (options.recursive ? 1 : 0);
@@ -49,29 +51,8 @@ struct Totals {
   std::size_t clamped = 0;  // tess: segments that needed more than 2^24 lines
 };
 
-// The writer is created only when the first row is ready; a run that fails afterwards drops
-// it, so an error never leaves a half-written CSV behind, nor removes what was there.
-class LazyOutput {
- public:
-  explicit LazyOutput(std::string path) : path_(std::move(path)) {}
-  VertexWriter& get() {
-    if (!writer_) writer_.emplace(path_);
-    return *writer_;
-  }
-  void finish() { get().finish(); }
-  std::uint64_t rows() const { return writer_ ? writer_->rows() : 0; }
-  bool to_stdout() const { return path_.empty() || path_ == "-"; }
-  // Dropping the writer drops its temporary file: the destination keeps what it held
-  // before (or stays absent), and a device written in place is left alone.
-  void discard() noexcept { writer_.reset(); }
-
- private:
-  std::string path_;
-  std::optional<VertexWriter> writer_;
-};
-
 Totals tessellate_cpu(const std::vector<ReferenceCurve>& curves,
-                      const SubdivisionOptions& subdivision, LazyOutput& out) {
+                      const SubdivisionOptions& subdivision, Output& out) {
   Totals totals;
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const ReferenceCurve& curve = curves[c];
@@ -99,7 +80,7 @@ double shortest(float value) {
 // The same vertices from the GPU subdivider: each curve's points go to the device once, the
 // vertices stream back in the CPU's order as float32 (u included).
 Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
-                      const SubdivisionOptions& subdivision, LazyOutput& out) {
+                      const SubdivisionOptions& subdivision, Output& out) {
   const auto context = open_context(options.device, options.validation);
   gpu::Subdivider subdivider(*context);
   Totals totals;
@@ -131,7 +112,7 @@ Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const Tessellat
 // The same vertices from the hardware tessellator: each segment a patch drawn from the
 // resident points, the tessellation evaluation shader's output captured to a buffer.
 Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
-                       const SubdivisionOptions& subdivision, LazyOutput& out) {
+                       const SubdivisionOptions& subdivision, Output& out) {
   for (const ReferenceCurve& curve : curves) {
     if (curve.kind != ReferenceCurve::Kind::Uniform) {
       throw_bad_input("curve '" + curve.name + "' is a " + curve.description +
@@ -176,7 +157,7 @@ int run_tessellate(const TessellateOptions& options) {
   if (gpu || tess) throw_bad_input("this vkspline was built without the GPU backend");
 #endif
   const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
-  LazyOutput out(options.out);
+  Output out(options.out);
   Totals totals;
   try {
 #ifdef VKSPLINE_HAVE_GPU

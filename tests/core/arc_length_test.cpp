@@ -13,6 +13,7 @@
 #include <numbers>
 #include <vector>
 
+#include "nurbs_circle.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/nurbs.hpp"
 #include "vkspline/core/spline.hpp"
@@ -30,14 +31,7 @@ double rounding(double length) {
 
 // The 9-point circle of radius r (P&T chapter 7), closed.
 std::vector<BezierPiece> circle_pieces(double r) {
-  const double h = std::sqrt(0.5);
-  std::vector<Vec3> points = {Vec3(1, 0, 0),  Vec3(1, 1, 0),  Vec3(0, 1, 0),
-                              Vec3(-1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0),
-                              Vec3(0, -1, 0), Vec3(1, -1, 0), Vec3(1, 0, 0)};
-  for (Vec3& p : points) p *= r;
-  const NurbsCurve curve(2, points, {1, h, 1, h, 1, h, 1, h, 1},
-                         {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1});
-  return bezier_pieces(curve);
+  return bezier_pieces(test::nurbs_circle(Vec3(0.0), r));
 }
 
 BezierPiece polynomial_piece(std::vector<Vec3> points) {

@@ -20,6 +20,7 @@
 #include <random>
 #include <vector>
 
+#include "nurbs_circle.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/nurbs.hpp"
 #include "vkspline/core/rational_subdivision.hpp"
@@ -28,16 +29,7 @@ namespace vks {
 namespace {
 
 NurbsCurve circle(const Vec3& c, double r) {
-  const double s = std::sqrt(0.5);
-  const double xs[9][2] = {{1, 0},   {1, 1},  {0, 1},  {-1, 1}, {-1, 0},
-                           {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
-  std::vector<Vec3> points;
-  std::vector<double> weights;
-  for (int i = 0; i < 9; ++i) {
-    points.push_back(c + r * Vec3(xs[i][0], xs[i][1], 0.0));
-    weights.push_back(i % 2 == 0 ? 1.0 : s);
-  }
-  return NurbsCurve(2, points, weights, {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4});
+  return test::nurbs_circle(c, r);
 }
 
 // The reported point must be C(u) of its segment and lie at the reported distance.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "expect_error.hpp"
+#include "nurbs_circle.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/ride.hpp"
 #include "vkspline/core/spline.hpp"
@@ -153,12 +154,7 @@ TEST(CurveFrames, frames_are_orthonormal_and_right_handed) {
 
 // The standard 9-point NURBS circle (degree 2, weights sqrt(1/2)) of radius r at height z.
 vks::NurbsCurve circle(double r, double z) {
-  const double w = std::sqrt(0.5);
-  std::vector<Vec3> p{{1, 0, 0},   {1, 1, 0},  {0, 1, 0},  {-1, 1, 0}, {-1, 0, 0},
-                      {-1, -1, 0}, {0, -1, 0}, {1, -1, 0}, {1, 0, 0}};
-  for (Vec3& q : p) q = r * q + Vec3(0, 0, z);
-  return vks::NurbsCurve(2, p, {1, w, 1, w, 1, w, 1, w, 1},
-                         {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1});
+  return vks::test::nurbs_circle(Vec3(0, 0, z), r);
 }
 
 TEST(CurveFrames, circle_curvature_is_one_over_r_and_rmf_is_frenet_turned) {

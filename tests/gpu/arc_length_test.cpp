@@ -31,6 +31,7 @@
 #include "gpu_fixture.hpp"
 #include "local_frame.hpp"
 #include "nurbs_cases.hpp"
+#include "nurbs_circle.hpp"
 #include "pieces_bound.hpp"
 #include "vkspline/core/rational_subdivision.hpp"
 #include "vkspline/core/track.hpp"
@@ -323,14 +324,8 @@ class ArcLengthGpuTest : public GpuTest {};
 
 TEST_F(ArcLengthGpuTest, nurbs_circle_is_two_pi_r) {
   const gpu::ArcLength arc(context());
-  const double h = std::sqrt(0.5);
   for (double r : {1.0, 250.0}) {
-    std::vector<Vec3> points = {Vec3(1, 0, 0),  Vec3(1, 1, 0),  Vec3(0, 1, 0),
-                                Vec3(-1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0),
-                                Vec3(0, -1, 0), Vec3(1, -1, 0), Vec3(1, 0, 0)};
-    for (Vec3& p : points) p *= r;
-    const NurbsCurve curve(2, points, {1, h, 1, h, 1, h, 1, h, 1},
-                           {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1});
+    const NurbsCurve curve = test::nurbs_circle(Vec3(0.0), r);
     const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), curve, true);
     const PiecesBound bound = PiecesBound::nurbs(local_nurbs(curve, resident.origin()));
     const LengthReport report = check_lengths(
@@ -662,12 +657,7 @@ TEST_F(ArcLengthGpuTest, even_spacing_against_the_reference) {
   SpacingReport all;
   std::uint64_t seed = 900;
   {
-    const double h = std::sqrt(0.5);
-    const NurbsCurve circle(
-        2,
-        {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(-1, 1, 0), Vec3(-1, 0, 0),
-         Vec3(-1, -1, 0), Vec3(0, -1, 0), Vec3(1, -1, 0), Vec3(1, 0, 0)},
-        {1, h, 1, h, 1, h, 1, h, 1}, {0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1});
+    const NurbsCurve circle = test::nurbs_circle(Vec3(0.0), 1.0);
     for (bool closed : {true, false}) {
       const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), circle, closed);
       all.merge(check_spacing(arc, resident,

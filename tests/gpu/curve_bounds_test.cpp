@@ -25,6 +25,7 @@
 
 #include "gpu_fixture.hpp"
 #include "nurbs_cases.hpp"
+#include "nurbs_circle.hpp"
 #include "pieces_bound.hpp"
 #include "vkspline/core/basis.hpp"
 #include "vkspline/core/curve_bounds.hpp"
@@ -284,16 +285,7 @@ TEST_F(CurveBoundsTest, bundled_tracks_and_the_world_frame) {
   // The world frame: a unit circle 1e4 away, resident about its own local origin: the
   // world box is the origin plus the float box, the centre +- 1 to float resolution there.
   const Vec3 centre(1.0e4, -2.5e4, 300.0);
-  const double s = std::sqrt(0.5);
-  const double xs[9][2] = {{1, 0},   {1, 1},  {0, 1},  {-1, 1}, {-1, 0},
-                           {-1, -1}, {0, -1}, {1, -1}, {1, 0}};
-  std::vector<Vec3> cp;
-  std::vector<double> w;
-  for (int i = 0; i < 9; ++i) {
-    cp.push_back(centre + Vec3(xs[i][0], xs[i][1], 0.0));
-    w.push_back(i % 2 == 0 ? 1.0 : s);
-  }
-  const NurbsCurve circle(2, cp, w, {0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4});
+  const NurbsCurve circle = test::nurbs_circle(centre, 1.0);
   const gpu::ResidentPieces far = gpu::ResidentPieces::nurbs(context(), circle, false);
   const CurveBounds b = pass.bounds(far);
   for (int a = 0; a < 2; ++a) {
