@@ -46,6 +46,16 @@ vks_embed_shaders(vkspline_shaders
     tess_tube_capture.tese
     tess_tube_render.tese
     tess_shade.frag
+    # the tessellation path for pieces (NURBS, parameterized Catmull-Rom)
+    tess_pieces_count.comp
+    tess_pieces.vert
+    tess_pieces_curve.tesc
+    tess_pieces_curve_capture.tese
+    tess_pieces_curve_render.tese
+    tess_pieces_tube.tesc
+    tess_pieces_tube_capture.tese
+    tess_pieces_tube_render.tese
+    tess_pieces_shade.frag
   INCLUDE_DIRS
     ${PROJECT_SOURCE_DIR}/include/vkspline/shaders
     ${CMAKE_CURRENT_SOURCE_DIR}/shared)

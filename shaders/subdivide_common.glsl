@@ -15,7 +15,11 @@
 #include "bounds.glsl"
 #include "uniform_cubic.glsl"
 
+// The tessellation stages of tess_pieces_* include this file for the bounds' entry points
+// and define VKS_SUBDIVIDE_NOT_COMPUTE: a workgroup size is a compute qualifier only.
+#ifndef VKS_SUBDIVIDE_NOT_COMPUTE
 layout(local_size_x = VKS_WORKGROUP_SIZE) in;
+#endif
 layout(constant_id = VKS_SPEC_ITEMS_PER_INVOCATION) const uint kRun = VKS_ITEMS_PER_INVOCATION;
 
 // The bounded mode (VKS_SUBDIVIDE_*) of the count and emit pipelines, one pipeline per mode

@@ -28,31 +28,11 @@ layout(std430, set = 0, binding = VKS_TESS_BINDING_FRAMES) readonly buffer Frame
   vec4 frames[];  // knot normals: S + 1 (open) or S (closed)
 };
 
-vec3 least_aligned_axis(vec3 t) {
-  const vec3 a = abs(t);
-  if (a.x <= a.y && a.x <= a.z) return vec3(1.0, 0.0, 0.0);
-  return a.y <= a.z ? vec3(0.0, 1.0, 0.0) : vec3(0.0, 0.0, 1.0);
-}
+#include "tess_tube_frame.glsl"
 
-// side and up, orthonormal and orthogonal to the unit tangent.
+// side and up, orthonormal and orthogonal to the unit tangent (tess_tube_frame.glsl).
 void tube_frame(vec3 d, vec3 dd, vec3 knot_normal, out vec3 side, out vec3 up) {
-  precise vec3 t = dot(d, d) > 1e-30 ? normalize(d)
-                   : (dot(dd, dd) > 1e-30 ? normalize(dd) : vec3(1.0, 0.0, 0.0));
-  precise vec3 s = vec3(0.0);
-  if (params.frame_mode == VKS_TESS_FRAME_KNOT_NORMALS) {
-    precise vec3 n = knot_normal - dot(knot_normal, t) * t;
-    if (dot(n, n) > 1e-12 * max(dot(knot_normal, knot_normal), 1e-30)) s = cross(t, n);
-  }
-  if (dot(s, s) == 0.0) {
-    s = cross(t, params.up.xyz);
-    if (dot(s, s) < 1e-8 * max(dot(params.up.xyz, params.up.xyz), 1e-30)) {
-      s = cross(t, least_aligned_axis(t));
-    }
-  }
-  precise vec3 side_unit = normalize(s);
-  precise vec3 up_unit = cross(side_unit, t);
-  side = side_unit;
-  up = up_unit;
+  tube_frame_of(d, dd, knot_normal, params.frame_mode, params.up.xyz, side, up);
 }
 
 void main() {

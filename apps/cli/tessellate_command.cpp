@@ -109,17 +109,11 @@ Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const Tessellat
   return totals;
 }
 
-// The same vertices from the hardware tessellator: each segment a patch drawn from the
-// resident points, the tessellation evaluation shader's output captured to a buffer.
+// The same vertices from the hardware tessellator: each segment (or piece of a NURBS or
+// parameterized Catmull-Rom curve) a patch drawn from the resident points or pieces, the
+// tessellation evaluation shader's output captured to a buffer.
 Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const TessellateOptions& options,
                        const SubdivisionOptions& subdivision, Output& out) {
-  for (const ReferenceCurve& curve : curves) {
-    if (curve.kind != ReferenceCurve::Kind::Uniform) {
-      throw_bad_input("curve '" + curve.name + "' is a " + curve.description +
-                      ": the tessellation-shader path draws uniform cubics; use "
-                      "--backend gpu (or cpu) for NURBS and parameterized Catmull-Rom");
-    }
-  }
   const auto context = open_context(options.device, options.validation);
   gpu::Tessellator tessellator(*context);
   Totals totals;

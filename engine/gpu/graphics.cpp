@@ -257,6 +257,15 @@ UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
   // The modules are only needed until the pipeline exists.
   std::vector<UniqueShaderModule> modules;
   std::vector<VkPipelineShaderStageCreateInfo> stages;
+  std::vector<VkSpecializationMapEntry> entries(spec.specialization.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    entries[i] = {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(4 * i), 4};
+  }
+  VkSpecializationInfo specialization{};
+  specialization.mapEntryCount = static_cast<std::uint32_t>(entries.size());
+  specialization.pMapEntries = entries.data();
+  specialization.dataSize = spec.specialization.size_bytes();
+  specialization.pData = spec.specialization.data();
   auto add_stage = [&](VkShaderStageFlagBits stage, std::span<const std::uint32_t> spirv) {
     if (spirv.empty()) return;
     modules.push_back(make_shader_module(device, spirv));
@@ -265,6 +274,7 @@ UniquePipeline make_graphics_pipeline(VkDevice device, VkPipelineLayout layout,
     info.stage = stage;
     info.module = modules.back().get();
     info.pName = "main";
+    info.pSpecializationInfo = entries.empty() ? nullptr : &specialization;
     stages.push_back(info);
   };
   add_stage(VK_SHADER_STAGE_VERTEX_BIT, spec.vertex_spirv);

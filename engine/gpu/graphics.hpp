@@ -97,6 +97,8 @@ struct GraphicsPipelineSpec {
   VkCullModeFlags cull = VK_CULL_MODE_NONE;  // front faces wind counter-clockwise
   VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
   bool depth_write = true;
+  // The values of constant_id 0, 1, ... (32-bit each), given to every stage (empty: none).
+  std::span<const std::uint32_t> specialization;
 };
 
 // A pipeline for subpass 0 of `render_pass` with dynamic viewport and scissor, so that a

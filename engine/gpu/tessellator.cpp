@@ -8,6 +8,7 @@
 #include <cstring>
 #include <glm/matrix.hpp>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -39,6 +40,15 @@
 #include "spirv/tess_curve_render_tese.h"
 #include "spirv/tess_curve_tesc.h"
 #include "spirv/tess_gather_vert.h"
+#include "spirv/tess_pieces_count_comp.h"
+#include "spirv/tess_pieces_curve_capture_tese.h"
+#include "spirv/tess_pieces_curve_render_tese.h"
+#include "spirv/tess_pieces_curve_tesc.h"
+#include "spirv/tess_pieces_shade_frag.h"
+#include "spirv/tess_pieces_tube_capture_tese.h"
+#include "spirv/tess_pieces_tube_render_tese.h"
+#include "spirv/tess_pieces_tube_tesc.h"
+#include "spirv/tess_pieces_vert.h"
 #include "spirv/tess_shade_frag.h"
 #include "spirv/tess_tube_capture_tese.h"
 #include "spirv/tess_tube_render_tese.h"
@@ -79,8 +89,9 @@ namespace {
 
 constexpr std::uint32_t kMinProfileVertices = 3;
 
-// Set 0 of the graphics pipelines, every binding by its VKS_TESS_BINDING_* name.
-using TessBindings = std::array<BufferBinding, VKS_TESS_BINDING_COUNT>;
+// Set 0 of the graphics pipelines, every binding by its VKS_TESS_BINDING_* name (pieces: by
+// its VKS_TESS_PIECES_BINDING_* name, one more).
+using TessBindings = std::vector<BufferBinding>;
 constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
 // Every shader stage that reads the tessellation buffers.
@@ -91,23 +102,29 @@ constexpr VkPipelineStageFlags kGeometryStages =
     VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_TESSELLATION_CONTROL_SHADER_BIT |
     VK_PIPELINE_STAGE_TESSELLATION_EVALUATION_SHADER_BIT;
 
-// The control and evaluation shaders of one domain and mode.
+// The control and evaluation shaders of one domain and mode, and for pieces their vertex
+// shader, fragment shader and specialization (degree, mode).
 struct StageCode {
   std::span<const std::uint32_t> control;
   std::span<const std::uint32_t> evaluation;
+  std::span<const std::uint32_t> vertex = kTessGatherVert;
+  std::span<const std::uint32_t> fragment = kTessShadeFrag;
+  std::uint32_t patch_points = 4;  // the four rows of G; a piece's index for pieces
+  std::span<const std::uint32_t> specialization = {};
 };
 
-// A patch pipeline: vertex pulling, 4-point patches, one of the two domains. Capture
-// pipelines discard rasterization (their evaluation shader writes the capture buffer).
+// A patch pipeline: vertex pulling, one of the two domains. Capture pipelines discard
+// rasterization (their evaluation shader writes the capture buffer).
 UniquePipeline create_patch_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass pass,
                                      const StageCode& code, bool capture) {
   GraphicsPipelineSpec spec;
-  spec.vertex_spirv = kTessGatherVert;
+  spec.vertex_spirv = code.vertex;
   spec.tess_control_spirv = code.control;
   spec.tess_evaluation_spirv = code.evaluation;
-  spec.patch_control_points = 4;  // the four rows of G
+  spec.patch_control_points = code.patch_points;
+  spec.specialization = code.specialization;
   spec.rasterizer_discard = capture;
-  if (!capture) spec.fragment_spirv = kTessShadeFrag;  // none when nothing is rasterized
+  if (!capture) spec.fragment_spirv = code.fragment;  // none when nothing is rasterized
   spec.cull = VK_CULL_MODE_NONE;  // tubes are seen from inside near the camera too
   spec.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
   return make_graphics_pipeline(device, layout, pass, spec);
@@ -198,9 +215,22 @@ std::vector<TessVertex> CurveCapture::polyline() const {
   return out;
 }
 
+// The pipelines of pieces of one degree in one mode (specialization constants), each built on
+// first use: lavapipe compiles a pipeline in tens of milliseconds, and a call needs two.
+struct PiecesPipelines {
+  std::unique_ptr<ComputePipeline> count;
+  UniquePipeline curve_capture;
+  UniquePipeline tube_capture;
+  UniquePipeline curve_render;
+  UniquePipeline tube_render;
+};
+
 struct Tessellator::Pipelines {
   ComputePipeline count;
   NaturalSolver natural;
+  UniqueDescriptorSetLayout pieces_set_layout;  // VKS_TESS_PIECES_BINDING_COUNT bindings
+  UniquePipelineLayout pieces_layout;
+  std::map<std::pair<int, std::uint32_t>, PiecesPipelines> pieces;  // by (degree, mode)
   VkFormat depth_format = VK_FORMAT_UNDEFINED;
   UniqueDescriptorSetLayout set_layout;
   UniquePipelineLayout layout;
@@ -229,8 +259,9 @@ struct GraphicsSets {
 // gather source (made current by the first recorded count pass).
 struct Tessellator::Prepared {
   Buffer params;
-  Buffer segments;  // TessSegment[S], host-readable for capture
-  Buffer batches;   // TessBatch[B]: the indirect draws
+  Buffer subdivide_params;  // pieces: the compute subdivider's SubdivideParams
+  Buffer segments;          // TessSegment[S], host-readable for capture
+  Buffer batches;           // TessBatch[B]: the indirect draws
   Buffer profile;
   Buffer frames;
   DescriptorPool compute_descriptors;  // the count pass's set and the natural solve's
@@ -246,6 +277,16 @@ struct Tessellator::Prepared {
   // source is current.
   TessBindings bindings(VkBuffer dummy) const {
     const auto or_dummy = [&](const Buffer& buffer) { return buffer.get() ? buffer.get() : dummy; };
+    if (subdivide_params.get()) {
+      return {BufferBinding{VKS_TESS_PIECES_BINDING_PARAMS, subdivide_params.get()},
+              BufferBinding{VKS_TESS_PIECES_BINDING_SOURCE, gather.buffer()},
+              BufferBinding{VKS_TESS_BINDING_SEGMENTS, segments.get()},
+              BufferBinding{VKS_TESS_BINDING_BATCHES, batches.get()},
+              BufferBinding{VKS_TESS_BINDING_CAPTURE, dummy},
+              BufferBinding{VKS_TESS_BINDING_PROFILE, or_dummy(profile)},
+              BufferBinding{VKS_TESS_BINDING_FRAMES, or_dummy(frames)},
+              BufferBinding{VKS_TESS_PIECES_BINDING_TESS, params.get()}};
+    }
     return {BufferBinding{VKS_TESS_BINDING_SOURCE, gather.buffer()},
             BufferBinding{VKS_TESS_BINDING_PARAMS, params.get()},
             BufferBinding{VKS_TESS_BINDING_SEGMENTS, segments.get()},
@@ -302,6 +343,9 @@ Tessellator::Prepared::Prepared(Context& context, const TessPlan& plan, const Cu
                                 NaturalSolver& natural, bool host_reads)
     : compute_descriptors(context, 2, 2 * 8), gather(source, natural) {
   params = host_buffer(context, &plan.params, sizeof(plan.params));
+  if (plan.pieces) {
+    subdivide_params = host_buffer(context, &plan.subdivide, sizeof(plan.subdivide));
+  }
   std::vector<glm::vec4> points;
   for (const glm::dvec4& v : plan.profile) points.emplace_back(v);
   if (!points.empty()) profile = host_buffer(context, points.data(), points.size() * 16);
@@ -352,7 +396,70 @@ Tessellator::Tessellator(Context& context, const TessellatorOptions& options) : 
                                          {kTessCurveTesc, kTessCurveRenderTese}, false);
   p.tube_render = create_patch_pipeline(device, pipeline_layout, render,
                                         {kTessTubeTesc, kTessTubeRenderTese}, false);
+  p.pieces_set_layout = make_set_layout(device, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                        VKS_TESS_PIECES_BINDING_COUNT, kGraphicsStages);
+  p.pieces_layout = make_pipeline_layout(device, p.pieces_set_layout.get());
   p.dummy = Buffer(context, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+}
+
+// What a call draws with: the uniform cubics' pipelines, or those of its pieces' degree and
+// mode (built here on first use).
+struct Tessellator::Route {
+  const ComputePipeline* count = nullptr;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  std::uint32_t binding_count = 0;
+  VkPipeline capture = VK_NULL_HANDLE;
+  VkPipeline render = VK_NULL_HANDLE;
+};
+
+Tessellator::Route Tessellator::route(const TessPlan& plan, bool capture) {
+  Pipelines& p = *pipelines_;
+  Route out;
+  if (!plan.pieces) {
+    out.count = &p.count;
+    out.set_layout = p.set_layout.get();
+    out.layout = p.layout.get();
+    out.binding_count = VKS_TESS_BINDING_COUNT;
+    out.capture = plan.tube ? p.tube_capture.get() : p.curve_capture.get();
+    out.render = plan.tube ? p.tube_render.get() : p.curve_render.get();
+    return out;
+  }
+  const VkDevice device = context_->device();
+  PiecesPipelines& pieces = p.pieces[{plan.degree, plan.subdivide.mode}];
+  // {items per invocation (unused here), degree, mode, stored tables (unused here)}: the ids
+  // of subdivide_pieces_*.comp, whose bounds the shaders include.
+  const std::uint32_t specialization[] = {
+      VKS_ITEMS_PER_INVOCATION, static_cast<std::uint32_t>(plan.degree), plan.subdivide.mode, 1u};
+  if (!pieces.count) {
+    pieces.count = std::make_unique<ComputePipeline>(
+        *context_, kTessPiecesCountComp, VKS_TESS_PIECES_BINDING_COUNT, 0, specialization);
+  }
+  const StageCode curve{
+      .control = kTessPiecesCurveTesc,
+      .evaluation = capture ? std::span<const std::uint32_t>(kTessPiecesCurveCaptureTese)
+                            : std::span<const std::uint32_t>(kTessPiecesCurveRenderTese),
+      .vertex = kTessPiecesVert,
+      .fragment = kTessPiecesShadeFrag,
+      .patch_points = 1,
+      .specialization = specialization};
+  StageCode tube = curve;
+  tube.control = kTessPiecesTubeTesc;
+  tube.evaluation = capture ? std::span<const std::uint32_t>(kTessPiecesTubeCaptureTese)
+                            : std::span<const std::uint32_t>(kTessPiecesTubeRenderTese);
+  UniquePipeline& slot = plan.tube ? (capture ? pieces.tube_capture : pieces.tube_render)
+                                   : (capture ? pieces.curve_capture : pieces.curve_render);
+  if (!slot.get()) {
+    slot = create_patch_pipeline(device, p.pieces_layout.get(),
+                                 capture ? p.capture_pass.get() : p.render_pass.get(),
+                                 plan.tube ? tube : curve, capture);
+  }
+  out.count = pieces.count.get();
+  out.set_layout = p.pieces_set_layout.get();
+  out.layout = p.pieces_layout.get();
+  out.binding_count = VKS_TESS_PIECES_BINDING_COUNT;
+  (capture ? out.capture : out.render) = slot.get();
+  return out;
 }
 
 Tessellator::~Tessellator() = default;
@@ -385,11 +492,11 @@ GraphicsSets allocate_graphics_sets(Context& context, VkDescriptorSetLayout layo
                                     const std::vector<BufferBinding>& captures,
                                     TessBindings bindings) {
   const auto count = static_cast<std::uint32_t>(captures.size());
-  GraphicsSets out{std::make_unique<DescriptorPool>(context, count, count * VKS_TESS_BINDING_COUNT),
-                   {}};
+  const auto binding_count = static_cast<std::uint32_t>(bindings.size());
+  GraphicsSets out{std::make_unique<DescriptorPool>(context, count, count * binding_count), {}};
   for (const BufferBinding& capture : captures) {
     bindings[VKS_TESS_BINDING_CAPTURE] = capture;
-    out.sets.push_back(out.pool->allocate(layout, VKS_TESS_BINDING_COUNT, bindings));
+    out.sets.push_back(out.pool->allocate(layout, binding_count, bindings));
   }
   return out;
 }
@@ -463,29 +570,30 @@ struct Tessellator::Captured {
 };
 
 void Tessellator::record_count_pass(VkCommandBuffer commands, Prepared& prepared,
-                                    const TessPlan& plan) {
+                                    const TessPlan& plan, const Route& route) {
   Pipelines& p = *pipelines_;
+  const ComputePipeline& count = *route.count;
   if (prepared.compute_set == VK_NULL_HANDLE) {
     // Records the tangent solve unless the curve's cache already holds it (the evaluator
     // shares the cache); its barrier covers the count pass, and count_to_draw_barrier's
     // compute-write scope covers the vertex shader's reads.
     prepared.gather.record(commands, prepared.compute_descriptors);
     const TessBindings bindings = prepared.bindings(p.dummy.get());
-    prepared.compute_set = prepared.compute_descriptors.allocate(p.count.set_layout(),
-                                                                 VKS_TESS_BINDING_COUNT, bindings);
+    prepared.compute_set =
+        prepared.compute_descriptors.allocate(count.set_layout(), count.binding_count(), bindings);
   }
-  p.count.bind(commands, prepared.compute_set, nullptr);
+  count.bind(commands, prepared.compute_set, nullptr);
   vkCmdDispatch(commands, plan.batches, 1, 1);
 }
 
 // Pass 1 of a capture: the counts, each batch's slots and indirect draw, read back to size
 // the capture and lay it out.
 Tessellator::Captured Tessellator::count_for_capture(Prepared& prepared, const TessPlan& plan,
-                                                     VkDeviceSize slot_bytes) {
+                                                     const Route& route, VkDeviceSize slot_bytes) {
   Context& context = *context_;
   context.submit_and_wait([&](VkCommandBuffer cb) {
     prologue_barrier(cb);
-    record_count_pass(cb, prepared, plan);
+    record_count_pass(cb, prepared, plan, route);
     memory_barrier(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                    VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
   });
@@ -516,7 +624,8 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const TessPlan& p
   Context& context = *context_;
   Pipelines& p = *pipelines_;
   const VkDeviceSize slot_bytes = record_bytes * plan.ring;
-  Captured out = count_for_capture(prepared, plan, slot_bytes);
+  const Route routed = route(plan, true);
+  Captured out = count_for_capture(prepared, plan, routed, slot_bytes);
   const std::vector<VkDeviceSize>& offsets = out.layout.offsets;
   const auto* batches = reinterpret_cast<const layout::TessBatch*>(prepared.batches.mapped());
 
@@ -530,7 +639,7 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const TessPlan& p
         {VKS_TESS_BINDING_CAPTURE, captured.get(), offsets[b], batches[b].slot_count * slot_bytes});
   }
   const GraphicsSets sets =
-      allocate_graphics_sets(context, p.set_layout.get(), ranges, prepared.bindings(p.dummy.get()));
+      allocate_graphics_sets(context, routed.set_layout, ranges, prepared.bindings(p.dummy.get()));
   const UniqueFramebuffer framebuffer =
       make_framebuffer(context.device(), p.capture_pass.get(), {}, {1, 1});
   context.submit_and_wait([&](VkCommandBuffer cb) {
@@ -542,10 +651,9 @@ Tessellator::Captured Tessellator::capture(Prepared& prepared, const TessPlan& p
                    VK_PIPELINE_STAGE_TESSELLATION_EVALUATION_SHADER_BIT,
                    VK_ACCESS_SHADER_WRITE_BIT);
     begin_render_pass(cb, p.capture_pass.get(), framebuffer.get(), {1, 1});
-    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                      plan.tube ? p.tube_capture.get() : p.curve_capture.get());
+    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, routed.capture);
     for (std::uint32_t b = 0; b < plan.batches; ++b) {
-      vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout.get(), 0, 1,
+      vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, routed.layout, 0, 1,
                               &sets.sets[b], 0, nullptr);
       vkCmdDrawIndirect(cb, prepared.batches.get(), VkDeviceSize{b} * sizeof(layout::TessBatch), 1,
                         sizeof(layout::TessBatch));
@@ -645,16 +753,17 @@ void Tessellator::record_frame(VkCommandBuffer cb, Prepared& prepared, const Tes
                                const Target& target, const Timestamps& timestamps,
                                bool copy_pixels) {
   Pipelines& pipes = *pipelines_;
+  const Route routed = route(plan, false);
   timestamps.reset(cb);
   timestamps.write(cb, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, 0);
   prologue_barrier(cb);
-  record_count_pass(cb, prepared, plan);
+  record_count_pass(cb, prepared, plan, routed);
   timestamps.write(cb, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 1);
   count_to_draw_barrier(cb);
   if (!prepared.render_sets) {
     // The render modules declare no capture buffer: one set serves every draw.
     prepared.render_sets = std::make_unique<GraphicsSets>(allocate_graphics_sets(
-        *context_, pipes.set_layout.get(), {{VKS_TESS_BINDING_CAPTURE, pipes.dummy.get()}},
+        *context_, routed.set_layout, {{VKS_TESS_BINDING_CAPTURE, pipes.dummy.get()}},
         prepared.bindings(pipes.dummy.get())));
   }
   VkClearValue background{};
@@ -664,9 +773,8 @@ void Tessellator::record_frame(VkCommandBuffer cb, Prepared& prepared, const Tes
   begin_render_pass(cb, pipes.render_pass.get(), target.framebuffer.get(), target.extent,
                     {background, depth_clear});
   set_viewport(cb, target.extent);
-  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                    plan.tube ? pipes.tube_render.get() : pipes.curve_render.get());
-  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes.layout.get(), 0, 1,
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, routed.render);
+  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, routed.layout, 0, 1,
                           &prepared.render_sets->sets[0], 0, nullptr);
   for (std::uint32_t b = 0; b < plan.batches; ++b) {
     vkCmdDrawIndirect(cb, prepared.batches.get(), VkDeviceSize{b} * sizeof(layout::TessBatch), 1,

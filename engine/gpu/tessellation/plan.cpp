@@ -7,6 +7,7 @@
 
 #include "gpu/curve_constants.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
+#include "gpu/subdivision/plan.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/gpu/context.hpp"
 
@@ -16,15 +17,12 @@ namespace {
 void check_source(const Context& context, const CurveSource& source,
                   const SubdivisionOptions& options) {
   source.check_context(context);
-  if (source.is_pieces()) {
-    throw_bad_input(
-        "the tessellation path draws uniform cubics; use the compute subdivider "
-        "(gpu::Subdivider) for NURBS and parameterized Catmull-Rom curves");
-  }
   if (!mode_info(options.mode).bounded) {  // Recursive, the one unbounded mode
     throw_bad_input(
-        "the tessellation path has no recursive mode (a patch's level is chosen in closed "
-        "form): use --max-length or --tolerance, or the cpu/gpu backends for --recursive");
+        "the tessellation path has no recursive mode: a patch's level must be a closed-form "
+        "count of the patch's own data, and the recursive mode's count is only known after "
+        "splitting the segment level by level (each split depends on the chords of the last); "
+        "use --max-length or --tolerance, or the cpu/gpu backends for --recursive");
   }
   validate(options);
 }
@@ -67,7 +65,8 @@ bool shares_end_tangent(BasisType basis) {
   throw_bad_input("unknown basis " + std::to_string(static_cast<std::uint32_t>(basis)));
 }
 
-void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const TessLimits& limits) {
+// shared_end: whether the end ring takes the next segment's start tangent.
+void fill_tube(TessPlan& p, const TubeOptions& tube, bool shared_end, const TessLimits& limits) {
   layout::TessParams& t = p.params;
   p.profile = tube_profile(tube);
   if (p.profile.size() > limits.max_level) {
@@ -81,7 +80,7 @@ void fill_tube(TessPlan& p, const TubeOptions& tube, BasisType basis, const Tess
   }
   t.tube = 1;
   t.profile_count = static_cast<std::uint32_t>(p.profile.size());
-  t.shared_end_tangent = shares_end_tangent(basis) ? 1u : 0u;
+  t.shared_end_tangent = shared_end ? 1u : 0u;
   const glm::dvec3 up = tube.up;
   if (!std::isfinite(up.x) || !std::isfinite(up.y) || !std::isfinite(up.z) ||
       glm::dot(up, up) == 0.0) {
@@ -114,7 +113,6 @@ TessPlan plan_tessellation(const Context& context, const CurveSource& source,
                            const SubdivisionOptions& options, const TubeOptions* tube,
                            const TessLimits& limits) {
   check_source(context, source, options);
-  const CurveSpec& spec = source.spec();
   TessPlan p;
   // gl_VertexIndex = 4 k + r must fit in 32 bits.
   if (source.segment_count() > (std::numeric_limits<std::uint32_t>::max() >> 2)) {
@@ -130,16 +128,23 @@ TessPlan plan_tessellation(const Context& context, const CurveSource& source,
                 std::to_string(context.limits().maxComputeWorkGroupCount[0]) +
                 "): split the curve");
   }
-  p.closed = spec.closed;
+  p.closed = source.closed();
   p.tube = tube != nullptr;
   p.max_vertices = options.max_vertices;
+  p.pieces = source.is_pieces();
+  if (p.pieces) {
+    // The compute subdivider's parameter block as it builds it, so that the bounds
+    // (subdivide_pieces_common.glsl) read the same floats in both paths.
+    p.degree = source.pieces().degree();
+    p.subdivide = plan_subdivision(context, source, options).params;
+  }
 
   layout::TessParams& t = p.params;
   // The same constants as gpu::Subdivider, so both GPU paths see the same Bezier points and
   // count alike.
   write_curve_constants(t, source_constants(source));
   t.segment_count = p.segments;
-  t.closed = spec.closed ? 1u : 0u;
+  t.closed = p.closed ? 1u : 0u;
   t.max_level = limits.max_level;
   // Isolines per patch: as many as the budget allows at the longest line (max_level steps).
   t.piece_lines = limits.max_level;
@@ -149,7 +154,9 @@ TessPlan plan_tessellation(const Context& context, const CurveSource& source,
   }
   t.piece_steps = limits.max_level;
   fill_mode(t, options, source.origin());
-  if (tube) fill_tube(p, *tube, spec.basis, limits);
+  // Pieces share the next piece's start point and tangent at every end (a ring at a kink
+  // then joins the next piece's start ring: no crack).
+  if (tube) fill_tube(p, *tube, p.pieces || shares_end_tangent(source.spec().basis), limits);
   return p;
 }
 

@@ -26,6 +26,12 @@ struct TessPlan {
   std::vector<glm::dvec4> profile;      // tubes
   std::vector<glm::vec4> knot_normals;  // tubes with the engine's frame
   std::uint64_t max_vertices = 0;
+  // Pieces (NURBS, parameterized Catmull-Rom): the tess_pieces_* pipelines of `degree`, which
+  // read the compute subdivider's own parameter block (gpu::Subdivider's plan_subdivision)
+  // besides `params`.
+  bool pieces = false;
+  int degree = 0;
+  layout::SubdivideParams subdivide{};
 };
 
 // The levels' limits a plan is made for.
@@ -34,7 +40,7 @@ struct TessLimits {
   std::uint32_t max_patch_vertices = 0;  // 0: none beyond max_level
 };
 
-// Throws Error(BadInput) for pieces (the tessellation path draws uniform cubics), Recursive,
+// Throws Error(BadInput) for Recursive (no closed-form count per patch),
 // what vks::validate refuses, a length or tolerance float32 cannot hold, a bad tube;
 // Error(LimitExceeded) for more segments than one draw list or the count pass takes.
 // Throws Error(Internal) when the count pass flagged an error in any of `batches` (a mode it

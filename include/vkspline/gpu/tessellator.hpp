@@ -202,10 +202,15 @@ class Tessellator {
   struct Prepared;
   struct Captured;
   struct Target;
+  struct Route;
   TessPlan plan(const CurveSource& source, const SubdivisionOptions& options,
                 const TubeOptions* tube) const;
-  void record_count_pass(VkCommandBuffer commands, Prepared& prepared, const TessPlan& plan);
-  Captured count_for_capture(Prepared& prepared, const TessPlan& plan, VkDeviceSize slot_bytes);
+  // The pipelines `plan` draws with (pieces': built on first use).
+  Route route(const TessPlan& plan, bool capture);
+  void record_count_pass(VkCommandBuffer commands, Prepared& prepared, const TessPlan& plan,
+                         const Route& route);
+  Captured count_for_capture(Prepared& prepared, const TessPlan& plan, const Route& route,
+                             VkDeviceSize slot_bytes);
   Captured capture(Prepared& prepared, const TessPlan& plan, VkDeviceSize record_bytes);
   void record_frame(VkCommandBuffer commands, Prepared& prepared, const TessPlan& plan,
                     const Target& target, const Timestamps& timestamps, bool copy_pixels);

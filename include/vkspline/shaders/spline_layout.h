@@ -384,6 +384,14 @@ struct PiecesPush {
 #define VKS_TESS_BINDING_FRAMES 6    // vec4[]: knot normals (VKS_TESS_FRAME_KNOT_NORMALS)
 #define VKS_TESS_BINDING_COUNT 7
 
+// Bindings of the tess_pieces_* shaders (pieces: NURBS, parameterized Catmull-Rom). Their
+// bounds are subdivide_pieces_common.glsl's, which read SubdivideParams and the pieces where
+// the compute subdivider binds them, so those two come first; TessParams moves to binding 7.
+#define VKS_TESS_PIECES_BINDING_PARAMS VKS_SUBDIVIDE_BINDING_PARAMS  // SubdivideParams
+#define VKS_TESS_PIECES_BINDING_SOURCE VKS_SUBDIVIDE_BINDING_SOURCE  // vec4 Q_kj at k (p+1) + j
+#define VKS_TESS_PIECES_BINDING_TESS 7                               // TessParams
+#define VKS_TESS_PIECES_BINDING_COUNT 8
+
 // Everything the tessellation passes read besides the points (std430, 384 bytes).
 struct TessParams {
   vec4 basis_rows[4];           // B row by row, as EvaluatePush::basis_rows

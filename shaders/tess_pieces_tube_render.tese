@@ -1,0 +1,4 @@
+#version 460
+// tess_pieces_tube_eval.glsl, built for rendering (no capture buffer).
+#extension GL_GOOGLE_include_directive : require
+#include "tess_pieces_tube_eval.glsl"
