@@ -529,8 +529,8 @@ PY
     ;;
   gpu_tessellates_nurbs_and_parameterized_catmull_rom)
     # The GPU subdivider on pieces: the CPU reference's vertex count, rows, u and positions
-    # (within the pieces' derived bound); the tessellation-shader backend refuses such
-    # curves, naming the curve and the way out.
+    # (within the pieces' derived bound). (The tessellation-shader backend on pieces:
+    # tess_backend_tessellates_pieces_as_the_compute_subdivider.)
     need_device
     for name in nurbs_circle centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
@@ -544,9 +544,28 @@ PY
         ((rows > 50)) || fail "$name $mode: only $rows vertices"
       done
     done
-    "$vkspline" tessellate "$source_dir/tracks/nurbs_circle.json" --max-length 0.1 --backend tess \
-      2>"$work/err" >/dev/null && fail "tess accepted a NURBS"
-    grep -q "backend gpu" "$work/err" || fail "tess NURBS error: $(cat "$work/err")"
+    ;;
+  tess_backend_tessellates_pieces_as_the_compute_subdivider)
+    # NURBS (degrees 3 and 7) and centripetal Catmull-Rom through the hardware tessellator:
+    # the compute subdivider's CSV byte for byte (the same bounds, u and evaluation), in
+    # both bounded modes at two settings; --recursive refused with its reason.
+    need_device
+    for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
+      track=$source_dir/tracks/$name.json
+      for mode in "--max-length 0.05" "--max-length 0.01" "--tolerance 0.001" "--tolerance 1e-4"; do
+        for backend in gpu tess; do
+          # shellcheck disable=SC2086
+          "$vkspline" tessellate "$track" $mode --backend $backend --validation \
+            --out "$work/$backend.csv" 2>"$work/err" || fail "$backend $name $mode: $(cat "$work/err")"
+        done
+        cmp -s "$work/gpu.csv" "$work/tess.csv" || fail "$name $mode: tess differs from gpu"
+        rows=$(($(wc -l <"$work/tess.csv") - 1))
+        ((rows > 50)) || fail "$name $mode: only $rows vertices"
+      done
+    done
+    "$vkspline" tessellate "$source_dir/tracks/nurbs_circle.json" --recursive 0.1 --backend tess \
+      2>"$work/err" >/dev/null && fail "tess accepted --recursive on a NURBS"
+    grep -q "closed-form count" "$work/err" || fail "tess --recursive error: $(cat "$work/err")"
     ;;
   info_lists_devices_and_the_chosen_one)
     if ! "$vkspline" info >"$work/info" 2>&1; then
