@@ -1,4 +1,7 @@
-// The tessellation-shader path: each segment of a resident uniform cubic drawn as a 4-point patch,
+// The tessellation-shader path: each segment of a resident uniform cubic drawn as a 4-point patch
+// (and each piece of a ResidentPieces, NURBS or parameterized Catmull-Rom, as a one-vertex
+// patch whose evaluation shader pulls the piece's points, with the compute subdivider's
+// bounds: docs/TESSELLATION.md, "Pieces"),
 // its level chosen per patch by the control shader (MaxLength, Flatness or ScreenFlatness:
 // the bounds of core/subdivision.hpp, in shaders/shared/bounds.glsl), evaluated by the
 // evaluation shader as [u^3 u^2 u 1].B.G; as polylines (isolines) or as tubes (a cross-
@@ -161,10 +164,12 @@ class Tessellator {
   Tessellator(const Tessellator&) = delete;
   Tessellator& operator=(const Tessellator&) = delete;
 
-  // Tessellates `source` (a uniform cubic) with `options` (MaxLength, Flatness or
-  // ScreenFlatness; Recursive has no closed form) and reads back every vertex. Throws what
-  // vks::validate throws for bad options; Error(BadInput) for Recursive, pieces, a source of
-  // another context or a length or tolerance that float32 cannot hold; Error(LimitExceeded)
+  // Tessellates `source` (a uniform cubic, or pieces: the rows of gpu::Subdivider bit for
+  // bit) with `options` (MaxLength, Flatness or ScreenFlatness; Recursive has no closed-form
+  // count per patch) and reads back every vertex. Pieces build their pipelines (one set per
+  // degree and mode) on first use. Throws what vks::validate throws for bad options;
+  // Error(BadInput) for Recursive, a source of another context or a length or tolerance that
+  // float32 cannot hold; Error(LimitExceeded)
   // past options.max_vertices, maxStorageBufferRange for one draw's records, a quarter of the
   // smallest memory heap, or the device's workgroup count; Error(Internal) if the count pass
   // flags an error; VulkanError.
