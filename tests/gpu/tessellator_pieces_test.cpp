@@ -359,6 +359,37 @@ TEST_F(TessellatorTest, tubes_along_pieces_lie_at_the_profiles_distance_from_the
   EXPECT_GT(st.vertices, 1000u);
 }
 
+TEST_F(TessellatorTest, tubes_along_pieces_follow_the_engine_supplied_knot_normals) {
+  // The NURBS circle of radius 2 (4 pieces, open: 5 knots) with knot normals tilted out of
+  // its plane, (radial + z) / sqrt 2, which are perpendicular to the tangent at the knots: the
+  // 4-sided circle profile's vertex j = 1 (angle 90 degrees: r up) sits at C + r n at every
+  // knot, to float rounding (the circle's coordinates are ~2: 1e-5 is ~100 ulp).
+  const gpu::ResidentPieces circle =
+      gpu::ResidentPieces::nurbs(context(), vks::test::nurbs_circle(Vec3(0.0), 2.0), false);
+  gpu::TubeOptions tube;
+  tube.sides = 4;
+  tube.radius = 0.25;
+  std::vector<Vec3> normals;
+  for (int k = 0; k <= 4; ++k) {
+    const double a = 0.5 * 3.14159265358979323846 * k;
+    normals.push_back(glm::normalize(Vec3(std::cos(a), std::sin(a), 1.0)));
+  }
+  tube.knot_normals = normals;
+  const gpu::TubeCapture capture = tessellator().capture_tube(circle, flatness(0.001), tube);
+  ASSERT_EQ(capture.counts.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double a = 0.5 * 3.14159265358979323846 * static_cast<double>(k);
+    const Vec3 knot = 2.0 * Vec3(std::cos(a), std::sin(a), 0.0);
+    const Vec3 x = vec_of(capture.at(k, 0, 1).position);
+    EXPECT_LT(glm::length(x - (knot + tube.radius * normals[k])), 1e-5)
+        << "knot " << k << ": " << describe(x);
+  }
+  const Vec3 end = vec_of(capture.at(3, capture.counts[3], 1).position);
+  EXPECT_LT(glm::length(end - (Vec3(2.0, 0.0, 0.0) + tube.radius * normals[4])), 1e-5);
+  tube.knot_normals.pop_back();  // 4 normals for 4 open pieces: one short
+  EXPECT_ERROR(tessellator().capture_tube(circle, flatness(0.001), tube), vks::ErrorCode::BadInput);
+}
+
 TEST_F(TessellatorTest, renders_pieces_where_the_camera_says) {
   // The NURBS circle of radius 2 about the origin, seen from above (as the uniform render
   // test): lit where it projects, background at the centre and the corner.
