@@ -13,6 +13,12 @@
 #ifndef VKSPLINE_TESS_PIECES_PLAN_GLSL
 #define VKSPLINE_TESS_PIECES_PLAN_GLSL
 
+// Written for VKS_SUBDIVIDE_MODE_COUNT 4: a new mode needs its plan in tess_piece_plan, its u
+// in tess_piece_u, and tess_piece_known_mode (docs/CONTRIBUTING.md, "Add an adaptive mode").
+#if VKS_SUBDIVIDE_MODE_COUNT != 4
+#error "the subdivision modes changed: give the new mode its plan and u in tess_pieces_plan.glsl"
+#endif
+
 // What a patch needs to place its vertices: the count and, per mode, the emit pass's plan.
 struct TessPiecePlan {
   uint lines;        // n: count_of(...) as the count pass computes it (VKS_SCAN_SATURATED: none)
