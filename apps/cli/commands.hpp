@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "track_selection.hpp"
 
@@ -35,6 +36,16 @@ struct TessellateOptions {
   std::optional<double> max_length;  // guaranteed: every line at most L
   std::optional<double> tolerance;   // guaranteed: the curve within T of every line
   std::optional<double> recursive;   // the classic midpoint recursion with length L
+  // Guaranteed on the screen: the curve within PX pixels of every line, seen from a camera
+  // (ScreenFlatness). The camera frames the track unless --eye / --target say otherwise.
+  std::optional<double> screen_tolerance;
+  std::vector<double> eye;                       // x,y,z; empty: framed from the hull box
+  std::vector<double> target;                    // x,y,z; empty: the hull box's centre
+  std::vector<double> up{0.0, 0.0, 1.0};         // x,y,z
+  double fov = 60.0;                             // vertical field of view, degrees
+  std::vector<double> viewport{1920.0, 1080.0};  // W,H pixels
+  std::optional<double> near_distance;  // min clip w; default 1 % of the eye-target distance
+  double fallback_tolerance = 0.01;     // curve units, for segments not in front
   std::uint32_t max_depth = 20;
   std::string backend = "cpu";
   std::string out;

@@ -103,8 +103,43 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
   auto* recursive = command->add_option(
       "--recursive", tessellate.recursive,
       "The classic recursion: split at the midpoint of u while the ends are more than L apart");
-  max_length->excludes(tolerance)->excludes(recursive);
-  tolerance->excludes(recursive);
+  auto* screen = command->add_option(
+      "--screen-tolerance", tessellate.screen_tolerance,
+      "Guaranteed on the screen: the curve within PX pixels of every line, seen from the camera "
+      "of --eye/--target/--up/--fov/--viewport (default: one that frames the track)");
+  max_length->excludes(tolerance)->excludes(recursive)->excludes(screen);
+  tolerance->excludes(recursive)->excludes(screen);
+  recursive->excludes(screen);
+  command->add_option("--eye", tessellate.eye, "--screen-tolerance: the camera's position X,Y,Z")
+      ->delimiter(',')
+      ->expected(3);
+  command
+      ->add_option("--target", tessellate.target,
+                   "--screen-tolerance: the point looked at X,Y,Z (default: the centre of the "
+                   "track's control-point box)")
+      ->delimiter(',')
+      ->expected(3);
+  command->add_option("--up", tessellate.up, "--screen-tolerance: the up direction X,Y,Z")
+      ->delimiter(',')
+      ->expected(3)
+      ->capture_default_str();
+  command
+      ->add_option("--fov", tessellate.fov, "--screen-tolerance: vertical field of view, degrees")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 179.0));
+  command->add_option("--viewport", tessellate.viewport, "--screen-tolerance: W,H in pixels")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  command->add_option("--near", tessellate.near_distance,
+                      "--screen-tolerance: segments whose control points come nearer the eye than "
+                      "this (along the view) use --fallback-tolerance (default: 1 % of the "
+                      "eye-target distance)");
+  command
+      ->add_option("--fallback-tolerance", tessellate.fallback_tolerance,
+                   "--screen-tolerance: object-space tolerance (curve units) for the segments "
+                   "not in front of the camera")
+      ->capture_default_str();
   command->add_option("--max-depth", tessellate.max_depth, "Recursion depth limit (--recursive)")
       ->capture_default_str()
       ->check(vks::tools::whole_range(0, 40));

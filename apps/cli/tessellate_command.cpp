@@ -1,5 +1,10 @@
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/ext/matrix_transform.hpp>
+#include <glm/geometric.hpp>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -7,6 +12,7 @@
 
 #include "commands.hpp"
 #include "sample_writer.hpp"
+#include "vkspline/core/curve_bounds.hpp"
 #include "vkspline/core/error.hpp"
 #include "vkspline/core/rational_subdivision.hpp"
 #include "vkspline/core/reference.hpp"
@@ -24,10 +30,11 @@ namespace {
 using Output = LazyOutput<VertexWriter>;
 
 SubdivisionOptions subdivision_options(const TessellateOptions& options) {
-  const int modes =
-      (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) + (options.recursive ? 1 : 0);
+  const int modes = (options.max_length ? 1 : 0) + (options.tolerance ? 1 : 0) +
+                    (options.recursive ? 1 : 0) + (options.screen_tolerance ? 1 : 0);
   if (modes != 1) {
-    throw_bad_input("give exactly one of --max-length L, --tolerance T, --recursive L");
+    throw_bad_input(
+        "give exactly one of --max-length L, --tolerance T, --screen-tolerance PX, --recursive L");
   }
   SubdivisionOptions out;
   if (options.max_length) {
@@ -36,6 +43,14 @@ SubdivisionOptions subdivision_options(const TessellateOptions& options) {
   } else if (options.tolerance) {
     out.mode = SubdivisionMode::Flatness;
     out.tolerance = *options.tolerance;
+  } else if (options.screen_tolerance) {
+    out.mode = SubdivisionMode::ScreenFlatness;
+    out.tolerance = *options.screen_tolerance;
+    out.screen.viewport_width = options.viewport.at(0);
+    out.screen.viewport_height = options.viewport.at(1);
+    out.screen.fallback_tolerance = options.fallback_tolerance;
+    if (options.near_distance) out.screen.min_w = *options.near_distance;
+    // The camera itself needs the track (screen_space); its checks come with it.
   } else {
     out.mode = SubdivisionMode::Recursive;
     out.length = *options.recursive;
@@ -45,10 +60,61 @@ SubdivisionOptions subdivision_options(const TessellateOptions& options) {
   return out;
 }
 
+Vec3 vector_of(const std::vector<double>& xyz) {
+  return Vec3(xyz.at(0), xyz.at(1), xyz.at(2));
+}
+
+// --screen-tolerance: the camera of the options, or one that frames every curve's control-point
+// box (looking at its centre from the side and above, the whole box within the view).
+void set_camera(const TessellateOptions& options, const std::vector<ReferenceCurve>& curves,
+                SubdivisionOptions& subdivision) {
+  AxisBox box = AxisBox::empty();
+  for (const ReferenceCurve& curve : curves) {
+    box.unite(curve_bounds(curve.pieces()).hull);
+  }
+  const Vec3 center = box.is_empty() ? Vec3(0.0) : 0.5 * (box.lo + box.hi);
+  const Vec3 target = options.target.empty() ? center : vector_of(options.target);
+  const Vec3 up = vector_of(options.up);
+  Vec3 eye;
+  if (!options.eye.empty()) {
+    eye = vector_of(options.eye);
+  } else {
+    const double radius = box.is_empty() ? 1.0 : std::max(0.5 * glm::length(box.hi - box.lo), 1e-6);
+    // A direction off the up axis: from the side and 30 degrees above.
+    Vec3 side = glm::cross(up, Vec3(1.0, 0.0, 0.0));
+    if (glm::length(side) < 1e-3) side = glm::cross(up, Vec3(0.0, 1.0, 0.0));
+    const Vec3 direction = glm::normalize(-glm::normalize(side) * std::cos(glm::radians(30.0)) +
+                                          glm::normalize(up) * std::sin(glm::radians(30.0)));
+    eye = target + direction * (radius / std::sin(0.5 * glm::radians(options.fov)));
+  }
+  const double distance = glm::length(target - eye);
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    throw_bad_input("--eye and --target must be two different finite points");
+  }
+  if (!(glm::length(glm::cross(target - eye, up)) > 1e-12 * distance * glm::length(up))) {
+    throw_bad_input("--up must not be parallel to the view direction (--target minus --eye)");
+  }
+  const double near = options.near_distance ? *options.near_distance : 0.01 * distance;
+  if (!(near > 0.0) || !std::isfinite(near)) throw_bad_input("--near must be a positive number");
+  const double far = distance + 4.0 * glm::length(box.hi - box.lo) + near;
+  subdivision.screen.min_w = near;
+  subdivision.screen.view_projection =
+      glm::perspective(glm::radians(options.fov),
+                       subdivision.screen.viewport_width / subdivision.screen.viewport_height, near,
+                       far) *
+      glm::lookAt(eye, target, up);
+  validate(subdivision);
+  std::fprintf(stderr,
+               "camera: eye %g,%g,%g target %g,%g,%g up %g,%g,%g fov %g viewport %gx%g near %g\n",
+               eye.x, eye.y, eye.z, target.x, target.y, target.z, up.x, up.y, up.z, options.fov,
+               subdivision.screen.viewport_width, subdivision.screen.viewport_height, near);
+}
+
 // What the run reports on stderr once the rows are out.
 struct Totals {
   std::size_t at_depth_limit = 0;
-  std::size_t clamped = 0;  // tess: segments that needed more than 2^24 lines
+  std::size_t behind_camera = 0;  // ScreenFlatness: segments subdivided by the fallback
+  std::size_t clamped = 0;        // tess: segments that needed more than 2^24 lines
 };
 
 Totals tessellate_cpu(const std::vector<ReferenceCurve>& curves,
@@ -61,6 +127,7 @@ Totals tessellate_cpu(const std::vector<ReferenceCurve>& curves,
             ? subdivide(ReferenceEvaluator(*curve.spline), curve.closed, subdivision)
             : subdivide_pieces(curve.pieces(), curve.closed, subdivision);
     totals.at_depth_limit += result.segments_at_depth_limit;
+    totals.behind_camera += result.segments_behind_camera;
     for (const SubdivisionVertex& v : result.vertices) out.get().row(c, v.segment, v.u, v.position);
   }
   return totals;
@@ -103,6 +170,7 @@ Totals tessellate_gpu(const std::vector<ReferenceCurve>& curves, const Tessellat
             }
           });
       totals.at_depth_limit += summary.segments_at_depth_limit;
+      totals.behind_camera += summary.segments_behind_camera;
     }
   }
   check_validation(*context);
@@ -147,7 +215,7 @@ Totals tessellate_tess(const std::vector<ReferenceCurve>& curves, const Tessella
 }  // namespace
 
 int run_tessellate(const TessellateOptions& options) {
-  const SubdivisionOptions subdivision = subdivision_options(options);
+  SubdivisionOptions subdivision = subdivision_options(options);
   const bool gpu = options.backend == "gpu";
   const bool tess = options.backend == "tess";
   if (!gpu && !tess && options.backend != "cpu") {
@@ -157,6 +225,8 @@ int run_tessellate(const TessellateOptions& options) {
   if (gpu || tess) throw_bad_input("this vkspline was built without the GPU backend");
 #endif
   const LoadedReferenceTrack loaded = load_reference_curves(options.curve);
+  if (subdivision.mode == SubdivisionMode::ScreenFlatness)
+    set_camera(options, loaded.curves, subdivision);
   Output out(options.out);
   Totals totals;
   try {
@@ -179,6 +249,13 @@ int run_tessellate(const TessellateOptions& options) {
   if (totals.clamped > 0) {
     std::fprintf(stderr, "warning: %zu segment(s) needed more than 2^24 lines and were clamped\n",
                  totals.clamped);
+  }
+  if (totals.behind_camera > 0) {
+    std::fprintf(stderr,
+                 "note: %zu segment(s) came nearer the eye than --near %g and were subdivided in "
+                 "curve units with --fallback-tolerance %g\n",
+                 totals.behind_camera, subdivision.screen.min_w,
+                 subdivision.screen.fallback_tolerance);
   }
   if (totals.at_depth_limit > 0) {
     std::fprintf(stderr,

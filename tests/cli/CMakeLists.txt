@@ -60,6 +60,7 @@ endforeach()
 # The GPU subdivider through `vkspline tessellate --backend gpu` (exit 77: no device, skipped;
 # under CI=true a missing device fails).
 foreach(name gpu_matches_cpu_on_good_ride gpu_writes_float32_digits gpu_closed_and_natural_curves
+             gpu_screen_tolerance_matches_cpu
              gpu_bad_options_fail_clearly_and_leave_no_file)
   add_test(NAME cli_tessellate_${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tessellate_gpu_test.sh ${name}

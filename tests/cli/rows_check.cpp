@@ -5,9 +5,10 @@
 //     Every GPU sample row has the CPU row's curve, segment and u, and its six values lie
 //     within that sample's derived float32 bound (docs/GPU_ERROR_BOUND.md) of the CPU's.
 //   cli_rows_check vertices CPU.csv GPU.csv TRACK MODE VALUE [--basis B] [--closed | --open]
-//     MODE --recursive, --tolerance or --max-length. Every GPU vertex has the CPU row's curve
-//     and segment, its position lies within the evaluator's bound of the curve at the GPU's
-//     own u, and its u is the CPU's: exactly for --recursive (dyadic), within 5u of i/n for
+//     MODE --recursive, --tolerance, --screen-tolerance or --max-length. Every GPU vertex has the
+//     CPU row's curve and segment, its position lies within the evaluator's bound of the curve at
+//     the GPU's own u, and its u is the CPU's: exactly for --recursive (dyadic), within 5u of i/n
+//     for
 //     --tolerance on a uniform cubic (float(i) / float(n): 2.5 ulp), and otherwise strictly
 //     between the CPU's neighbouring vertices of the segment (the ambiguity-free parameters
 //     of docs/SUBDIVISION.md are checked to their bound in gpu_tests).
@@ -186,10 +187,15 @@ Arguments parse(int argc, char** argv, int first) {
       a.curve.open = true;
     } else if (arg == "-n" && has_value) {
       a.per_segment = std::strtod(argv[++i], nullptr);
-    } else if ((arg == "--recursive" || arg == "--tolerance" || arg == "--max-length") &&
+    } else if ((arg == "--recursive" || arg == "--tolerance" || arg == "--max-length" ||
+                arg == "--screen-tolerance") &&
                has_value) {
       a.mode = arg;
       ++i;  // the value decides nothing here
+    } else if ((arg == "--eye" || arg == "--target" || arg == "--up" || arg == "--fov" ||
+                arg == "--viewport" || arg == "--near" || arg == "--fallback-tolerance") &&
+               has_value) {
+      ++i;  // the camera decides nothing here either
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }

@@ -91,6 +91,30 @@ case $test_name in
         fail "$basis closed: last row $(tail -n 1 "$work/gpu.csv")"
     done
     ;;
+  gpu_screen_tolerance_matches_cpu)
+    need_device
+    track=$usc/splines/goodRide.sp
+    [[ -f $track ]] || { echo "goodRide.sp not found: skipped"; exit 77; }
+    # The framing camera (the default), one given camera, and one whose near distance puts
+    # part of the track behind it (those segments take the object-space fallback).
+    for camera in "" "--eye 0,-30,20 --target 15,15,8 --fov 50 --viewport 800,600" \
+                  "--eye 15,10,8 --target 15,30,8 --near 2"; do
+      # shellcheck disable=SC2086
+      both "$track" --basis catmull-rom --screen-tolerance 0.5 $camera
+      ((rows_cpu == rows_gpu)) || fail "$camera: $rows_cpu CPU rows, $rows_gpu GPU rows"
+      ((rows_gpu > 100)) || fail "$camera: only $rows_gpu rows"
+      same_rows 1e-5 1e-5
+    done
+    # The camera is printed, and the fallback is reported where it was taken.
+    "$vkspline" tessellate "$track" --screen-tolerance 0.5 --eye 15,10,8 --target 15,30,8 \
+      --near 2 --out "$work/s.csv" 2>"$work/err" || fail "screen: $(cat "$work/err")"
+    grep -q '^camera: eye 15,10,8 target 15,30,8' "$work/err" || fail "camera line: $(cat "$work/err")"
+    grep -q 'fallback-tolerance' "$work/err" || fail "no fallback note: $(cat "$work/err")"
+    # A tighter pixel tolerance never gives fewer vertices.
+    "$vkspline" tessellate "$track" --screen-tolerance 0.05 --out "$work/fine.csv" 2>/dev/null
+    "$vkspline" tessellate "$track" --screen-tolerance 0.5 --out "$work/coarse.csv" 2>/dev/null
+    (($(wc -l <"$work/fine.csv") > $(wc -l <"$work/coarse.csv"))) || fail "0.05 px not finer than 0.5 px"
+    ;;
   gpu_bad_options_fail_clearly_and_leave_no_file)
     need_device
     printf '5 0\n0 0 0\n1 2 0\n2 1 3\n3 1 1\n4 0 1\n' >"$work/t.sp"
@@ -108,6 +132,11 @@ case $test_name in
     expect_error 'at most 24' --recursive 0.1 --max-depth 30
     expect_error 'more than' --max-length 1e-9
     expect_error 'float32' --max-length 1e-60
+    expect_error 'excludes' --tolerance 0.1 --screen-tolerance 1
+    expect_error 'different' --screen-tolerance 1 --eye 1,1,1 --target 1,1,1
+    expect_error 'parallel' --screen-tolerance 1 --eye 0,0,5 --target 0,0,0
+    expect_error 'viewport' --screen-tolerance 1 --viewport 0,100
+    expect_error 'positive finite' --screen-tolerance -1
     "$vkspline" tessellate "$work/t.sp" --tolerance 0.1 --backend quantum 2>"$work/err"
     (($? == 2)) || fail "unknown backend accepted"
     grep -q 'cpu, gpu or tess' "$work/err" || fail "unknown backend: $(cat "$work/err")"
