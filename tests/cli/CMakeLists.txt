@@ -30,6 +30,15 @@ foreach(name
   set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
+# scripts/subdivision_table.py (the table of docs/SUBDIVISION.md) on two small tracks with the
+# CPU backend: it runs, and no output breaks its guarantee (exit 1 names the track and mode).
+add_test(NAME cli_subdivision_table_script_finds_no_broken_guarantee
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/subdivision_table.py
+                 --vkspline $<TARGET_FILE:vkspline> --backends cpu --samples 64
+                 --tracks ${PROJECT_SOURCE_DIR}/tracks/bezier_s.json
+                          ${PROJECT_SOURCE_DIR}/tracks/nurbs_circle.json
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/subdivision_table.md)
+
 # The GPU backend through the CLI: only where it is built (the sanitizer build leaves it out).
 if(NOT TARGET vkspline_gpu)
   return()
