@@ -547,12 +547,16 @@ PY
     ;;
   tess_backend_tessellates_pieces_as_the_compute_subdivider)
     # NURBS (degrees 3 and 7) and centripetal Catmull-Rom through the hardware tessellator:
-    # the compute subdivider's CSV byte for byte (the same bounds, u and evaluation), in
-    # both bounded modes at two settings; --recursive refused with its reason.
+    # the compute subdivider's CSV byte for byte (the same bounds, u and evaluation), by
+    # max length and tolerance (past 64 lines a piece: several isolines a patch) and by
+    # screen tolerance from the default camera and from an eye among the points (pieces
+    # behind it take the fallback); --recursive refused with its reason.
     need_device
     for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
       track=$source_dir/tracks/$name.json
-      for mode in "--max-length 0.05" "--max-length 0.01" "--tolerance 0.001" "--tolerance 1e-4"; do
+      for mode in "--max-length 0.01" "--tolerance 1e-4" \
+        "--screen-tolerance 0.1" \
+        "--screen-tolerance 0.05 --eye 0.2,0.1,0.3 --target 0.2,5,0 --fallback-tolerance 0.0005"; do
         for backend in gpu tess; do
           # shellcheck disable=SC2086
           "$vkspline" tessellate "$track" $mode --backend $backend --validation \
