@@ -1,8 +1,8 @@
 // What every tess_pieces_* shader shares (the tessellation path for pieces: NURBS of degree
 // 1..7 and parameterized Catmull-Rom, gpu::ResidentPieces): the compute subdivider's
 // parameter block and pieces (bindings 0 and 1, as subdivide_pieces_*.comp see them), the
-// tessellator's TessParams at binding 7, the counts, pieces (instances) and end points of a
-// patch, and the plan a control shader hands its evaluation shader.
+// tessellator's TessParams at binding 7, and the counts, instances and neighbours of a patch
+// (the plan a control shader hands its evaluation shader is tess_pieces_plan.glsl's).
 //
 // Included after the #version line and, for the tessellation stages, after
 // `#define VKS_SUBDIVIDE_NOT_COMPUTE`. The degree (VKS_SPEC_DEGREE) and the mode
@@ -44,32 +44,6 @@ uint pieces_instances(uint n) {
 uint pieces_next(uint k) {
   if (k + 1u < tess.segment_count) return k + 1u;
   return tess.closed != 0u ? 0u : 0xFFFFFFFFu;
-}
-
-// The plan as the patch carries it (control -> evaluation shader): 8 table floats (as bits),
-// the split flag, the total, 8 sub-piece counts.
-#define VKS_TESS_PIECE_PLAN_WORDS (2 * VKS_SPEED_BOUND_PIECES + 2)
-
-void pack_plan(TessPiecePlan t, out uint words[VKS_TESS_PIECE_PLAN_WORDS]) {
-  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
-    words[m] = floatBitsToUint(t.table.piece[m]);
-    words[VKS_SPEED_BOUND_PIECES + 2u + m] = t.plan.sub[m];
-  }
-  words[VKS_SPEED_BOUND_PIECES] = t.plan.split ? 1u : 0u;
-  words[VKS_SPEED_BOUND_PIECES + 1u] = t.plan.total;
-}
-
-TessPiecePlan unpack_plan(uint words[VKS_TESS_PIECE_PLAN_WORDS], uint lines) {
-  TessPiecePlan t;
-  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
-    t.table.piece[m] = uintBitsToFloat(words[m]);
-    t.plan.sub[m] = words[VKS_SPEED_BOUND_PIECES + 2u + m];
-  }
-  t.plan.split = words[VKS_SPEED_BOUND_PIECES] != 0u;
-  t.plan.total = words[VKS_SPEED_BOUND_PIECES + 1u];
-  t.lines = lines;
-  t.in_front = true;
-  return t;
 }
 
 #endif

@@ -71,4 +71,31 @@ float tess_piece_u(TessPiecePlan t, uint i, uint n) {
   return unknown_mode_u();
 }
 
+// The plan as the patch carries it (control -> evaluation shader): 8 table floats (as bits),
+// the split flag, the total, 8 sub-piece counts. With tess_piece_plan, the only code that
+// knows the fields of BreakTable and BreakPlan: a change of theirs is adapted here.
+#define VKS_TESS_PIECE_PLAN_WORDS (2 * VKS_SPEED_BOUND_PIECES + 2)
+
+void pack_plan(TessPiecePlan t, out uint words[VKS_TESS_PIECE_PLAN_WORDS]) {
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
+    words[m] = floatBitsToUint(t.table.piece[m]);
+    words[VKS_SPEED_BOUND_PIECES + 2u + m] = t.plan.sub[m];
+  }
+  words[VKS_SPEED_BOUND_PIECES] = t.plan.split ? 1u : 0u;
+  words[VKS_SPEED_BOUND_PIECES + 1u] = t.plan.total;
+}
+
+TessPiecePlan unpack_plan(uint words[VKS_TESS_PIECE_PLAN_WORDS], uint lines) {
+  TessPiecePlan t;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
+    t.table.piece[m] = uintBitsToFloat(words[m]);
+    t.plan.sub[m] = words[VKS_SPEED_BOUND_PIECES + 2u + m];
+  }
+  t.plan.split = words[VKS_SPEED_BOUND_PIECES] != 0u;
+  t.plan.total = words[VKS_SPEED_BOUND_PIECES + 1u];
+  t.lines = lines;
+  t.in_front = true;
+  return t;
+}
+
 #endif
