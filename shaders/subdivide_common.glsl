@@ -224,18 +224,25 @@ float table_break(BreakTable t, uint n, uint i) {
     below[m + 1u] = sum;
   }
   precise float target = (below[VKS_SPEED_BOUND_PIECES] * float(i)) / float(n);
-  // The first m with target <= below_(m+1), else the last piece (as max_length_break): found
-  // from the top down with selects.
-  const uint last = VKS_SPEED_BOUND_PIECES - 1u;
-  float m = float(last);
-  float base = below[last];
-  float piece = t.piece[last];
-  for (int k = int(last) - 1; k >= 0; --k) {
-    const bool hit = target <= below[k + 1];
-    m = hit ? float(k) : m;
-    base = hit ? below[k] : base;
-    piece = hit ? t.piece[k] : piece;
-  }
+  // The first m with target <= below_(m+1), else the last piece (as max_length_break). below
+  // does not decrease (the pieces are >= 0), so that m is the number of k in 1..7 with
+  // below_k < target: three halvings of the table with selects (the same m, base and piece as
+  // a linear scan, in 3 compares and 14 selects instead of 7 and 21).
+#if VKS_SPEED_BOUND_PIECES != 8
+#error "table_break's search is written for 8 pieces"
+#endif
+  const bool upper = below[4] < target;
+  vec4 b4 = upper ? vec4(below[4], below[5], below[6], below[7])
+                  : vec4(below[0], below[1], below[2], below[3]);
+  vec4 p4 = upper ? vec4(t.piece[4], t.piece[5], t.piece[6], t.piece[7])
+                  : vec4(t.piece[0], t.piece[1], t.piece[2], t.piece[3]);
+  const bool upper2 = b4.z < target;
+  const vec2 b2 = upper2 ? b4.zw : b4.xy;
+  const vec2 p2 = upper2 ? p4.zw : p4.xy;
+  const bool upper1 = b2.y < target;
+  const float base = upper1 ? b2.y : b2.x;
+  const float piece = upper1 ? p2.y : p2.x;
+  const float m = float((upper ? 4u : 0u) + (upper2 ? 2u : 0u) + (upper1 ? 1u : 0u));
   precise float within = piece > 0.0 ? clamp((target - base) / piece, 0.0, 1.0) : 0.0;
   precise float u = (m + within) * kBoundPieceWidth;
   return i == 0u ? 0.0 : u;
