@@ -117,6 +117,41 @@ std::uint32_t flatness_count(const Segment& b, double tolerance) {
   return count_from(std::sqrt(0.75 * m / tolerance));
 }
 
+std::array<double, kSpeedBoundPieces> flatness_densities(const Segment& b, double tolerance) {
+  // p''(u) = 6 ((1 - u) A + u B): g = |p''| / 6 at the piece ends j / K; g is convex, so its
+  // sup on a piece is the larger end value.
+  const Vec3 a = b[2] - 2.0 * b[1] + b[0];
+  const Vec3 c = b[3] - 2.0 * b[2] + b[1];
+  std::array<double, kSpeedBoundPieces + 1> g{};
+  for (int j = 0; j <= kSpeedBoundPieces; ++j) {
+    const double u = static_cast<double>(j) / kSpeedBoundPieces;
+    g[static_cast<std::size_t>(j)] = glm::length((1.0 - u) * a + u * c);
+  }
+  std::array<double, kSpeedBoundPieces> rho{};
+  for (std::size_t m = 0; m < kSpeedBoundPieces; ++m) {
+    rho[m] = std::sqrt(0.75 * std::max(g[m], g[m + 1]) / tolerance);
+  }
+  return rho;
+}
+
+FlatnessTable flatness_table(const Segment& b, double tolerance) {
+  FlatnessTable out;
+  out.density = flatness_densities(b, tolerance);
+  double total = 0.0;
+  for (double r : out.density) total += r / kSpeedBoundPieces;
+  const std::uint32_t density_lines = count_from(total / kFlatnessStep);
+  const std::uint32_t wang_lines = flatness_count(b, tolerance);
+  if (density_lines < wang_lines) {
+    out.lines = density_lines;
+  } else {  // Wang's uniform steps: one constant density, the largest
+    const double m =
+        std::max(glm::length(b[2] - 2.0 * b[1] + b[0]), glm::length(b[3] - 2.0 * b[2] + b[1]));
+    out.density.fill(std::sqrt(0.75 * m / tolerance));
+    out.lines = wang_lines;
+  }
+  return out;
+}
+
 ScreenBound screen_bound(const Segment& b, const ScreenSpace& screen) {
   const glm::dvec2 half(0.5 * screen.viewport_width, 0.5 * screen.viewport_height);
   std::array<glm::dvec2, 4> p{};  // A (X_i, Y_i)
@@ -266,7 +301,7 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
         out.lines = max_length_count(curve.bezier(k), options.length);
         break;
       case SubdivisionMode::Flatness:
-        out.lines = flatness_count(curve.bezier(k), options.tolerance);
+        out.lines = flatness_table(curve.bezier(k), options.tolerance).lines;
         break;
       case SubdivisionMode::ScreenFlatness: {
         const ScreenBound bound = screen_bound(curve.bezier(k), options.screen);
@@ -284,18 +319,23 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
     return out;
   };
   source.breaks = [&](std::size_t k, std::uint32_t n, std::vector<double>& u) {
-    bool uniform = true;     // u_i = i / n; else MaxLength's arc-length breaks
+    // u_i = i / n, or S^-1(i S(1) / n) of a piecewise-constant table: MaxLength's speed
+    // bounds, Flatness's densities.
+    bool uniform = true;
+    std::array<double, kSpeedBoundPieces> bounds{};
     switch (options.mode) {  // no default: a new mode says where its break points go
       case SubdivisionMode::MaxLength:
         uniform = false;
+        bounds = speed_bounds(curve.bezier(k));
         break;
       case SubdivisionMode::Flatness:
+        uniform = false;
+        bounds = flatness_table(curve.bezier(k), options.tolerance).density;
+        break;
       case SubdivisionMode::ScreenFlatness:
       case SubdivisionMode::Recursive:  // not called: its breaks come from the recursion
         break;
     }
-    const auto bounds =
-        uniform ? std::array<double, kSpeedBoundPieces>{} : speed_bounds(curve.bezier(k));
     for (std::uint32_t i = 0; i < n; ++i) {
       u.push_back(uniform ? static_cast<double>(i) / static_cast<double>(n)
                           : max_length_break(bounds, n, i));

@@ -25,7 +25,8 @@ enum class SubdivisionMode {
   Recursive,
   // Every chord at most `length`, guaranteed, with about arc length / length lines.
   MaxLength,
-  // Every chord within `tolerance` of the curve, guaranteed (Wang's formula).
+  // Every chord within `tolerance` of the curve, guaranteed (a subdivision density bounded
+  // per piece, never more lines than Wang's formula: flatness_table).
   Flatness,
   // Every chord within `tolerance` pixels of the curve on the screen of `screen`, guaranteed
   // where the segment lies in front of the camera (see screen_bound); other segments fall
@@ -160,9 +161,32 @@ double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std
 // S(u) itself, the piecewise-linear integral of the bounds (S(0) = 0, S(1) = sum s_m / K).
 double speed_bound_integral(const std::array<double, kSpeedBoundPieces>& bounds, double u);
 
-// Flatness (Wang 1984): n = max(1, ceil(sqrt(3/4 max_i |b_i+2 - 2 b_i+1 + b_i| / T))) uniform
-// steps keep the curve within T of every chord.
+// Wang's formula (1984): n = max(1, ceil(sqrt(3/4 max_i |b_i+2 - 2 b_i+1 + b_i| / T)))
+// uniform steps keep the curve within T of every chord. ScreenFlatness's fallback behind the
+// camera and the pieces' reference use it; Flatness uses flatness_table (never more lines).
 std::uint32_t flatness_count(const Segment& bezier, double tolerance);
+
+// Flatness by a subdivision density (docs/SUBDIVISION.md section 1). With
+// g(u) = |p''(u)| / 6 = |(1 - u) A + u B| (A, B the second differences: p'' is affine) and
+// rho_m = sqrt(3/4 sup g / T) on piece [m/K, (m+1)/K] (g is convex: the sup is the larger
+// end value), S the piecewise-linear integral of rho and D = S(1):
+// n = max(1, ceil(D / kFlatnessStep)) lines with u_i = S^-1(i D / n) (max_length_break on
+// `density`) keep the curve within T of every chord, since a chord [a, b] deviates at most
+// kFlatnessGreen / 8 (integral of sqrt |p''|)^2 <= kFlatnessGreen kFlatnessStep^2 T from the
+// curve. Where Wang's n is not larger, the table is Wang's: n = flatness_count and one
+// constant density (uniform breaks).
+// c_max = sup over g = |alpha + beta t| of 8 max_x (integral of Green's function * g) /
+// (integral of sqrt g)^2 on the chord: reached by the scalar V shape |t - 0.0884156...|.
+inline constexpr double kFlatnessGreen = 1.19790226388809440;
+// kappa, below 1 / sqrt(kFlatnessGreen) = 0.913670 (a 3 % margin in T: c kappa^2 = 0.970).
+inline constexpr double kFlatnessStep = 0.9;
+// rho_m, m = 0..K-1: the density table alone (whatever Wang's count).
+std::array<double, kSpeedBoundPieces> flatness_densities(const Segment& bezier, double tolerance);
+struct FlatnessTable {
+  std::array<double, kSpeedBoundPieces> density{};  // rho_m, per unit u
+  std::uint32_t lines = 0;                          // n
+};
+FlatnessTable flatness_table(const Segment& bezier, double tolerance);
 
 // ScreenFlatness. The projected segment is q(u) = A (X, Y)(u) / W(u) + offset, where
 // (X, Y, W) is the clip-space cubic with Bezier points (X_i, Y_i, W_i) = VP (b_i, 1) and
