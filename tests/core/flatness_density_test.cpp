@@ -101,6 +101,38 @@ TEST(FlatnessDensity, the_lemma_constant_is_the_worst_ratio_of_affine_second_der
   EXPECT_LT(vks::kFlatnessStep * vks::kFlatnessStep * worst_v, 1.0);
 }
 
+TEST(FlatnessDensity, the_worst_v_shape_on_one_line_stays_within_tolerance) {
+  // p(u) = (u, k (u - s)^3, 0): |p''| = 6 k |u - s|, the lemma's worst V shape when
+  // s = 0.0884, on one line: T is chosen so that D / kappa = 0.999 (one line, as little slack
+  // as the count allows). The deviation is then c (integral sqrt(|p''| / 8T))^2 T, below
+  // c kappa^2 T = 0.97 T by the table's piecewise sup (measured 0.80 T: the sup of a V shape
+  // on each piece is well above its mean there, so even kappa = 1 would stay below T here).
+  const double s = 0.0884156430558, k = 1e-3;
+  const double y0 = -k * s * s * s, d0 = 3.0 * k * s * s, dd0 = -6.0 * k * s;
+  const std::vector<Vec3> points = {{0.0, y0, 0.0},
+                                    {1.0 / 3.0, y0 + d0 / 3.0, 0.0},
+                                    {2.0 / 3.0, y0 + 2.0 * d0 / 3.0 + dd0 / 6.0, 0.0},
+                                    {1.0, k * (1.0 - s) * (1.0 - s) * (1.0 - s), 0.0}};
+  const Spline spline(points, {vks::BasisType::Bezier, 0.5, false});
+  const ReferenceEvaluator ref(spline);
+  double d1 = 0.0;  // D at T = 1
+  for (double r : vks::flatness_densities(ref.bezier(0), 1.0)) d1 += r / vks::kSpeedBoundPieces;
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::Flatness;
+  options.tolerance = std::pow(d1 / (0.999 * vks::kFlatnessStep), 2.0);
+  const auto result = vks::subdivide(ref, false, options);
+  ASSERT_EQ(result.counts[0], 1u);
+  double worst = 0.0;
+  const Vec3 a = ref.at(0, 0.0).position, b = ref.at(0, 1.0).position;
+  for (int j = 1; j < 20000; ++j) {
+    worst = std::max(worst, distance_to_chord(ref.at(0, j / 20000.0).position, a, b));
+  }
+  std::cout << "[ density  ] worst V shape on one line: deviation " << worst / options.tolerance
+            << " T\n";
+  EXPECT_LE(worst, options.tolerance);
+  EXPECT_GT(worst, 0.75 * options.tolerance) << "the case should be near the bound";
+}
+
 // The curves to measure: every uniform-cubic curve of tracks/*.json and of the course tracks.
 struct TrackCurve {
   std::string name;
