@@ -8,14 +8,16 @@
 //                             (>= 1), of entry S (an open curve's final vertex) 1, and
 //                             VKS_SCAN_SATURATED where no count fits (sums saturate)
 //         blocks[(S + final) / kRun]  each block's total, for the scan
-//         tables[2 S]          MaxLength: segment k's speed-bound pieces s_m / K (BreakTable)
+//         tables[2 S]          MaxLength: segment k's speed-bound pieces s_m / K (BreakTable);
+//                              Flatness: its density pieces rho_m / K
 //         header.segments_behind_camera (ScreenFlatness, atomic)
 //
 // One invocation a block: consecutive segments share rows (Rows), and the mode is a
 // specialization constant (kMode), so a segment pays for its own mode's measure only.
 //
 // Each count comes from the segment's Bezier form b = C . G (C = Mbez^-1 B from the host):
-// MaxLength ceil(S(1) / L) with the piecewise speed bound, Flatness Wang's formula,
+// MaxLength ceil(S(1) / L) with the piecewise speed bound, Flatness the density table's
+// D / kappa (or Wang's formula where that is not more),
 // ScreenFlatness the rational bound of core/subdivision.hpp (object-space Flatness with the
 // fallback tolerance where a control point is not in front of the camera). No recursion, no
 // loop over the curve: the count is one formula per segment.
@@ -55,8 +57,16 @@ uint segment_count_of(uint k, Geometry g) {
       }
       return count_of(max_length_measure(s, params.line_length));
     }
-    case VKS_SUBDIVIDE_FLATNESS:
-      return count_of(flatness_measure(b, params.tolerance));
+    case VKS_SUBDIVIDE_FLATNESS: {
+      float rho[VKS_SPEED_BOUND_PIECES];
+      const float x = flatness_table(b, params.tolerance, rho);
+      if (kStoredTables) {
+        const BreakTable t = break_table(rho);
+        tables[2u * k] = vec4(t.piece[0], t.piece[1], t.piece[2], t.piece[3]);
+        tables[2u * k + 1u] = vec4(t.piece[4], t.piece[5], t.piece[6], t.piece[7]);
+      }
+      return count_of(x);
+    }
     case VKS_SUBDIVIDE_SCREEN_FLATNESS: {
       float x;
       if (screen_measure(b, x)) return count_of(x);

@@ -3,7 +3,7 @@
 //
 // Reads:  params, source[], the two-level offsets (offsets[S + final] within blocks of kRun
 //         entries, blocks[] scanned: subdivide_common.glsl), header.vertex_count / total,
-//         MaxLength: tables[2 S] (each segment's break table, from the count pass)
+//         MaxLength and Flatness: tables[2 S] (each segment's break table, from the count pass)
 // Writes: vertices[] of one chunk: vertex chunk_first + j at index j, whole quads of 4 (the
 //         last one of the output into the buffer's padding: gpu::Subdivider pads)
 //
@@ -63,7 +63,7 @@ layout(push_constant) uniform Push { SubdividePush pc; };
 struct Entry {
   uint next;
   Geometry g;
-  BreakTable table;  // MaxLength
+  BreakTable table;  // MaxLength, Flatness
 };
 
 // Entry e, [first, next) of the output, whose segment's rows are `rows`.
@@ -71,7 +71,7 @@ Entry prepare(uint e, Rows rows, uint first, uint next) {
   Entry a;
   a.next = next;
   a.g = geometry_of(rows);
-  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH || kMode == VKS_SUBDIVIDE_FLATNESS) {
     const uint k = min(e, params.segment_count - 1u);
     if (kStoredTables) {
       // An entry of one vertex needs no table (its u is 0): loads no lane takes are cheap.
@@ -87,7 +87,11 @@ Entry prepare(uint e, Rows rows, uint first, uint next) {
       }
     } else {
       float s[VKS_SPEED_BOUND_PIECES];
-      speed_bounds(bezier_form(a.g), s);
+      if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
+        speed_bounds(bezier_form(a.g), s);
+      } else {
+        flatness_table(bezier_form(a.g), params.tolerance, s);
+      }
       a.table = break_table(s);
     }
   }
@@ -101,9 +105,9 @@ GpuVertex vertex_of(uint v, uint entry, uint first, Entry a) {
   const uint i = v - first;
   const uint n = a.next - first;
   float u;
-  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH || kMode == VKS_SUBDIVIDE_FLATNESS) {
     u = table_break(a.table, n, i);
-  } else if (kMode == VKS_SUBDIVIDE_FLATNESS || kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
+  } else if (kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     precise float uniform_u = float(i) / float(n);
     u = uniform_u;
   } else {

@@ -55,8 +55,8 @@ uint count_from(float x) {
   return max(1u, uint(ceil(x)));
 }
 
-// n_k, the lines of the segment in the chosen mode, and (MaxLength) the speed bounds its
-// break points need.
+// n_k, the lines of the segment in the chosen mode, and (MaxLength) the speed bounds or
+// (Flatness) the density table its break points need.
 uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
   const Bezier b = bezier_form(g);
   for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) speed[m] = 0.0;
@@ -73,7 +73,9 @@ uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
     }
     return count_from(flatness_measure(b, params.fallback_tolerance));
   }
-  if (params.mode == VKS_SUBDIVIDE_FLATNESS) return count_from(flatness_measure(b, params.tolerance));
+  if (params.mode == VKS_SUBDIVIDE_FLATNESS) {
+    return count_from(flatness_table(b, params.tolerance, speed));
+  }
   return 0u;  // an unknown mode draws nothing; tess_count.comp flags it for the host
 }
 
@@ -126,13 +128,13 @@ void evaluate(vec3 g[4], float u, out vec3 p, out vec3 d, out vec3 dd) {
   dd = ddw.x * g[0] + ddw.y * g[1] + ddw.z * g[2] + ddw.w * g[3];
 }
 
-// The u of vertex i of n. Flatness modes: i / n, correctly rounded where the division is
-// (lavapipe; Vulkan allows 2.5 ulp), so exactly i / n whenever that is a float. MaxLength: the
-// break points of bounds.glsl. u = 0 and u = 1 are exact in every mode.
+// The u of vertex i of n. ScreenFlatness: i / n, correctly rounded where the division is
+// (lavapipe; Vulkan allows 2.5 ulp), so exactly i / n whenever that is a float. MaxLength and
+// Flatness: the break points of bounds.glsl on the segment's table. u = 0 and u = 1 are exact in every mode.
 float vertex_u(uint i, uint n, float speed[VKS_SPEED_BOUND_PIECES]) {
   if (i == 0u) return 0.0;
   if (i >= n) return 1.0;
-  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH) {
+  if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH || params.mode == VKS_SUBDIVIDE_FLATNESS) {
     return max_length_break(speed, speed_bound_total(speed), n, i);
   }
   if (known_mode(params.mode)) return float(i) / float(n);

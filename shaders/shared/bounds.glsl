@@ -77,13 +77,47 @@ float max_length_break(float s[VKS_SPEED_BOUND_PIECES], float total, uint n, uin
   return 1.0;
 }
 
-// --- Flatness (vks::flatness_count, Wang's formula) ---
+// --- Wang's formula (vks::flatness_count): ScreenFlatness's fallback behind the camera ---
 
 // sqrt(3/4 max_i |b_i+2 - 2 b_i+1 + b_i| / T): the count is its ceiling (at least 1).
 float flatness_measure(Bezier b, float tolerance) {
   precise float m = max(length((b.b2 - 2.0 * b.b1) + b.b0), length((b.b3 - 2.0 * b.b2) + b.b1));
   precise float x = sqrt((0.75 * m) / tolerance);
   return x;
+}
+
+// --- Flatness by a subdivision density (vks::flatness_table, docs/SUBDIVISION.md section 1) ---
+
+// kappa (vks::kFlatnessStep): the most integral of the density a line may take.
+const float kFlatnessStep = 0.9;
+
+// The count measure of Flatness, and in rho the table its break points follow
+// (max_length_break / table_break with rho in place of the speed bounds). With
+// g_j = |(1 - j/K) A + (j/K) B| (A, B the second differences: p'' / 6 is affine, g convex),
+// rho_m = sqrt(3/4 max(g_m, g_m+1) / T) and the measure D / kappa, D = sum rho_m / K; where
+// Wang's count is not larger, Wang's measure (flatness_measure's bits: g_0 and g_K are its
+// two norms) with the constant table rho_m = that measure. Compares the counts
+// max(1, ceil(x)) as the CPU does.
+float flatness_table(Bezier b, float tolerance, out float rho[VKS_SPEED_BOUND_PIECES]) {
+  precise vec3 a = (b.b2 - 2.0 * b.b1) + b.b0;
+  precise vec3 c = (b.b3 - 2.0 * b.b2) + b.b1;
+  float g[VKS_SPEED_BOUND_PIECES + 1];
+  for (uint j = 0u; j <= VKS_SPEED_BOUND_PIECES; ++j) {
+    const float u = float(j) * kBoundPieceWidth;
+    precise float norm = length((1.0 - u) * a + u * c);
+    g[j] = norm;
+  }
+  precise float total = 0.0;
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) {
+    precise float r = sqrt((0.75 * max(g[m], g[m + 1u])) / tolerance);
+    rho[m] = r;
+    total += r * kBoundPieceWidth;
+  }
+  precise float density = total / kFlatnessStep;
+  precise float wang = sqrt((0.75 * max(g[0], g[VKS_SPEED_BOUND_PIECES])) / tolerance);
+  const bool by_density = ceil(wang) > 1.0 && ceil(density) < ceil(wang);
+  for (uint m = 0u; m < VKS_SPEED_BOUND_PIECES; ++m) rho[m] = by_density ? rho[m] : wang;
+  return by_density ? density : wang;
 }
 
 // --- ScreenFlatness (vks::screen_bound; the derivation is in core/subdivision.hpp) ---

@@ -7,8 +7,7 @@
 //   cli_rows_check vertices CPU.csv GPU.csv TRACK MODE VALUE [--basis B] [--closed | --open]
 //     MODE --recursive, --tolerance or --max-length. Every GPU vertex has the CPU row's curve
 //     and segment, its position lies within the evaluator's bound of the curve at the GPU's
-//     own u, and its u is the CPU's: exactly for --recursive (dyadic), within 5u of i/n for
-//     --tolerance on a uniform cubic (float(i) / float(n): 2.5 ulp), and otherwise strictly
+//     own u, and its u is the CPU's: exactly for --recursive (dyadic), and otherwise strictly
 //     between the CPU's neighbouring vertices of the segment (the ambiguity-free parameters
 //     of docs/SUBDIVISION.md are checked to their bound in gpu_tests).
 //   cli_rows_check knots CSV TRACK -n N [--basis B] [--closed | --open]
@@ -51,8 +50,6 @@ using vks::Vec3;
 using vks::cli::ReferenceCurve;
 using vks::gpu_test::ErrorBound;
 using vks::gpu_test::PiecesBound;
-
-constexpr double kUnit = 0x1p-24;
 
 struct Row {
   std::size_t curve = 0;
@@ -265,8 +262,6 @@ int check_vertices(const std::vector<Row>& cpu, const std::vector<Row>& gpu, con
     bool u_ok = false;
     if (a.mode == "--recursive") {
       u_ok = u == c.u;
-    } else if (a.mode == "--tolerance" && b.uniform) {
-      u_ok = std::abs(u - c.u) <= 5.0 * kUnit * c.u;
     } else {
       const double lo = r > 0 && same_place(cpu[r - 1], c) ? cpu[r - 1].u : 0.0;
       const double hi = r + 1 < rows && same_place(cpu[r + 1], c) ? cpu[r + 1].u : 1.0;

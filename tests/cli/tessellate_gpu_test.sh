@@ -30,8 +30,8 @@ both() {
 
 # Same rows as the last `both`: curve and segment equal, u within du, positions within dp
 # (relative to 1 + |x|); and every GPU position within the evaluator's derived bound at its
-# own u, u the CPU's exactly for --recursive and within float(i) / float(n)'s 5u of i / n for
-# --tolerance (rows_check.cpp).
+# own u, u the CPU's exactly for --recursive and strictly between the CPU's neighbours
+# otherwise (rows_check.cpp).
 same_rows() {
   local du=$1 dp=$2
   paste -d, "$work/cpu.csv" "$work/gpu.csv" | awk -F, -v du="$du" -v dp="$dp" '

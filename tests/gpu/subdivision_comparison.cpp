@@ -102,6 +102,7 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
     const std::array<Fl3, 4> b = mirror.bezier(k);
     Fl measure;
     MaxLengthMirror ml;
+    FlatnessMirror fm;
     bool ambiguous = false;
     bool in_front = true;
     switch (options.mode) {
@@ -110,7 +111,13 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
         measure = ml.measure;
         break;
       case SubdivisionMode::Flatness:
-        measure = flatness_mirror(b, options.tolerance);
+        fm = flatness_density_mirror(b, options.tolerance, ref.bezier(k));
+        measure = fm.measure;
+        ml = fm.table;  // the break points follow the chosen table as MaxLength's do
+        // A choice float32 could take the other way; its other measure's chance counts too.
+        ambiguous = fm.choice_ambiguous;
+        report.expected_ambiguous += std::min(
+            1.0, 2.0 * kCountAccuracy * std::max(1.0, fm.by_density ? fm.wang.v : fm.density.v));
         break;
       case SubdivisionMode::ScreenFlatness: {
         const ScreenMirror sm = screen_mirror(b, options.screen, options.tolerance);
@@ -141,25 +148,33 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
                     std::to_string(measure.v) + " +- " + std::to_string(measure.e) + ")");
       }
     } else {
-      // The same count: the same break points, each within its bound.
-      const auto bounds = speed_bounds(ref.bezier(k));
+      // The same count: the same break points, each within its bound (an ambiguous
+      // Flatness choice may have placed them by the other table).
+      const auto bounds = options.mode == SubdivisionMode::Flatness
+                              ? flatness_table(ref.bezier(k), options.tolerance).density
+                              : speed_bounds(ref.bezier(k));
+      bool differs = false;
       for (std::uint32_t i = 0; i < n_gpu; ++i) {
         const double u_gpu = g.u[k][i];
         const double u_cpu = cpu.vertices[cpu_index + i].u;
         bool ok = true;
-        if (options.mode == SubdivisionMode::MaxLength) {
+        if (options.mode == SubdivisionMode::MaxLength ||
+            options.mode == SubdivisionMode::Flatness) {
           ok = std::abs(speed_bound_integral(bounds, u_gpu) -
                         speed_bound_integral(bounds, u_cpu)) <= ml.break_error;
         } else {
           ok = std::abs(u_gpu - u_cpu) <= 5.0 * kUnit * u_cpu;  // float(i) / float(n): 2.5 ulp
         }
-        if (!ok) {
+        if (!ok && ambiguous) {
+          differs = true;
+        } else if (!ok) {
           ++report.u_mismatches;
           report.fail(label + ": segment " + std::to_string(k) + " break " + std::to_string(i) +
                       " at u " + std::to_string(u_gpu) + " on the GPU, " + std::to_string(u_cpu) +
                       " on the CPU");
         }
       }
+      report.differing += differs ? 1 : 0;
     }
     cpu_index += n_cpu;
 
@@ -206,8 +221,31 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
         raw = value / options.length;
       } else {
         // Interval widths: u = float(i) / float(n) is within 5u of i/n.
-        const double widen = std::pow(1.0 + 10.0 * kUnit * gpu_n, 2.0);
-        const double shortfall = ambiguous ? std::pow(std::max(1.0, measure.v / gpu_n), 2.0) : 1.0;
+        double widen = std::pow(1.0 + 10.0 * kUnit * gpu_n, 2.0);
+        double shortfall = ambiguous ? std::pow(std::max(1.0, measure.v / gpu_n), 2.0) : 1.0;
+        if (options.mode == SubdivisionMode::Flatness) {
+          // docs/SUBDIVISION.md sections 1 and 3: a line [ua, ub] deviates at most
+          // c T W^2, W the integral over it of the CPU's table (rho >= sqrt(|p''| / 8T)),
+          // and c kappa^2 < 1 (the density table; Wang's constant table: T W^2, kappa 1).
+          // The GPU's breaks lie within break_error of the CPU's in S-space, so
+          // W <= step + 2 break_error, step = D / n: at most kappa (1 + 6u) for a count
+          // ceil(D / kappa) in float32; only an ambiguous count may leave it above, by the
+          // count's own shortfall. An ambiguous choice may have taken either table.
+          const Segment& bz = ref.bezier(k);
+          const auto rho = flatness_densities(bz, options.tolerance);
+          auto factor = [&](bool density) {
+            const double kappa = density ? kFlatnessStep : 1.0;
+            const double d = density ? speed_bound_integral(rho, 1.0)
+                                     : *std::max_element(rho.begin(), rho.end());
+            const double e = density ? fm.density.e * kFlatnessStep : fm.wang.e;
+            const double step = ambiguous ? std::max(kappa, (d + e) / gpu_n) : kappa;
+            const double w = step * (1.0 + 6.1 * kUnit) + 2.0 * fm.table.break_error;
+            return std::max(1.0, (w / kappa) * (w / kappa));
+          };
+          widen =
+              fm.choice_ambiguous ? std::max(factor(true), factor(false)) : factor(fm.by_density);
+          shortfall = 1.0;
+        }
         for (int j = 1; j < 32; ++j) {
           const Vec3 q = ref.at(k, ua + (ub - ua) * j / 32.0).position;
           double d = 0.0, slack = std::max(ea, eb);

@@ -49,6 +49,40 @@ std::array<Fl3, 4> Mirror::bezier(std::size_t k) const {
   return out;
 }
 
+namespace {
+
+// The break-point bounds of a piecewise-constant table s (MaxLength's speed bounds,
+// Flatness's densities): its total S(1) and where the GPU's u_i = S^-1(i S(1) / n) may lie.
+void table_errors(MaxLengthMirror& out) {
+  double s_max = 0.0;
+  out.total = exact(0.0);
+  for (const Fl& s : out.s) {
+    out.total = out.total + scaled(s, 1.0 / kSpeedBoundPieces);
+    s_max = std::max(s_max, s.v);
+  }
+  // Where the GPU puts u_i = S^-1(i S(1) / n). Let S_g be the piecewise-linear integral of
+  // the GPU's float pieces, evaluated exactly. The GPU's own rounding, in S-space: target =
+  // (S(1) i) / n within 6u S(1) (a product, a division), `below` (a running sum of at most
+  // 8 pieces) within 7u S(1), the division within the piece 5u of the piece, and
+  // u = (m + within) / 8 rounds by at most u, moving S by s_m u <= s_max u. The CPU's double
+  // rounding is covered by 2^-40 S(1).
+  const double total = out.total.v;
+  out.round_error = 13.0 * kUnit * total + 6.0 * kUnit * s_max + 0x1p-40 * total + 1e-300;
+  out.speed_error = 0.0;
+  for (const Fl& s : out.s) out.speed_error = std::max(out.speed_error, s.e);
+  // S_cpu - S_g is at most e(S(1)) anywhere, and the GPU's target i S_g(1)/n differs from
+  // the CPU's i S_cpu(1)/n by at most e(S(1)) too.
+  out.break_error = 2.0 * out.total.e + out.round_error;
+}
+
+// The range of max(1, ceil(x)) over x's bound.
+std::array<double, 2> count_range(const Fl& x) {
+  if (!std::isfinite(x.e)) return {1.0, std::numeric_limits<double>::infinity()};
+  return {std::max(1.0, std::ceil(x.v - x.e)), std::max(1.0, std::ceil(x.v + x.e))};
+}
+
+}  // namespace
+
 MaxLengthMirror max_length_mirror(const std::array<Fl3, 4>& b, double length) {
   MaxLengthMirror out;
   const Fl three = exact(3.0);
@@ -64,31 +98,50 @@ MaxLengthMirror max_length_mirror(const std::array<Fl3, 4>& b, double length) {
       out3[j] = sum_any_order({w0 * h0[j], w1 * h1[j], w2 * h2[j]});
     return out3;
   };
-  double s_max = 0.0;
-  out.total = exact(0.0);
   for (int m = 0; m < kSpeedBoundPieces; ++m) {
     const double a = m / static_cast<double>(kSpeedBoundPieces);
     const double c = (m + 1) / static_cast<double>(kSpeedBoundPieces);
-    const Fl s = fl_max(fl_max(length_of(blossom(a, a)), length_of(blossom(a, c))),
-                        length_of(blossom(c, c)));
-    out.s[static_cast<std::size_t>(m)] = s;
-    out.total = out.total + scaled(s, 1.0 / kSpeedBoundPieces);
-    s_max = std::max(s_max, s.v);
+    out.s[static_cast<std::size_t>(m)] = fl_max(
+        fl_max(length_of(blossom(a, a)), length_of(blossom(a, c))), length_of(blossom(c, c)));
   }
+  table_errors(out);
   out.measure = out.total / input(length);
-  // Where the GPU puts u_i = S^-1(i S(1) / n). Let S_g be the piecewise-linear integral of
-  // the GPU's float pieces, evaluated exactly. The GPU's own rounding, in S-space: target =
-  // (S(1) i) / n within 6u S(1) (a product, a division), `below` (a running sum of at most
-  // 8 pieces) within 7u S(1), the division within the piece 5u of the piece, and
-  // u = (m + within) / 8 rounds by at most u, moving S by s_m u <= s_max u. The CPU's double
-  // rounding is covered by 2^-40 S(1).
-  const double total = out.total.v;
-  out.round_error = 13.0 * kUnit * total + 6.0 * kUnit * s_max + 0x1p-40 * total + 1e-300;
-  out.speed_error = 0.0;
-  for (const Fl& s : out.s) out.speed_error = std::max(out.speed_error, s.e);
-  // S_cpu - S_g is at most e(S(1)) anywhere, and the GPU's target i S_g(1)/n differs from
-  // the CPU's i S_cpu(1)/n by at most e(S(1)) too.
-  out.break_error = 2.0 * out.total.e + out.round_error;
+  return out;
+}
+
+FlatnessMirror flatness_density_mirror(const std::array<Fl3, 4>& b, double tolerance,
+                                       const Segment& cpu) {
+  FlatnessMirror out;
+  const Fl3 a = (b[2] - scaled(b[1], 2.0)) + b[0];
+  const Fl3 c = (b[3] - scaled(b[2], 2.0)) + b[1];
+  std::array<Fl, kSpeedBoundPieces + 1> g;
+  for (int j = 0; j <= kSpeedBoundPieces; ++j) {
+    const double u = j / static_cast<double>(kSpeedBoundPieces);
+    Fl3 x;
+    for (std::size_t i = 0; i < 3; ++i) x[i] = exact(1.0 - u) * a[i] + exact(u) * c[i];
+    g[static_cast<std::size_t>(j)] = length_of(x);
+  }
+  const Fl t = input(tolerance);
+  out.density = exact(0.0);
+  for (std::size_t m = 0; m < kSpeedBoundPieces; ++m) {
+    out.rho[m] = fl_sqrt((exact(0.75) * fl_max(g[m], g[m + 1])) / t);
+    out.density = out.density + scaled(out.rho[m], 1.0 / kSpeedBoundPieces);
+  }
+  out.density = out.density / input(kFlatnessStep);
+  out.wang = fl_sqrt((exact(0.75) * fl_max(g.front(), g.back())) / t);
+  // The CPU's choice (its own double counts), and whether float32 counts could choose the
+  // other way: the comparison n_density < n_wang is certain when the count ranges decide it.
+  const std::array<double, 2> d = count_range(out.density);
+  const std::array<double, 2> w = count_range(out.wang);
+  out.by_density = flatness_table(cpu, tolerance).lines < flatness_count(cpu, tolerance);
+  out.choice_ambiguous = !(d[1] < w[0] || d[0] >= w[1]);
+  out.measure = out.by_density ? out.density : out.wang;
+  if (out.by_density) {
+    out.table.s = out.rho;
+  } else {
+    out.table.s.fill(out.wang);
+  }
+  table_errors(out.table);
   return out;
 }
 

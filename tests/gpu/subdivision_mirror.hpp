@@ -46,8 +46,27 @@ struct MaxLengthMirror {
 };
 MaxLengthMirror max_length_mirror(const std::array<Fl3, 4>& b, double length);
 
-// Flatness: sqrt(0.75 max |b_i+2 - 2 b_i+1 + b_i| / T) (Wang).
+// Wang's formula: sqrt(0.75 max |b_i+2 - 2 b_i+1 + b_i| / T) (ScreenFlatness's fallback).
 Fl flatness_mirror(const std::array<Fl3, 4>& b, double tolerance);
+
+// Flatness (bounds.glsl's flatness_table): the density table rho_m, its measure D / kappa,
+// Wang's measure, which of them the CPU's counts choose (density iff its count is below
+// Wang's, on the CPU's points) and whether float32 counts could choose the other. `table` is the
+// chosen table as MaxLength's mirror describes its speed bounds (s = rho, or Wang's constant), with
+// the same break-point bounds in the CPU's S-space (S the integral of vks::flatness_table's
+// density).
+struct FlatnessMirror {
+  std::array<Fl, kSpeedBoundPieces> rho;
+  Fl density;  // D / kappa
+  Fl wang;     // Wang's measure
+  bool by_density = false;
+  bool choice_ambiguous = false;
+  Fl measure;  // the chosen one: its ceiling is the count
+  MaxLengthMirror table;
+};
+// `cpu`: the CPU reference's Bezier points of the segment (its choice is taken from them).
+FlatnessMirror flatness_density_mirror(const std::array<Fl3, 4>& b, double tolerance,
+                                       const Segment& cpu);
 
 // ScreenFlatness: the smallest clip w of the control points (in front: above min_w) and the
 // count measure sqrt(R2 / 8T) in pixels (infinite error where w_min may be <= 0).

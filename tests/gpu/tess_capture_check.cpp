@@ -16,6 +16,12 @@ namespace {
 
 using vks::testing::distance_to_chord;
 
+double wang_measure(const Segment& bezier, double tolerance) {
+  const double m = std::max(glm::length(bezier[2] - 2.0 * bezier[1] + bezier[0]),
+                            glm::length(bezier[3] - 2.0 * bezier[2] + bezier[1]));
+  return std::sqrt(0.75 * m / tolerance);
+}
+
 // The CPU's measure of a segment (its count is max(1, ceil)): the quantity whose float
 // rounding can move the GPU's count by one where it sits next to an integer.
 double cpu_measure(const Segment& bezier, const SubdivisionOptions& options) {
@@ -25,20 +31,21 @@ double cpu_measure(const Segment& bezier, const SubdivisionOptions& options) {
       for (double s : speed_bounds(bezier)) total += s / kSpeedBoundPieces;
       return total / options.length;
     }
-    case SubdivisionMode::Flatness:
-    case SubdivisionMode::Recursive: {
-      const double m = std::max(glm::length(bezier[2] - 2.0 * bezier[1] + bezier[0]),
-                                glm::length(bezier[3] - 2.0 * bezier[2] + bezier[1]));
-      return std::sqrt(0.75 * m / options.tolerance);
+    case SubdivisionMode::Flatness: {
+      // The density table's D / kappa where its count is below Wang's (flatness_table).
+      const FlatnessTable table = flatness_table(bezier, options.tolerance);
+      if (table.lines < flatness_count(bezier, options.tolerance)) {
+        double total = 0.0;
+        for (double r : table.density) total += r / kSpeedBoundPieces;
+        return total / kFlatnessStep;
+      }
+      return wang_measure(bezier, options.tolerance);
     }
+    case SubdivisionMode::Recursive:
+      return wang_measure(bezier, options.tolerance);
     case SubdivisionMode::ScreenFlatness: {
       const ScreenBound bound = screen_bound(bezier, options.screen);
-      if (!bound.in_front) {
-        SubdivisionOptions fallback = options;
-        fallback.mode = SubdivisionMode::Flatness;
-        fallback.tolerance = options.screen.fallback_tolerance;
-        return cpu_measure(bezier, fallback);
-      }
+      if (!bound.in_front) return wang_measure(bezier, options.screen.fallback_tolerance);
       return std::sqrt(bound.second_derivative / (8.0 * options.tolerance));
     }
   }

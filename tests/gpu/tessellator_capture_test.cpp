@@ -16,6 +16,7 @@
 #include "expect_error.hpp"
 #include "gpu/detail/subdivision_modes.hpp"
 #include "mode_examples.hpp"
+#include "subdivision_mirror.hpp"
 #include "tessellator_fixture.hpp"
 #include "vkspline/core/reference.hpp"
 #include "vkspline/gpu/subdivider.hpp"
@@ -166,12 +167,24 @@ TEST_F(TessellatorTest, polyline_has_the_rows_of_the_cpu_subdivision) {
     const gpu::ResidentCurve curve(context(), points);
     const SubdivisionOptions options = flatness(0.01);
     const gpu::CurveCapture capture = tessellator().capture_curve({curve, spec}, options);
-    const Subdivision cpu = subdivide(ReferenceEvaluator(spline), closed, options);
+    const ReferenceEvaluator ref(spline);
+    const Subdivision cpu = subdivide(ref, closed, options);
     const std::vector<gpu::TessVertex> rows = capture.polyline();
     ASSERT_EQ(rows.size(), cpu.vertices.size());
+    const Mirror mirror(spline);
     for (std::size_t r = 0; r < rows.size(); ++r) {
       EXPECT_EQ(rows[r].segment, cpu.vertices[r].segment) << "row " << r;
-      EXPECT_NEAR(rows[r].u, cpu.vertices[r].u, 1e-7) << "row " << r;
+      // Flatness's break points follow the segment's density table: within the mirror's
+      // bound in its S-space (docs/SUBDIVISION.md section 3), as the subdivider's do.
+      const std::size_t k = cpu.vertices[r].segment;
+      const auto table = flatness_table(ref.bezier(k), options.tolerance).density;
+      const double bound =
+          flatness_density_mirror(mirror.bezier(k), options.tolerance, ref.bezier(k))
+              .table.break_error;
+      EXPECT_LE(std::abs(speed_bound_integral(table, rows[r].u) -
+                         speed_bound_integral(table, cpu.vertices[r].u)),
+                bound)
+          << "row " << r;
     }
   }
 }

@@ -261,9 +261,10 @@ void expect_nan_u(const std::vector<gpu::GpuVertex>& vertices, std::uint64_t ent
 TEST_F(UnknownModeShaders, the_emit_pass_writes_nan_u_not_uniform_steps) {
   const gpu::ResidentCurve curve(context(), random_points(40, 5.0, 5));
   const gpu::CurveSource source(curve, {BasisType::CatmullRom, 0.5, true});
-  // Flatness over the same offsets: u = i / 4 exactly, so the harness does reach every vertex.
+  // ScreenFlatness over the same offsets: u = i / 4 exactly, so the harness does reach every
+  // vertex (Flatness's u follow the count pass's tables, which this harness leaves empty).
   const std::vector<gpu::GpuVertex> known =
-      run_emit_pass(context(), kSubdivideEmitComp, source, VKS_SUBDIVIDE_FLATNESS);
+      run_emit_pass(context(), kSubdivideEmitComp, source, VKS_SUBDIVIDE_SCREEN_FLATNESS);
   ASSERT_EQ(known.size(), source.segment_count() * kPerEntry);
   for (std::size_t v = 0; v < known.size(); ++v) {
     EXPECT_EQ(known[v].segment, v / kPerEntry) << "vertex " << v;

@@ -84,9 +84,13 @@ const ComputePipeline& SubdivisionPipelines::bounded(const SubdivisionPlan& plan
   const bool pieces = plan.source->is_pieces();
   const int degree = pieces ? plan.source->pieces().degree() : 0;
   Stage& stage = stage_for(plan);
-  const bool computed_tables = mode == VKS_SUBDIVIDE_MAX_LENGTH && !plan.stored_tables;
+  const bool tables =
+      mode == VKS_SUBDIVIDE_MAX_LENGTH || (mode == VKS_SUBDIVIDE_FLATNESS && !pieces);
+  const bool computed_tables = tables && !plan.stored_tables;
+  const std::size_t computed_slot =
+      kSubdivisionModes.size() + (mode == VKS_SUBDIVIDE_FLATNESS ? 1 : 0);
   std::unique_ptr<ComputePipeline>& slot =
-      (emit ? stage.emit : stage.count)[computed_tables ? kSubdivisionModes.size() : mode];
+      (emit ? stage.emit : stage.count)[computed_tables ? computed_slot : mode];
   if (!slot) {
     static_assert(VKS_SPEC_ITEMS_PER_INVOCATION == 0 && VKS_SPEC_DEGREE == 1 &&
                   VKS_SPEC_SUBDIVIDE_MODE == 2 && VKS_SPEC_STORED_TABLES == 3);

@@ -63,11 +63,12 @@ class SubdivisionPipelines {
                 layout::SubdividePush push, std::uint64_t items) const;
 
  private:
-  // One source kind's count and emit pipelines per mode; slot kSubdivisionModes.size() is
-  // MaxLength without stored break tables (SubdivisionPlan::stored_tables).
+  // One source kind's count and emit pipelines per mode; slots kSubdivisionModes.size() and
+  // one after are MaxLength and Flatness without stored break tables
+  // (SubdivisionPlan::stored_tables).
   struct Stage {
-    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 1> count;
-    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 1> emit;
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 2> count;
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 2> emit;
   };
   const ComputePipeline& bounded(const SubdivisionPlan& plan, bool emit);
   Stage& stage_for(const SubdivisionPlan& plan);

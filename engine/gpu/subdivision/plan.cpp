@@ -29,9 +29,11 @@ void check_gather_permutation(const layout::SubdivideParams& params, BasisType b
 
 void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context,
                const Vec3& origin) {
-  p.stored_tables =
-      options.mode == SubdivisionMode::MaxLength &&
-      p.segments * kSpeedBoundPieces * sizeof(float) <= context.limits().maxStorageBufferRange;
+  // MaxLength's speed bounds, the uniform cubics' Flatness densities (break tables).
+  const bool tables = options.mode == SubdivisionMode::MaxLength ||
+                      (options.mode == SubdivisionMode::Flatness && !p.source->is_pieces());
+  p.stored_tables = tables && p.segments * kSpeedBoundPieces * sizeof(float) <=
+                                  context.limits().maxStorageBufferRange;
   layout::SubdivideParams& q = p.params;
   q.segment_count = static_cast<std::uint32_t>(p.segments);
   q.final_vertex = static_cast<std::uint32_t>(p.final_entry());
