@@ -9,9 +9,7 @@
 //                             VKS_SCAN_SATURATED where no count fits (sums saturate)
 //         blocks[(S + final) / kRun]  each block's total, for the scan
 //         tables[2 S]          MaxLength: segment k's speed-bound pieces s_m / K (BreakTable);
-//                              Flatness: its density pieces rho_m / K; ScreenFlatness:
-//                              those of the fallback's table behind the camera, a
-//                              first piece of 0 (uniform steps) in front
+//                              Flatness: its density pieces rho_m / K
 //         header.segments_behind_camera (ScreenFlatness, atomic)
 //
 // One invocation a block: consecutive segments share rows (Rows), and the mode is a
@@ -70,22 +68,10 @@ uint segment_count_of(uint k, Geometry g) {
       return count_of(x);
     }
     case VKS_SUBDIVIDE_SCREEN_FLATNESS: {
-      // In front: uniform steps, flagged by a first piece of 0 (a table of Flatness has
-      // rho_0 > 0 unless it is all 0, n = 1 and u = 0 either way); behind: Flatness's table.
       float x;
-      if (screen_measure(b, x)) {
-        if (kStoredTables) tables[2u * k] = vec4(0.0);
-        return count_of(x);
-      }
+      if (screen_measure(b, x)) return count_of(x);
       atomicAdd(header.segments_behind_camera, 1u);
-      float rho[VKS_SPEED_BOUND_PIECES];
-      const float y = flatness_table(b, params.fallback_tolerance, rho);
-      if (kStoredTables) {
-        const BreakTable t = break_table(rho);
-        tables[2u * k] = vec4(t.piece[0], t.piece[1], t.piece[2], t.piece[3]);
-        tables[2u * k + 1u] = vec4(t.piece[4], t.piece[5], t.piece[6], t.piece[7]);
-      }
-      return count_of(y);
+      return count_of(flatness_measure(b, params.fallback_tolerance));
     }
   }
   atomicOr(header.errors, VKS_SUBDIVIDE_ERROR_UNKNOWN_MODE);  // the host throws on it

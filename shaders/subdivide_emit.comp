@@ -63,7 +63,7 @@ layout(push_constant) uniform Push { SubdividePush pc; };
 struct Entry {
   uint next;
   Geometry g;
-  BreakTable table;  // MaxLength, Flatness, ScreenFlatness (behind the camera)
+  BreakTable table;  // MaxLength, Flatness
 };
 
 // Entry e, [first, next) of the output, whose segment's rows are `rows`.
@@ -71,8 +71,7 @@ Entry prepare(uint e, Rows rows, uint first, uint next) {
   Entry a;
   a.next = next;
   a.g = geometry_of(rows);
-  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH || kMode == VKS_SUBDIVIDE_FLATNESS ||
-      kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
+  if (kMode == VKS_SUBDIVIDE_MAX_LENGTH || kMode == VKS_SUBDIVIDE_FLATNESS) {
     const uint k = min(e, params.segment_count - 1u);
     if (kStoredTables) {
       // An entry of one vertex needs no table (its u is 0): loads no lane takes are cheap.
@@ -88,15 +87,10 @@ Entry prepare(uint e, Rows rows, uint first, uint next) {
       }
     } else {
       float s[VKS_SPEED_BOUND_PIECES];
-      const Bezier b = bezier_form(a.g);
       if (kMode == VKS_SUBDIVIDE_MAX_LENGTH) {
-        speed_bounds(b, s);
-      } else if (kMode == VKS_SUBDIVIDE_FLATNESS) {
-        flatness_table(b, params.tolerance, s);
+        speed_bounds(bezier_form(a.g), s);
       } else {
-        float x;
-        flatness_table(b, params.fallback_tolerance, s);
-        if (screen_measure(b, x)) s[0] = 0.0;  // in front: uniform steps
+        flatness_table(bezier_form(a.g), params.tolerance, s);
       }
       a.table = break_table(s);
     }
@@ -115,7 +109,7 @@ GpuVertex vertex_of(uint v, uint entry, uint first, Entry a) {
     u = table_break(a.table, n, i);
   } else if (kMode == VKS_SUBDIVIDE_SCREEN_FLATNESS) {
     precise float uniform_u = float(i) / float(n);
-    u = a.table.piece[0] > 0.0 ? table_break(a.table, n, i) : uniform_u;
+    u = uniform_u;
   } else {
     u = unknown_mode_u();
   }

@@ -69,10 +69,9 @@ uint segment_count(vec3 g[4], out float speed[VKS_SPEED_BOUND_PIECES]) {
     if (screen_measure(b, params.screen_view_projection,
                        vec2(params.half_width, params.half_height), params.min_w,
                        params.tolerance, x)) {
-      // in front: uniform steps (speed[0] stays 0)
       return count_from(x);
     }
-    return count_from(flatness_table(b, params.fallback_tolerance, speed));
+    return count_from(flatness_measure(b, params.fallback_tolerance));
   }
   if (params.mode == VKS_SUBDIVIDE_FLATNESS) {
     return count_from(flatness_table(b, params.tolerance, speed));
@@ -129,18 +128,14 @@ void evaluate(vec3 g[4], float u, out vec3 p, out vec3 d, out vec3 dd) {
   dd = ddw.x * g[0] + ddw.y * g[1] + ddw.z * g[2] + ddw.w * g[3];
 }
 
-// The u of vertex i of n. ScreenFlatness in front of the camera (speed[0] = 0): i / n,
-// correctly rounded where the division is (lavapipe; Vulkan allows 2.5 ulp), so exactly i / n
-// whenever that is a float. MaxLength, Flatness and ScreenFlatness behind the camera: the
-// break points of bounds.glsl on the segment's table. u = 0 and u = 1 are exact in every mode.
+// The u of vertex i of n. ScreenFlatness: i / n, correctly rounded where the division is
+// (lavapipe; Vulkan allows 2.5 ulp), so exactly i / n whenever that is a float. MaxLength and
+// Flatness: the break points of bounds.glsl on the segment's table. u = 0 and u = 1 are exact in every mode.
 float vertex_u(uint i, uint n, float speed[VKS_SPEED_BOUND_PIECES]) {
   if (i == 0u) return 0.0;
   if (i >= n) return 1.0;
   if (params.mode == VKS_SUBDIVIDE_MAX_LENGTH || params.mode == VKS_SUBDIVIDE_FLATNESS) {
     return max_length_break(speed, speed_bound_total(speed), n, i);
-  }
-  if (params.mode == VKS_SUBDIVIDE_SCREEN_FLATNESS && speed[0] > 0.0) {
-    return max_length_break(speed, speed_bound_total(speed), n, i);  // behind the camera
   }
   if (known_mode(params.mode)) return float(i) / float(n);
   return uintBitsToFloat(0x7FC00000u);  // an unknown mode: NaN, never a plausible u

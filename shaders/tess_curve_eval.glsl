@@ -4,8 +4,8 @@
 // u does not come from gl_TessCoord directly: the tessellator's coordinates are only close
 // to l / L and j / m (lavapipe computes them in fixed point), so the shader recovers the
 // integers by rounding (exact while the error is below half a step) and uses
-// u = i / n (ScreenFlatness in front of the camera) or the break point of i on the segment's
-// table (MaxLength, Flatness, ScreenFlatness's fallback): the same u for the same
+// u = i / n (ScreenFlatness) or the break point of i on the segment's table (MaxLength,
+// Flatness): the same u for the same
 // i in every invocation, exact 0 and 1 at the ends, where the position is the control
 // shader's exact end point.
 #define VKS_TESS_CAPTURE_RECORD TessVertex

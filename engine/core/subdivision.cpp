@@ -308,7 +308,7 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
         if (bound.in_front) {
           out.lines = screen_flatness_count(bound, options.tolerance);
         } else {
-          out.lines = flatness_table(curve.bezier(k), options.screen.fallback_tolerance).lines;
+          out.lines = flatness_count(curve.bezier(k), options.screen.fallback_tolerance);
           out.behind_camera = true;
         }
         break;
@@ -332,12 +332,7 @@ Subdivision subdivide(const ReferenceEvaluator& curve, bool closed,
         uniform = false;
         bounds = flatness_table(curve.bezier(k), options.tolerance).density;
         break;
-      case SubdivisionMode::ScreenFlatness:  // in front: i / n; behind: Flatness's
-        if (!screen_bound(curve.bezier(k), options.screen).in_front) {
-          uniform = false;
-          bounds = flatness_table(curve.bezier(k), options.screen.fallback_tolerance).density;
-        }
-        break;
+      case SubdivisionMode::ScreenFlatness:
       case SubdivisionMode::Recursive:  // not called: its breaks come from the recursion
         break;
     }

@@ -577,10 +577,9 @@ TEST(RationalSubdivision, polynomial_pieces_subdivide_like_subdivide) {
         pieces.push_back(std::move(piece));
       }
       for (auto mode : vks::kAllSubdivisionModes) {
-        // The uniform cubics' Flatness (and ScreenFlatness's fallback, which some segments
-        // take here) is placed by a density (vks::flatness_table); the pieces' is their own
-        // (polynomial_cubic_flatness_count_is_wangs_formula).
-        if (mode == SubdivisionMode::Flatness || mode == SubdivisionMode::ScreenFlatness) continue;
+        // The uniform cubics' Flatness is placed by a density (vks::flatness_table); the
+        // pieces' is their own (polynomial_cubic_flatness_count_is_wangs_formula).
+        if (mode == SubdivisionMode::Flatness) continue;
         SubdivisionOptions options =
             options_for(mode, mode == SubdivisionMode::Flatness ? 1e-3 : 0.2);
         options.screen = perspective_camera(3.0, 800, 600);  // some segments behind

@@ -387,7 +387,7 @@ TEST(Subdivision, screen_flatness_falls_back_where_the_hull_reaches_the_camera_p
   options.screen = screen;
   const auto result = vks::subdivide(ref, false, options);
   EXPECT_EQ(result.segments_behind_camera, 1u);
-  EXPECT_EQ(result.counts[1], vks::flatness_table(ref.bezier(1), screen.fallback_tolerance).lines);
+  EXPECT_EQ(result.counts[1], vks::flatness_count(ref.bezier(1), screen.fallback_tolerance));
   // A near threshold beyond the front segment's nearest control point sends it back too.
   options.screen.min_w = 5.5;
   EXPECT_EQ(vks::subdivide(ref, false, options).segments_behind_camera, 2u);

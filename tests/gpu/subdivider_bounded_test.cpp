@@ -118,28 +118,17 @@ TEST_F(SubdividerTest, screen_flatness_falls_back_behind_the_camera_like_the_cpu
   screen.viewport_width = 1000;
   screen.viewport_height = 1000;
   screen.fallback_tolerance = 0.01;
-  // The second segment goes behind the camera; in the second curve its p'' changes sign
-  // (A = -B), so the fallback takes the density table, not Wang's uniform steps.
-  const std::vector<std::vector<Vec3>> curves = {
-      {{-1, 5, 0}, {0, 6, 0}, {1, 5, 0}, {1, 2, 0}, {1, -3, 0}, {0, -4, 0}, {-1, -3, 0}},
-      {{-1, 5, 0}, {0, 6, 0}, {1, 5, 0}, {1, 2, 0}, {1, -2, 0}, {-3, -4, 0}, {-3, -8, 0}}};
-  for (std::size_t c = 0; c < curves.size(); ++c) {
-    const std::vector<Vec3>& points = curves[c];
-    const CurveSpec spec{BasisType::Bezier, 0.5, false};
-    const Spline spline(points, spec);
-    const gpu::ResidentCurve curve(context(), points);
-    SubdivisionOptions options;
-    options.mode = SubdivisionMode::ScreenFlatness;
-    options.tolerance = 1.0;
-    options.screen = screen;
-    const Checked r = run_and_compare(curve, spline, options, "behind the camera");
-    EXPECT_EQ(r.run.summary.segments_behind_camera, 1u);
-    if (c == 1) {
-      const ReferenceEvaluator ref(spline);
-      EXPECT_LT(flatness_table(ref.bezier(1), screen.fallback_tolerance).lines,
-                flatness_count(ref.bezier(1), screen.fallback_tolerance));
-    }
-  }
+  const std::vector<Vec3> points = {{-1, 5, 0}, {0, 6, 0},  {1, 5, 0},  {1, 2, 0},
+                                    {1, -3, 0}, {0, -4, 0}, {-1, -3, 0}};
+  const CurveSpec spec{BasisType::Bezier, 0.5, false};
+  const Spline spline(points, spec);
+  const gpu::ResidentCurve curve(context(), points);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::ScreenFlatness;
+  options.tolerance = 1.0;
+  options.screen = screen;
+  const Checked r = run_and_compare(curve, spline, options, "behind the camera");
+  EXPECT_EQ(r.run.summary.segments_behind_camera, 1u);
 }
 
 }  // namespace

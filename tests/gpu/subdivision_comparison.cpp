@@ -127,26 +127,12 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
         ambiguous = std::abs(sm.w_min.v - min_w) <= sm.w_min.e + min_w_error ||
                     sm.w_min.v - sm.w_min.e <= 0.0;
         in_front = vks::screen_bound(ref.bezier(k), options.screen).in_front;
-        measure = sm.measure;
-        if (!in_front) {  // the fallback is Flatness's
-          fm = flatness_density_mirror(b, options.screen.fallback_tolerance, ref.bezier(k));
-          measure = fm.measure;
-          ml = fm.table;
-          ambiguous = ambiguous || fm.choice_ambiguous;
-          report.expected_ambiguous += std::min(
-              1.0, 2.0 * kCountAccuracy * std::max(1.0, fm.by_density ? fm.wang.v : fm.density.v));
-        }
+        measure = in_front ? sm.measure : flatness_mirror(b, options.screen.fallback_tolerance);
         break;
       }
       case SubdivisionMode::Recursive:
         break;
     }
-    // Flatness's table: the mode's own, or ScreenFlatness's behind the camera.
-    const bool flat = options.mode == SubdivisionMode::Flatness ||
-                      (options.mode == SubdivisionMode::ScreenFlatness && !in_front);
-    const double flat_tolerance = options.mode == SubdivisionMode::Flatness
-                                      ? options.tolerance
-                                      : options.screen.fallback_tolerance;
     ambiguous = ambiguous || ceil_ambiguous(measure);
     report.ambiguous += ambiguous ? 1 : 0;
     report.expected_ambiguous +=
@@ -164,14 +150,16 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
     } else {
       // The same count: the same break points, each within its bound (an ambiguous
       // Flatness choice may have placed them by the other table).
-      const auto bounds = flat ? flatness_table(ref.bezier(k), flat_tolerance).density
-                               : speed_bounds(ref.bezier(k));
+      const auto bounds = options.mode == SubdivisionMode::Flatness
+                              ? flatness_table(ref.bezier(k), options.tolerance).density
+                              : speed_bounds(ref.bezier(k));
       bool differs = false;
       for (std::uint32_t i = 0; i < n_gpu; ++i) {
         const double u_gpu = g.u[k][i];
         const double u_cpu = cpu.vertices[cpu_index + i].u;
         bool ok = true;
-        if (options.mode == SubdivisionMode::MaxLength || flat) {
+        if (options.mode == SubdivisionMode::MaxLength ||
+            options.mode == SubdivisionMode::Flatness) {
           ok = std::abs(speed_bound_integral(bounds, u_gpu) -
                         speed_bound_integral(bounds, u_cpu)) <= ml.break_error;
         } else {
@@ -235,7 +223,7 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
         // Interval widths: u = float(i) / float(n) is within 5u of i/n.
         double widen = std::pow(1.0 + 10.0 * kUnit * gpu_n, 2.0);
         double shortfall = ambiguous ? std::pow(std::max(1.0, measure.v / gpu_n), 2.0) : 1.0;
-        if (flat) {
+        if (options.mode == SubdivisionMode::Flatness) {
           // docs/SUBDIVISION.md sections 1 and 3: a line [ua, ub] deviates at most
           // c T W^2, W the integral over it of the CPU's table (rho >= sqrt(|p''| / 8T)),
           // and c kappa^2 < 1 (the density table; Wang's constant table: T W^2, kappa 1).
@@ -244,7 +232,7 @@ SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions
           // ceil(D / kappa) in float32; only an ambiguous count may leave it above, by the
           // count's own shortfall. An ambiguous choice may have taken either table.
           const Segment& bz = ref.bezier(k);
-          const auto rho = flatness_densities(bz, flat_tolerance);
+          const auto rho = flatness_densities(bz, options.tolerance);
           auto factor = [&](bool density) {
             const double kappa = density ? kFlatnessStep : 1.0;
             const double d = density ? speed_bound_integral(rho, 1.0)

@@ -22,17 +22,6 @@ double wang_measure(const Segment& bezier, double tolerance) {
   return std::sqrt(0.75 * m / tolerance);
 }
 
-// Flatness's: the density table's D / kappa where its count is below Wang's (flatness_table).
-double flatness_measure(const Segment& bezier, double tolerance) {
-  const FlatnessTable table = flatness_table(bezier, tolerance);
-  if (table.lines < flatness_count(bezier, tolerance)) {
-    double total = 0.0;
-    for (double r : table.density) total += r / kSpeedBoundPieces;
-    return total / kFlatnessStep;
-  }
-  return wang_measure(bezier, tolerance);
-}
-
 // The CPU's measure of a segment (its count is max(1, ceil)): the quantity whose float
 // rounding can move the GPU's count by one where it sits next to an integer.
 double cpu_measure(const Segment& bezier, const SubdivisionOptions& options) {
@@ -42,13 +31,21 @@ double cpu_measure(const Segment& bezier, const SubdivisionOptions& options) {
       for (double s : speed_bounds(bezier)) total += s / kSpeedBoundPieces;
       return total / options.length;
     }
-    case SubdivisionMode::Flatness:
-      return flatness_measure(bezier, options.tolerance);
+    case SubdivisionMode::Flatness: {
+      // The density table's D / kappa where its count is below Wang's (flatness_table).
+      const FlatnessTable table = flatness_table(bezier, options.tolerance);
+      if (table.lines < flatness_count(bezier, options.tolerance)) {
+        double total = 0.0;
+        for (double r : table.density) total += r / kSpeedBoundPieces;
+        return total / kFlatnessStep;
+      }
+      return wang_measure(bezier, options.tolerance);
+    }
     case SubdivisionMode::Recursive:
       return wang_measure(bezier, options.tolerance);
     case SubdivisionMode::ScreenFlatness: {
       const ScreenBound bound = screen_bound(bezier, options.screen);
-      if (!bound.in_front) return flatness_measure(bezier, options.screen.fallback_tolerance);
+      if (!bound.in_front) return wang_measure(bezier, options.screen.fallback_tolerance);
       return std::sqrt(bound.second_derivative / (8.0 * options.tolerance));
     }
   }

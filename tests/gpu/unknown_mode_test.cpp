@@ -125,14 +125,12 @@ BoundedPass bounded_pass(gpu::Context& context, std::span<const std::uint32_t> s
   const gpu::SubdivisionPlan plan = plan_with_mode(context, source, mode);
   const auto degree = static_cast<std::uint32_t>(source.is_pieces() ? source.pieces().degree() : 0);
   const std::uint32_t specialization[] = {kRun, degree, mode, 1u};
-  return {
-      .plan = plan,
-      .pipeline = gpu::ComputePipeline(context, spirv, bindings, sizeof(layout::SubdividePush),
-                                       specialization),
-      .params = filled(context, &plan.params, sizeof(plan.params), gpu::MemoryUse::Upload),
-      // Zero tables: ScreenFlatness's "in front" (uniform steps), the emit's known control.
-      .tables = filled(context, std::vector<glm::vec4>(plan.segments * 2, glm::vec4(0.0f)).data(),
-                       plan.segments * 2 * sizeof(glm::vec4), gpu::MemoryUse::Upload)};
+  return {.plan = plan,
+          .pipeline = gpu::ComputePipeline(context, spirv, bindings, sizeof(layout::SubdividePush),
+                                           specialization),
+          .params = filled(context, &plan.params, sizeof(plan.params), gpu::MemoryUse::Upload),
+          .tables = gpu::Buffer(context, plan.segments * 2 * sizeof(glm::vec4),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUse::DeviceLocal)};
 }
 
 struct CountPass {
@@ -264,7 +262,7 @@ TEST_F(UnknownModeShaders, the_emit_pass_writes_nan_u_not_uniform_steps) {
   const gpu::ResidentCurve curve(context(), random_points(40, 5.0, 5));
   const gpu::CurveSource source(curve, {BasisType::CatmullRom, 0.5, true});
   // ScreenFlatness over the same offsets: u = i / 4 exactly, so the harness does reach every
-  // vertex (its zero tables say "in front of the camera": uniform steps).
+  // vertex (Flatness's u follow the count pass's tables, which this harness leaves empty).
   const std::vector<gpu::GpuVertex> known =
       run_emit_pass(context(), kSubdivideEmitComp, source, VKS_SUBDIVIDE_SCREEN_FLATNESS);
   ASSERT_EQ(known.size(), source.segment_count() * kPerEntry);

@@ -85,14 +85,10 @@ const ComputePipeline& SubdivisionPipelines::bounded(const SubdivisionPlan& plan
   const int degree = pieces ? plan.source->pieces().degree() : 0;
   Stage& stage = stage_for(plan);
   const bool tables =
-      mode == VKS_SUBDIVIDE_MAX_LENGTH ||
-      ((mode == VKS_SUBDIVIDE_FLATNESS || mode == VKS_SUBDIVIDE_SCREEN_FLATNESS) && !pieces);
+      mode == VKS_SUBDIVIDE_MAX_LENGTH || (mode == VKS_SUBDIVIDE_FLATNESS && !pieces);
   const bool computed_tables = tables && !plan.stored_tables;
-  // MaxLength, Flatness, ScreenFlatness without stored tables: the slots after the modes'.
   const std::size_t computed_slot =
-      kSubdivisionModes.size() + (mode == VKS_SUBDIVIDE_FLATNESS          ? 1
-                                  : mode == VKS_SUBDIVIDE_SCREEN_FLATNESS ? 2
-                                                                          : 0);
+      kSubdivisionModes.size() + (mode == VKS_SUBDIVIDE_FLATNESS ? 1 : 0);
   std::unique_ptr<ComputePipeline>& slot =
       (emit ? stage.emit : stage.count)[computed_tables ? computed_slot : mode];
   if (!slot) {

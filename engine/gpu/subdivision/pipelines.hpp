@@ -63,12 +63,12 @@ class SubdivisionPipelines {
                 layout::SubdividePush push, std::uint64_t items) const;
 
  private:
-  // One source kind's count and emit pipelines per mode; slots kSubdivisionModes.size() + 0,
-  // 1, 2 are MaxLength, Flatness and ScreenFlatness without stored break tables
+  // One source kind's count and emit pipelines per mode; slots kSubdivisionModes.size() and
+  // one after are MaxLength and Flatness without stored break tables
   // (SubdivisionPlan::stored_tables).
   struct Stage {
-    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 3> count;
-    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 3> emit;
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 2> count;
+    std::array<std::unique_ptr<ComputePipeline>, kSubdivisionModes.size() + 2> emit;
   };
   const ComputePipeline& bounded(const SubdivisionPlan& plan, bool emit);
   Stage& stage_for(const SubdivisionPlan& plan);

@@ -29,12 +29,9 @@ void check_gather_permutation(const layout::SubdivideParams& params, BasisType b
 
 void fill_mode(SubdivisionPlan& p, const SubdivisionOptions& options, const Context& context,
                const Vec3& origin) {
-  // MaxLength's speed bounds, the uniform cubics' Flatness densities (and ScreenFlatness's,
-  // behind the camera): break tables.
+  // MaxLength's speed bounds, the uniform cubics' Flatness densities (break tables).
   const bool tables = options.mode == SubdivisionMode::MaxLength ||
-                      ((options.mode == SubdivisionMode::Flatness ||
-                        options.mode == SubdivisionMode::ScreenFlatness) &&
-                       !p.source->is_pieces());
+                      (options.mode == SubdivisionMode::Flatness && !p.source->is_pieces());
   p.stored_tables = tables && p.segments * kSpeedBoundPieces * sizeof(float) <=
                                   context.limits().maxStorageBufferRange;
   layout::SubdivideParams& q = p.params;

@@ -29,9 +29,8 @@ enum class SubdivisionMode {
   // per piece, never more lines than Wang's formula: flatness_table).
   Flatness,
   // Every chord within `tolerance` pixels of the curve on the screen of `screen`, guaranteed
-  // where the segment lies in front of the camera (see screen_bound), with uniform steps;
-  // other segments fall back to Flatness (flatness_table) with screen.fallback_tolerance in
-  // curve units.
+  // where the segment lies in front of the camera (see screen_bound); other segments fall
+  // back to Flatness with screen.fallback_tolerance in curve units.
   ScreenFlatness,
 };
 
@@ -163,8 +162,8 @@ double max_length_break(const std::array<double, kSpeedBoundPieces>& bounds, std
 double speed_bound_integral(const std::array<double, kSpeedBoundPieces>& bounds, double u);
 
 // Wang's formula (1984): n = max(1, ceil(sqrt(3/4 max_i |b_i+2 - 2 b_i+1 + b_i| / T)))
-// uniform steps keep the curve within T of every chord. The pieces' reference uses it;
-// Flatness (and ScreenFlatness's fallback) use flatness_table, never more lines.
+// uniform steps keep the curve within T of every chord. ScreenFlatness's fallback behind the
+// camera and the pieces' reference use it; Flatness uses flatness_table (never more lines).
 std::uint32_t flatness_count(const Segment& bezier, double tolerance);
 
 // Flatness by a subdivision density (docs/SUBDIVISION.md section 1). With
