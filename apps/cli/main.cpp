@@ -99,7 +99,8 @@ CLI::App* add_tessellate(CLI::App& app, vks::cli::TessellateOptions& tessellate)
       "Guaranteed: every line at most L long (curve units), about arc length / L lines");
   auto* tolerance = command->add_option(
       "--tolerance", tessellate.tolerance,
-      "Guaranteed: the curve within T of every line (Wang's bound); flat parts get few lines");
+      "Guaranteed: the curve within T of every line (vertices placed by a subdivision density); "
+      "flat parts get few lines");
   auto* recursive = command->add_option(
       "--recursive", tessellate.recursive,
       "The classic recursion: split at the midpoint of u while the ends are more than L apart");
