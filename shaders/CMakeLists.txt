@@ -34,6 +34,8 @@ vks_embed_shaders(vkspline_shaders
     subdivide_offsets.comp
     subdivide_pieces_count.comp
     subdivide_pieces_emit.comp
+    subdivide_pieces_emit_leaves.comp
+    subdivide_pieces_split.comp
     subdivide_split.comp
     write_only.comp
     # the tessellation path (engine/gpu/tessellator)

@@ -41,6 +41,7 @@ foreach(name gpu_backend_gives_the_cpu_rows info_lists_devices_and_the_chosen_on
              tess_backend_gives_the_compute_vertices
              gpu_backend_samples_nurbs_and_parameterized_catmull_rom
              gpu_tessellates_nurbs_and_parameterized_catmull_rom
+             gpu_tessellates_nurbs_recursively_like_the_cpu
              gpu_keeps_its_precision_far_from_the_origin
              gpu_splits_curves_longer_than_a_buffer
              project_gpu_agrees_with_cpu_within_the_guarantee

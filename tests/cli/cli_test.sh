@@ -548,6 +548,30 @@ PY
       2>"$work/err" >/dev/null && fail "tess accepted a NURBS"
     grep -q "backend gpu" "$work/err" || fail "tess NURBS error: $(cat "$work/err")"
     ;;
+  gpu_tessellates_nurbs_recursively_like_the_cpu)
+    # --recursive on pieces (NURBS of degree 2 and 7, centripetal Catmull-Rom): the GPU's
+    # breadth-first recursion gives the CPU's rows, u exactly (dyadic), positions within the
+    # pieces' derived bound; the depth limit's warning on both backends.
+    need_device
+    for name in nurbs_circle nurbs_circle_7 centripetal_zigzag; do
+      track=$source_dir/tracks/$name.json
+      for mode in "--recursive 0.05" "--recursive 0.01 --max-depth 5"; do
+        # shellcheck disable=SC2086
+        "$vkspline" tessellate "$track" $mode --out "$work/c.csv" 2>"$work/cerr" || fail "cpu $name $mode"
+        # shellcheck disable=SC2086
+        "$vkspline" tessellate "$track" $mode --backend gpu --validation --out "$work/g.csv" \
+          2>"$work/err" || fail "gpu $name $mode: $(cat "$work/err")"
+        # the checker takes the mode and L (u exact for --recursive), not the depth limit
+        # shellcheck disable=SC2086
+        same_vertices "$name $mode" "$track" ${mode%% --max-depth*}
+        rows=$(($(wc -l <"$work/g.csv") - 1))
+        ((rows > 20)) || fail "$name $mode: only $rows vertices"
+        if grep -q -i 'depth' "$work/cerr"; then
+          grep -q -i 'depth' "$work/err" || fail "$name $mode: the CPU warned of the depth limit, the GPU did not"
+        fi
+      done
+    done
+    ;;
   info_lists_devices_and_the_chosen_one)
     if ! "$vkspline" info >"$work/info" 2>&1; then
       [[ "${CI:-}" == true ]] && fail "no Vulkan device under CI=true: $(cat "$work/info")"

@@ -1,5 +1,6 @@
 // What the GPU pieces refuse with a clear error: Catmull-Rom alpha outside (0, 1], too few
-// points, weights whose products leave float32, no samples, and the recursive subdivision.
+// points, weights whose products leave float32, no samples, and a recursion deeper than float32's
+// u.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -32,9 +33,11 @@ TEST_F(PiecesTest, bad_input_is_refused_with_a_clear_error) {
   EXPECT_THROW(gpu::ResidentPieces::nurbs(context(), tiny, false), SplineError);
   const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, false);
   EXPECT_ERROR(gpu::sample_all(evaluator(), resident, 0), vks::ErrorCode::BadInput);
+  // The recursion beyond the depth float32 u holds exactly (the uniform cubics' limit).
   gpu::Subdivider subdivider(context());
   SubdivisionOptions recursive;
   recursive.mode = SubdivisionMode::Recursive;
+  recursive.max_depth = gpu::Subdivider::kMaxDepth + 1;
   EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, recursive), vks::ErrorCode::BadInput);
 }
 

@@ -62,7 +62,7 @@ bool ambiguous_count(std::span<const Vec4> q, const SubdivisionOptions& options,
 
 // Every bounded mode of the GPU's table runs on pieces (the pieces' count and emit shaders) and
 // counts as the CPU's subdivide_pieces does, within one line a piece (a float32 ceiling), with
-// no NaN u (an emit pass's mark of a mode it does not know). The unbounded modes are refused.
+// no NaN u (an emit pass's mark of a mode it does not know).
 TEST_F(PiecesTest, every_bounded_mode_of_the_table_runs_on_pieces_like_the_cpu) {
   gpu::Subdivider subdivider(context());
   const NurbsCase c = make_case(3, Knots::NonUniform, Weights::Mild, 12, 77);
@@ -72,11 +72,7 @@ TEST_F(PiecesTest, every_bounded_mode_of_the_table_runs_on_pieces_like_the_cpu) 
   for (const gpu::ModeInfo& info : gpu::kSubdivisionModes) {
     const std::string name = vks::testing::mode_spelling(info.mode);
     const SubdivisionOptions options = vks::testing::example_options(info.mode, 10.0);
-    if (!info.bounded) {
-      EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, options), vks::ErrorCode::BadInput)
-          << name;
-      continue;
-    }
+    if (!info.bounded) continue;  // Recursive: subdivider_pieces_recursive_test.cpp
     const Subdivision cpu = subdivide_pieces(exact, c.closed, options);
     const std::vector<gpu::GpuVertex> vertices =
         gpu::subdivide_all(subdivider, resident, world_options(options, resident.origin()));

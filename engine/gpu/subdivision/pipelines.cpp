@@ -20,6 +20,8 @@
 #include "spirv/subdivide_offsets_comp.h"
 #include "spirv/subdivide_pieces_count_comp.h"
 #include "spirv/subdivide_pieces_emit_comp.h"
+#include "spirv/subdivide_pieces_emit_leaves_comp.h"
+#include "spirv/subdivide_pieces_split_comp.h"
 #include "spirv/subdivide_split_comp.h"
 
 namespace vks::gpu {
@@ -57,6 +59,36 @@ const SubdivisionPipelines::Recursive& SubdivisionPipelines::recursive() {
         .emit_leaves = make(c, kSubdivideEmitLeavesComp, VKS_LEAVES_BINDING_COUNT, run_)});
   }
   return *recursive_;
+}
+
+// Built on first use per degree with the specialization {items per invocation, degree}.
+const SubdivisionPipelines::RecursivePieces& SubdivisionPipelines::recursive_pieces(
+    const SubdivisionPlan& plan) {
+  const int degree = plan.source->pieces().degree();
+  if (degree < 1 || degree > VKS_MAX_PIECE_DEGREE) {
+    throw SplineError("pieces of degree " + std::to_string(degree) + " are not supported (1.." +
+                      std::to_string(VKS_MAX_PIECE_DEGREE) + ")");
+  }
+  std::unique_ptr<RecursivePieces>& slot = recursive_pieces_[static_cast<std::size_t>(degree)];
+  if (!slot) {
+    static_assert(VKS_SPEC_ITEMS_PER_INVOCATION == 0 && VKS_SPEC_DEGREE == 1);
+    const std::uint32_t specialization[] = {run_, static_cast<std::uint32_t>(degree)};
+    Context& c = *context_;
+    slot.reset(new RecursivePieces{
+        .split = ComputePipeline(c, kSubdividePiecesSplitComp, VKS_SPLIT_BINDING_COUNT, kPushBytes,
+                                 specialization),
+        .emit_leaves = ComputePipeline(c, kSubdividePiecesEmitLeavesComp, VKS_LEAVES_BINDING_COUNT,
+                                       kPushBytes, specialization)});
+  }
+  return *slot;
+}
+
+const ComputePipeline& SubdivisionPipelines::recursive_split(const SubdivisionPlan& plan) {
+  return plan.source->is_pieces() ? recursive_pieces(plan).split : recursive().split;
+}
+
+const ComputePipeline& SubdivisionPipelines::recursive_emit_leaves(const SubdivisionPlan& plan) {
+  return plan.source->is_pieces() ? recursive_pieces(plan).emit_leaves : recursive().emit_leaves;
 }
 
 SubdivisionPipelines::Stage& SubdivisionPipelines::stage_for(const SubdivisionPlan& plan) {

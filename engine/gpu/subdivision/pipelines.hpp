@@ -44,6 +44,11 @@ class SubdivisionPipelines {
     ComputePipeline emit_leaves;  // subdivide_emit_leaves.comp
   };
   const Recursive& recursive();
+  // The two passes that evaluate the curve, for the plan's source: Recursive's split and
+  // emit_leaves for a uniform cubic, the pieces' (subdivide_pieces_split.comp,
+  // subdivide_pieces_emit_leaves.comp, the degree a specialization constant) for pieces.
+  const ComputePipeline& recursive_split(const SubdivisionPlan& plan);
+  const ComputePipeline& recursive_emit_leaves(const SubdivisionPlan& plan);
 
   // MaxLength's break tables (16 unused bytes when the plan stores none), kept from call to
   // call and grown as needed: a fresh buffer per call pays its first-touch page faults inside
@@ -81,6 +86,12 @@ class SubdivisionPipelines {
   Stage cubic_;  // subdivide_count.comp, subdivide_emit.comp
   std::array<std::unique_ptr<Stage>, VKS_MAX_PIECE_DEGREE + 1> pieces_;  // per degree
   std::unique_ptr<Recursive> recursive_;
+  struct RecursivePieces {
+    ComputePipeline split;        // subdivide_pieces_split.comp
+    ComputePipeline emit_leaves;  // subdivide_pieces_emit_leaves.comp
+  };
+  const RecursivePieces& recursive_pieces(const SubdivisionPlan& plan);
+  std::array<std::unique_ptr<RecursivePieces>, VKS_MAX_PIECE_DEGREE + 1> recursive_pieces_;
   Buffer tables_;
 };
 

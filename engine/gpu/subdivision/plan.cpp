@@ -47,11 +47,6 @@ SubdivisionPlan plan_subdivision(const Context& context, const CurveSource& sour
   source.check_context(context);
   validate(options);  // the CPU reference's checks, so both sides refuse the same options
   const ModeInfo& mode = mode_info(options.mode);
-  if (!mode.bounded && source.is_pieces()) {
-    throw_bad_input(
-        "the GPU subdivides NURBS and parameterized Catmull-Rom curves by max-length, flatness "
-        "or screen flatness; the recursive mode is for the uniform cubics");
-  }
   if (!mode.bounded && options.max_depth > Subdivider::kMaxDepth) {
     throw_bad_input("the GPU recursion depth limit is at most " +
                     std::to_string(Subdivider::kMaxDepth) +

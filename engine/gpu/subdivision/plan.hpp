@@ -32,7 +32,7 @@ struct SubdivisionPlan {
 };
 
 // Refuses what the CPU reference refuses (vks::validate), and what the GPU cannot do: a
-// Recursive depth over Subdivider::kMaxDepth, Recursive pieces, a length or tolerance float32
+// Recursive depth over Subdivider::kMaxDepth, a length or tolerance float32
 // rounds to 0 or infinity (Error(BadInput)); counts beyond one storage buffer
 // (Error(LimitExceeded)). `closing_vertex`: a closed curve's polyline ends with the closing
 // vertex (segment S-1, u = 1) as an open curve's does (Subdivider::record's close_loop).

@@ -119,7 +119,7 @@ void RecursiveRun::record_expand(VkCommandBuffer commands, std::size_t d, Descri
 // Tests every interval of level d and scans the flags (their total: the splits).
 void RecursiveRun::record_split(VkCommandBuffer commands, std::size_t d, DescriptorPool& pool) {
   Level& level = levels_[d];
-  const ComputePipeline& split = pipelines_->recursive().split;
+  const ComputePipeline& split = pipelines_->recursive_split(*plan_);
   const VkDescriptorSet set = pool.allocate(split, {{VKS_SUBDIVIDE_BINDING_PARAMS, params_.get()},
                                                     {VKS_SUBDIVIDE_BINDING_SOURCE, source_},
                                                     {VKS_SPLIT_BINDING_INTERVALS, intervals_of(d)},
@@ -163,7 +163,7 @@ void RecursiveRun::record_tree(VkCommandBuffer commands, DescriptorPool& pool) {
 
 void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::uint64_t first,
                                std::uint64_t count) {
-  const ComputePipeline& emit = pipelines_->recursive().emit_leaves;
+  const ComputePipeline& emit = pipelines_->recursive_emit_leaves(*plan_);
   auto found = std::find_if(emit_sets_.begin(), emit_sets_.end(),
                             [&](const auto& entry) { return entry.first == output; });
   if (found == emit_sets_.end()) {

@@ -155,20 +155,19 @@ class Subdivider {
   // flag), and the parameters (basis, gather rule, mode, L or T, the screen) travel in a
   // 272-byte block written through mapped memory. The host reads back only the total count
   // (and, in Recursive mode, one count per level), then the vertices. A uniform cubic's
-  // vertices are vks::subdivide's; pieces' (segment k = piece k, bounded modes only, with the
-  // rational bounds of core/rational_subdivision.hpp) vks::subdivide_pieces'.
+  // vertices are vks::subdivide's; pieces' (segment k = piece k, with the rational bounds of
+  // core/rational_subdivision.hpp in the bounded modes) vks::subdivide_pieces'.
   //
   // Costs per call: count buffers of a few bytes a segment and, for the vertices, the chunk
   // slots Evaluator::sample uses; one submission and wait for the count (Recursive: one per
   // level), then one submission per chunk, each waited for before its callback.
   //
   // Throws what vks::validate throws for bad options; Error(BadInput) for Recursive max_depth
-  // > kMaxDepth (u = i 2^-d must be exact in float32), Recursive pieces, a source of another
-  // context, or a length, tolerance or screen parameter that float32 cannot hold (0 or
-  // infinity); Error(LimitExceeded) when the output exceeds options.max_vertices (a count that
-  // overflows 32 bits included), or the counts or one level of the recursion exceed a storage
-  // buffer, before any vertex buffer is allocated; Error(Internal) if a shader flags an error;
-  // VulkanError; whatever `consume` throws.
+  // > kMaxDepth (u = i 2^-d must be exact in float32), a source of another context, or a length,
+  // tolerance or screen parameter that float32 cannot hold (0 or infinity); Error(LimitExceeded)
+  // when the output exceeds options.max_vertices (a count that overflows 32 bits included), or the
+  // counts or one level of the recursion exceed a storage buffer, before any vertex buffer is
+  // allocated; Error(Internal) if a shader flags an error; VulkanError; whatever `consume` throws.
   GpuSubdivisionSummary subdivide(const CurveSource& source, const SubdivisionOptions& options,
                                   const VertexCallback& consume);
 

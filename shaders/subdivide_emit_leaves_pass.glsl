@@ -1,0 +1,66 @@
+// Recursive mode, last pass (once per level and output chunk), shared by
+// subdivide_emit_leaves.comp (uniform cubics) and subdivide_pieces_emit_leaves.comp (pieces):
+// every leaf of level d writes its vertex, the interval's left end u0 = i 2^-d, at its offset.
+//
+// Reads:  params, source[], intervals[n_d] (level 0 implicit), scan[n_d], offsets[n_d + final]
+//         (level 0 has the open curve's final vertex as entry S), header.vertex_count
+// Writes: vertices[] of the chunk: vertex o at index o - chunk_first, for the offsets o that
+//         fall in [chunk_first, chunk_first + chunk_count) and below vertex_count
+//
+// The order comes from the offsets alone (every leaf has its own), so the result is the CPU
+// recursion's depth-first order: segment by segment, u increasing.
+//
+// The includer defines VKS_RECURSIVE_CURVE, recursive_curve and recursive_position as for
+// subdivide_split_pass.glsl, and gets main().
+#ifndef VKSPLINE_SUBDIVIDE_EMIT_LEAVES_PASS_GLSL
+#define VKSPLINE_SUBDIVIDE_EMIT_LEAVES_PASS_GLSL
+
+layout(std430, set = 0, binding = VKS_LEAVES_BINDING_INTERVALS) restrict readonly buffer Intervals {
+  uvec2 intervals[];
+};
+layout(std430, set = 0, binding = VKS_LEAVES_BINDING_SCAN) restrict readonly buffer Scan {
+  uint scan[];
+};
+layout(std430, set = 0, binding = VKS_LEAVES_BINDING_OFFSETS) restrict readonly buffer Offsets {
+  uint offsets[];
+};
+layout(std430, set = 0, binding = VKS_LEAVES_BINDING_HEADER) restrict readonly buffer Header {
+  SubdivideHeader header;
+};
+layout(std430, set = 0, binding = VKS_LEAVES_BINDING_VERTICES) restrict writeonly buffer Vertices {
+  GpuVertex vertices[];
+};
+layout(push_constant) uniform Push { SubdividePush pc; };
+
+void main() {
+  load_params();
+  const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
+  const uint end = min(begin + kRun, pc.count + pc.final_entry);
+  const uint limit = min(header.vertex_count, pc.chunk_first + pc.chunk_count);
+  for (uint i = begin; i < end; ++i) {
+    const uint o = offsets[i];
+    if (o < pc.chunk_first || o >= limit) continue;
+    uint segment;
+    float u;
+    if (i == pc.count) {
+      segment = params.segment_count - 1u;  // the final vertex of an open curve
+      u = 1.0;
+    } else {
+      const uint before = scan[i];
+      const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
+      if (after != before) continue;  // split: its children write the vertices
+      const uvec2 interval = pc.level == 0u ? uvec2(i, 0u) : intervals[i];
+      segment = interval.x;
+      u = ldexp(float(interval.y), -int(pc.level));
+    }
+    const vec3 p = recursive_position(recursive_curve(segment), u);
+    const uint j = o - pc.chunk_first;
+    vertices[j].segment = segment;
+    vertices[j].u = u;
+    vertices[j].position[0] = p.x;
+    vertices[j].position[1] = p.y;
+    vertices[j].position[2] = p.z;
+  }
+}
+
+#endif

@@ -1,0 +1,17 @@
+#version 460
+// Recursive mode over pieces, last pass: subdivide_emit_leaves_pass.glsl with C(u) =
+// piece_position (rational.glsl), so the pieces' evaluation bound applies to every vertex.
+#extension GL_GOOGLE_include_directive : require
+#include "spline_layout.h"
+
+layout(constant_id = VKS_SPEC_DEGREE) const uint kDegree = 3u;
+
+#include "subdivide_common.glsl"
+#include "rational.glsl"
+#include "subdivide_pieces_common.glsl"
+
+#define VKS_RECURSIVE_CURVE Piece
+Piece recursive_curve(uint segment) { return load_piece(segment); }
+vec3 recursive_position(Piece piece, float u) { return piece_position(piece, u); }
+
+#include "subdivide_emit_leaves_pass.glsl"
