@@ -10,6 +10,7 @@
 //       with the same L or T; ratio = tessellated vertices/s / subdivided vertices/s.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +30,7 @@ namespace {
 struct Adaptive {
   std::unique_ptr<gpu::Subdivider> subdivider;
   std::map<std::uint32_t, std::unique_ptr<gpu::Subdivider>> by_items;  // the run-length sweep
+  std::unique_ptr<gpu::Subdivider> fresh;  // keep_recursive_buffers = false
   std::unique_ptr<gpu::Tessellator> tessellator;
   std::string tessellator_error;
   std::uint64_t segments = 0;
@@ -53,6 +55,16 @@ gpu::Subdivider& subdivider(std::uint32_t items) {
     owned = std::make_unique<gpu::Subdivider>(gpu_context(), options);
   }
   return *owned;
+}
+
+// The default subdivider but for fresh recursion level buffers in every call.
+gpu::Subdivider& fresh_subdivider() {
+  if (!g_adaptive.fresh) {
+    gpu::SubdividerOptions options;
+    options.keep_recursive_buffers = false;
+    g_adaptive.fresh = std::make_unique<gpu::Subdivider>(gpu_context(), options);
+  }
+  return *g_adaptive.fresh;
 }
 
 // The tessellator, or nullptr with the reason (no tessellation shaders, no graphics queue).
@@ -98,7 +110,60 @@ void report_common(benchmark::State& state, const LongTrack& track, const Size& 
   state.counters["parameter"] = calibrated.parameter();  // L, or T (curve units or pixels)
 }
 
-void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::uint32_t items) {
+// The recursive mode's cost level by level, from a separate profiled run (a timestamp after
+// every pass; the pairs above are timed without them): per pass kind the total ms
+// (profile_<pass>_ms), per level and kind profile_d<level>_<pass>_ms, and the host's wait
+// beyond the GPU time (submissions, fences, readbacks: profile_host_ms). Also printed as a
+// table on stderr (docs/SUBDIVISION.md, "Recursive mode").
+void report_recursive_profile(benchmark::State& state, const gpu::detail::SubdivisionTiming& t) {
+  std::map<std::string, double> by_pass;
+  std::map<std::uint32_t, std::map<std::string, double>> by_level;
+  double total = 0.0;
+  for (const gpu::detail::PassTime& p : t.passes) {
+    std::string name = p.pass;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    by_pass[name] += p.ns * 1e-6;
+    if (p.pass != "other" && p.pass != "leaves scan" && p.pass != "finish") {
+      by_level[p.level][name] += p.ns * 1e-6;
+    }
+    total += p.ns * 1e-6;
+  }
+  for (const auto& [name, ms] : by_pass) state.counters["profile_" + name + "_ms"] = ms;
+  for (const auto& [level, passes] : by_level) {
+    for (const auto& [name, ms] : passes) {
+      char key[64];
+      std::snprintf(key, sizeof(key), "profile_d%02u_%s_ms", level, name.c_str());
+      state.counters[key] = ms;
+    }
+  }
+  state.counters["profile_gpu_ms"] = total;
+  state.counters["profile_host_ms"] = (t.submit_wall_ns - t.gpu_ns) * 1e-6;
+  state.counters["profile_host_record_ms"] = (t.wall_ns - t.submit_wall_ns) * 1e-6;
+  state.counters["profile_levels"] = t.levels;
+  std::fprintf(stderr,
+               "recursive profile, %llu vertices, %u levels, GPU %.2f ms, host wait %.2f ms, "
+               "host recording and allocation %.2f ms\n",
+               static_cast<unsigned long long>(t.vertices), t.levels, total,
+               (t.submit_wall_ns - t.gpu_ns) * 1e-6, (t.wall_ns - t.submit_wall_ns) * 1e-6);
+  std::fprintf(stderr, "| level | split | scan | expand | leaves | offsets | emit |\n");
+  for (const auto& [level, passes] : by_level) {
+    auto at = [&](const char* name) {
+      const auto found = passes.find(name);
+      return found == passes.end() ? 0.0 : found->second;
+    };
+    std::fprintf(stderr, "| %u | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", level, at("split"),
+                 at("scan"), at("expand"), at("leaves"), at("offsets"), at("emit"));
+  }
+  std::fprintf(stderr, "| total |");
+  for (const char* name : {"split", "scan", "expand", "leaves", "offsets", "emit"}) {
+    std::fprintf(stderr, " %.2f |", by_pass.count(name) ? by_pass[name] : 0.0);
+  }
+  std::fprintf(stderr, " leaves scan %.2f, finish %.2f, other %.2f\n", by_pass["leaves_scan"],
+               by_pass["finish"], by_pass["other"]);
+}
+
+void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::uint32_t items,
+                 bool fresh_buffers) {
   begin_memory_window();
   std::vector<double> adaptive_ns, adaptive_wall, uniform_ns, pair_ratio;
   std::uint64_t vertices = 0, uniform_points = 0, adaptive_device = 0, uniform_device = 0;
@@ -107,7 +172,7 @@ void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::
     const LongTrack& track = long_track(size.segments);
     const CalibratedOptions& calibrated = calibrated_options(track, mode, size.rows());
     const gpu::ResidentCurve& curve = resident_track(track);
-    gpu::Subdivider& sub = subdivider(items);
+    gpu::Subdivider& sub = fresh_buffers ? fresh_subdivider() : subdivider(items);
     for (auto _ : state) {
       const DeviceMemoryWindow adaptive_window;
       const gpu::detail::SubdivisionTiming a =
@@ -130,6 +195,11 @@ void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::
                            (static_cast<double>(e.samples) / ns_of(e)));
     }
     report_common(state, track, size, calibrated, vertices);
+    if (mode == SubdivisionMode::Recursive) {
+      report_recursive_profile(state, gpu::detail::time_subdivision(
+                                          sub, {curve, track.spec}, calibrated.options,
+                                          kRepetitions, true));
+    }
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
@@ -223,12 +293,22 @@ void register_gpu_adaptive(const Plan& plan) {
     for (SubdivisionMode mode : kBenchedModes) {
       const std::string path = std::string("gpu_adaptive_") + mode_name(mode);
       benchmark::RegisterBenchmark(run_name(path, BasisType::CatmullRom, size, kTrackTag).c_str(),
-                                   bm_adaptive, mode, size, 0u)
+                                   bm_adaptive, mode, size, 0u, false)
           ->UseManualTime()
           ->Iterations(mode == SubdivisionMode::Recursive ? plan.recursive_iterations
                                                           : plan.adaptive_iterations)
           ->Unit(benchmark::kMillisecond);
     }
+    // Recursive with fresh level buffers in every call (keep_recursive_buffers = false): what
+    // keeping them buys, in the same process as the default.
+    benchmark::RegisterBenchmark(
+        run_name("gpu_adaptive_recursive", BasisType::CatmullRom, size,
+                 std::string(kTrackTag) + "/fresh_buffers")
+            .c_str(),
+        bm_adaptive, SubdivisionMode::Recursive, size, 0u, true)
+        ->UseManualTime()
+        ->Iterations(plan.recursive_iterations)
+        ->Unit(benchmark::kMillisecond);
     // Items per invocation (the passes' run length, a specialization constant), bounded
     // modes, at 1e5 x 16.
     if (size == Size{100000, 16}) {
@@ -239,7 +319,7 @@ void register_gpu_adaptive(const Plan& plan) {
               run_name(path, BasisType::CatmullRom, size,
                        std::string(kTrackTag) + "/items:" + std::to_string(items))
                   .c_str(),
-              bm_adaptive, mode, size, items)
+              bm_adaptive, mode, size, items, false)
               ->UseManualTime()
               ->Iterations(plan.adaptive_iterations)
               ->Unit(benchmark::kMillisecond);
@@ -261,6 +341,7 @@ void register_gpu_adaptive(const Plan& plan) {
 void stop_gpu_adaptive() {
   g_adaptive.curve.reset();
   g_adaptive.by_items.clear();
+  g_adaptive.fresh.reset();
   g_adaptive.tessellator.reset();
   g_adaptive.subdivider.reset();
 }

@@ -108,7 +108,7 @@ Subdivider::Subdivider(Context& context, const SubdividerOptions& options) : con
   if (chunk_vertices_ >= kQuadVertices) chunk_vertices_ -= chunk_vertices_ % kQuadVertices;
   chunk_vertices_ = std::max<std::uint64_t>(chunk_vertices_, 1);
   direct_readback_ = gpu::direct_readback(context, options.force_staged_readback);
-  pipelines_ = std::make_unique<SubdivisionPipelines>(context, run);
+  pipelines_ = std::make_unique<SubdivisionPipelines>(context, run, options.keep_recursive_buffers);
 }
 
 Subdivider::~Subdivider() = default;
@@ -292,7 +292,7 @@ namespace detail {
 
 SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const CurveSource& source,
                                                  const SubdivisionOptions& options,
-                                                 int repetitions) {
+                                                 int repetitions, bool profiled) {
   Context& context = *subdivider.context_;
   SubdivisionPipelines& pipelines = *subdivider.pipelines_;
   const SubdivisionPlan plan = plan_subdivision(context, source, options);
@@ -308,7 +308,7 @@ SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const C
   std::optional<Buffer> output;
   const std::uint64_t chunk = subdivider.chunk_vertices_;
   for (int rep = 0; rep < std::max(repetitions, 1); ++rep) {
-    Submitter submitter(context, true);
+    Submitter submitter(context, true, profiled);
     GatherSource gather(source, pipelines.natural());
     const auto start = std::chrono::steady_clock::now();
     Counted counted = count(context, plan, pipelines, gather, submitter, VKS_SCAN_SATURATED);
@@ -322,6 +322,8 @@ SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const C
       for (std::uint64_t first = 0; first < total; first += chunk) {
         compute_barrier(cb);  // every chunk rewrites the one buffer: order the writes
         record_emit(cb, *counted.run, output->get(), first, std::min(chunk, total - first));
+        // Profiled: the bounded modes' emit (Recursive marks each level's itself).
+        if (plan.bounded) submitter.mark(cb, "emit");
       }
     });
     gather.keep();
@@ -333,6 +335,9 @@ SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const C
       best.has_timestamps = submitter.timed();
       best.vertices = total;
       best.submissions = submitter.submissions();
+      best.levels = counted.summary.levels;
+      best.submit_wall_ns = submitter.wall_ns();
+      best.passes = submitter.passes();
     }
   }
   return best;

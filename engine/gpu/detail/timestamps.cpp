@@ -1,5 +1,6 @@
 #include "gpu/detail/timestamps.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "gpu/detail/vulkan_functions.hpp"
@@ -37,14 +38,15 @@ void Timestamps::write(VkCommandBuffer commands, VkPipelineStageFlagBits stage,
   if (pool_) vkCmdWriteTimestamp(commands, stage, pool_.get(), query);
 }
 
-std::vector<double> Timestamps::intervals_ns() const {
-  if (!pool_) return {};
-  std::vector<std::uint64_t> ticks(count_);
-  VKS_CHECK(vkGetQueryPoolResults(device_, pool_.get(), 0, count_, ticks.size() * sizeof(ticks[0]),
+std::vector<double> Timestamps::intervals_ns(std::uint32_t used) const {
+  if (!pool_ || used == 0) return {};
+  used = std::min(used, count_);
+  std::vector<std::uint64_t> ticks(used);
+  VKS_CHECK(vkGetQueryPoolResults(device_, pool_.get(), 0, used, ticks.size() * sizeof(ticks[0]),
                                   ticks.data(), sizeof(std::uint64_t),
                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   std::vector<double> out;
-  for (std::uint32_t q = 1; q < count_; ++q) {
+  for (std::uint32_t q = 1; q < used; ++q) {
     // Modulo 2^bits, so a counter that wrapped between the two still gives the interval.
     out.push_back(static_cast<double>((ticks[q] - ticks[q - 1]) & valid_mask_) * period_ns_);
   }

@@ -24,7 +24,10 @@ class Timestamps {
   void write(VkCommandBuffer commands, VkPipelineStageFlagBits stage, std::uint32_t query) const;
   // After the submission has completed: the nanoseconds from each query to the next (count - 1
   // values), with the ticks masked to the queue's timestampValidBits.
-  std::vector<double> intervals_ns() const;
+  std::vector<double> intervals_ns() const { return intervals_ns(count_); }
+  // The same of queries 0 .. used - 1 only (the others unwritten), used <= count.
+  std::vector<double> intervals_ns(std::uint32_t used) const;
+  std::uint32_t count() const { return count_; }
 
  private:
   VkDevice device_ = VK_NULL_HANDLE;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "vkspline/core/subdivision.hpp"
 #include "vkspline/gpu/curve_source.hpp"
@@ -38,9 +40,21 @@ struct DispatchTiming : GpuTime {
   double samples_per_second() const { return per_second(samples); }
 };
 
+// One pass's GPU time in a profiled run: the interval from the timestamp after the pass before
+// to the one after this pass (each pass ends with its barrier, so its work has completed).
+struct PassTime {
+  std::string pass;  // split, scan, expand, leaves, leaves scan, offsets, finish, emit, other
+  std::uint32_t level = 0;
+  double ns = 0.0;
+};
+
 struct SubdivisionTiming : GpuTime {
   std::uint64_t vertices = 0;
   std::uint32_t submissions = 0;  // one a level and one for the tree in Recursive mode
+  std::uint32_t levels = 0;       // Recursive
+  double submit_wall_ns = 0.0;    // host time from each submission to its fence, summed
+  // Profiled (time_subdivision's `profiled`, Recursive): every pass of the best repetition.
+  std::vector<PassTime> passes;
   double vertices_per_second() const { return per_second(vertices); }
 };
 
@@ -50,7 +64,8 @@ struct TimingAccess {
                                       std::uint32_t samples_per_segment, Kernel kernel,
                                       int repetitions);
   static SubdivisionTiming time_subdivision(Subdivider& subdivider, const CurveSource& source,
-                                            const SubdivisionOptions& options, int repetitions);
+                                            const SubdivisionOptions& options, int repetitions,
+                                            bool profiled);
 };
 
 // The GPU time of Evaluator::sample's dispatches for `kernel`: all chunks in one command
@@ -66,9 +81,12 @@ inline DispatchTiming time_sampling(Evaluator& evaluator, const CurveSource& sou
 // device-local buffer without reading the vertices back: the best of `repetitions`. The output
 // buffer is kept across repetitions (the first pays its first-touch page faults); the per-call
 // buffers of the passes are not. A Natural curve's tangent solve runs before and is not timed.
+// `profiled`: a timestamp after every pass too (SubdivisionTiming::passes; Recursive marks
+// its passes level by level), which on a real GPU serializes what could overlap.
 inline SubdivisionTiming time_subdivision(Subdivider& subdivider, const CurveSource& source,
-                                          const SubdivisionOptions& options, int repetitions = 1) {
-  return TimingAccess::time_subdivision(subdivider, source, options, repetitions);
+                                          const SubdivisionOptions& options, int repetitions = 1,
+                                          bool profiled = false) {
+  return TimingAccess::time_subdivision(subdivider, source, options, repetitions, profiled);
 }
 
 }  // namespace detail

@@ -37,14 +37,16 @@ ComputePipeline make(Context& context, std::span<const std::uint32_t> spirv, std
 
 }  // namespace
 
-SubdivisionPipelines::SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation)
+SubdivisionPipelines::SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation,
+                                           bool keep_recursive_buffers)
     : context_(&context),
       run_(items_per_invocation),
       max_groups_(context.limits().maxComputeWorkGroupCount[0]),
       natural_(context),
       scan_(context),
       finish_(context, kSubdivideFinishComp, VKS_FINISH_BINDING_COUNT, 0,
-              std::span<const std::uint32_t>(&run_, 1)) {}
+              std::span<const std::uint32_t>(&run_, 1)),
+      keep_recursive_buffers_(keep_recursive_buffers) {}
 
 SubdivisionPipelines::~SubdivisionPipelines() = default;
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "gpu/detail/subdivision_modes.hpp"
 #include "gpu/natural_solver.hpp"
@@ -24,7 +25,9 @@ class SubdivisionPipelines {
  public:
   // `items_per_invocation`: the run of items (segments, intervals, vertices) each invocation
   // takes (VKS_SPEC_ITEMS_PER_INVOCATION).
-  SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation);
+  // `keep_recursive_buffers`: SubdividerOptions::keep_recursive_buffers.
+  SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation,
+                       bool keep_recursive_buffers = true);
   ~SubdivisionPipelines();
 
   std::uint32_t items_per_invocation() const { return run_; }
@@ -49,6 +52,17 @@ class SubdivisionPipelines {
   // subdivide_pieces_emit_leaves.comp, the degree a specialization constant) for pieces.
   const ComputePipeline& recursive_split(const SubdivisionPlan& plan);
   const ComputePipeline& recursive_emit_leaves(const SubdivisionPlan& plan);
+
+  // Recursive's buffers of level d (intervals, split flags, leaves), kept from call to call
+  // when keep_recursive_buffers() and grown as needed (RecursiveRun): calls do not overlap and
+  // each waits for its GPU work, and every pass reads only what this call's passes wrote.
+  struct RecursiveLevelBuffers {
+    Buffer intervals;
+    Buffer flags;
+    Buffer leaves;
+  };
+  bool keep_recursive_buffers() const { return keep_recursive_buffers_; }
+  std::vector<RecursiveLevelBuffers>& recursive_buffers() { return recursive_buffers_; }
 
   // MaxLength's break tables (16 unused bytes when the plan stores none), kept from call to
   // call and grown as needed: a fresh buffer per call pays its first-touch page faults inside
@@ -92,6 +106,8 @@ class SubdivisionPipelines {
   };
   const RecursivePieces& recursive_pieces(const SubdivisionPlan& plan);
   std::array<std::unique_ptr<RecursivePieces>, VKS_MAX_PIECE_DEGREE + 1> recursive_pieces_;
+  bool keep_recursive_buffers_ = true;
+  std::vector<RecursiveLevelBuffers> recursive_buffers_;
   Buffer tables_;
 };
 

@@ -22,12 +22,34 @@ RecursiveRun::RecursiveRun(Context& context, const SubdivisionPlan& plan,
       params_(make_params(context, plan, capacity)),
       header_(make_header(context)),
       limit_(make_uint_buffer(context, plan.segments, VK_BUFFER_USAGE_TRANSFER_DST_BIT)),
-      dummy_(context, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal) {}
+      dummy_(context, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal),
+      store_(pipelines.keep_recursive_buffers() ? &pipelines.recursive_buffers() : &own_buffers_) {}
+
+void RecursiveRun::take_buffers(std::size_t d, Level& level, VkDeviceSize interval_bytes,
+                                VkDeviceSize flag_bytes, VkDeviceSize leaf_bytes) {
+  if (store_->size() <= d) store_->resize(d + 1);
+  SubdivisionPipelines::RecursiveLevelBuffers& slot = (*store_)[d];
+  auto take = [&](Buffer& buffer, VkDeviceSize bytes) {
+    bytes = std::max<VkDeviceSize>(bytes, 16);
+    if (buffer.get() == VK_NULL_HANDLE || buffer.size() < bytes) {
+      buffer = Buffer();  // free the old one first
+      buffer = Buffer(*context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
+    }
+    return Ref{buffer.get()};
+  };
+  level.intervals = interval_bytes == 0 ? Ref{} : take(slot.intervals, interval_bytes);
+  level.flags = take(slot.flags, flag_bytes);
+  level.leaves = take(slot.leaves, leaf_bytes);
+}
 
 DescriptorPool& RecursiveRun::pool(std::size_t sets) {
   const auto n = static_cast<std::uint32_t>(sets);
   pools_.push_back(std::make_unique<DescriptorPool>(*context_, n, n * VKS_LEAVES_BINDING_COUNT));
   return *pools_.back();
+}
+
+void RecursiveRun::mark(VkCommandBuffer commands, const char* pass, std::size_t d) {
+  if (submitter_ != nullptr) submitter_->mark(commands, pass, static_cast<std::uint32_t>(d));
 }
 
 VkBuffer RecursiveRun::intervals_of(std::size_t d) const {
@@ -44,6 +66,7 @@ layout::SubdividePush RecursiveRun::push_for(std::size_t d) const {
 }
 
 void RecursiveRun::run(Submitter& submitter, GatherSource& gather) {
+  submitter_ = &submitter;
   DescriptorPool& first_pool = pool(2);  // natural, split
   submitter.submit([&](VkCommandBuffer cb) { record_first_level(cb, gather, first_pool); });
   levels_[0].split_total = levels_[0].scan->read_total();
@@ -69,8 +92,8 @@ void RecursiveRun::record_first_level(VkCommandBuffer commands, GatherSource& ga
                                       DescriptorPool& pool) {
   Level level0;
   level0.count = plan_->segments;
-  level0.flags = make_uint_buffer(*context_, plan_->segments);
-  level0.leaves = make_uint_buffer(*context_, plan_->entries);
+  take_buffers(0, level0, 0, plan_->segments * sizeof(std::uint32_t),
+               plan_->entries * sizeof(std::uint32_t));
   levels_.push_back(std::move(level0));
   source_ = gather.record(commands, pool);
   vkCmdFillBuffer(commands, limit_.get(), 0, VK_WHOLE_SIZE, 0);
@@ -97,10 +120,8 @@ bool RecursiveRun::add_level(std::size_t d, std::uint64_t finished) {
   }
   Level level;
   level.count = count;
-  level.intervals = Buffer(*context_, count * sizeof(glm::uvec2),
-                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::DeviceLocal);
-  level.flags = make_uint_buffer(*context_, count);
-  level.leaves = make_uint_buffer(*context_, count);
+  take_buffers(d, level, count * sizeof(glm::uvec2), count * sizeof(std::uint32_t),
+               count * sizeof(std::uint32_t));
   levels_.push_back(std::move(level));
   return true;
 }
@@ -114,6 +135,7 @@ void RecursiveRun::record_expand(VkCommandBuffer commands, std::size_t d, Descri
                              {VKS_EXPAND_BINDING_CHILDREN, intervals_of(d)}});
   pipelines_->dispatch(commands, expand, set, push_for(d - 1), levels_[d - 1].count);
   compute_barrier(commands);
+  mark(commands, "expand", d);
 }
 
 // Tests every interval of level d and scans the flags (their total: the splits).
@@ -128,7 +150,9 @@ void RecursiveRun::record_split(VkCommandBuffer commands, std::size_t d, Descrip
                                                     {VKS_SPLIT_BINDING_HEADER, header_.get()}});
   pipelines_->dispatch(commands, split, set, push_for(d), level.count);
   compute_barrier(commands);
+  mark(commands, "split", d);
   level.scan = pipelines_->scan().record(commands, level.flags.get(), level.count);
+  mark(commands, "scan", d);
 }
 
 // Leaves bottom-up, each segment's first vertex by a scan of level 0, each interval's first
@@ -146,8 +170,10 @@ void RecursiveRun::record_tree(VkCommandBuffer commands, DescriptorPool& pool) {
     pipelines_->dispatch(commands, rp.leaves, set, push_for(d),
                          level.count + (d == 0 ? plan_->final_entry() : 0));
     compute_barrier(commands);
+    mark(commands, "leaves", d);
   }
   leaves_scan_ = pipelines_->scan().record(commands, levels_[0].leaves.get(), plan_->entries);
+  mark(commands, "leaves scan", 0);
   for (std::size_t d = 0; d + 1 < depth; ++d) {
     const Level& level = levels_[d];
     const VkDescriptorSet set =
@@ -156,9 +182,11 @@ void RecursiveRun::record_tree(VkCommandBuffer commands, DescriptorPool& pool) {
                                    {VKS_TREE_BINDING_BELOW, levels_[d + 1].leaves.get()}});
     pipelines_->dispatch(commands, rp.offsets, set, push_for(d), level.count);
     compute_barrier(commands);
+    mark(commands, "offsets", d);
   }
   pipelines_->record_finish(commands, pool, params_.get(), leaves_scan_->total_buffer(),
                             header_.get());
+  mark(commands, "finish", 0);
 }
 
 void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::uint64_t first,
@@ -194,6 +222,7 @@ void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::u
     // touch the same bytes (no hazard in the memory model); the caller's barrier after the
     // last level covers them all.
     pipelines_->dispatch(commands, emit, found->second[d], push, level.count + level.final_entry);
+    mark(commands, "emit", d);
   }
 }
 

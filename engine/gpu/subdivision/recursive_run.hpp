@@ -14,6 +14,7 @@
 
 #include "gpu/pipeline.hpp"
 #include "gpu/scan.hpp"
+#include "gpu/subdivision/pipelines.hpp"
 #include "gpu/subdivision/plan.hpp"
 #include "vkspline/gpu/buffer.hpp"
 
@@ -22,7 +23,6 @@ namespace vks::gpu {
 class Context;
 class GatherSource;
 class Submitter;
-class SubdivisionPipelines;
 
 class RecursiveRun {
  public:
@@ -44,14 +44,22 @@ class RecursiveRun {
   Buffer take_header() { return std::move(header_); }
 
  private:
+  // A level's buffer, owned by the level store (store_).
+  struct Ref {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkBuffer get() const { return buffer; }
+  };
   struct Level {
     std::uint64_t count = 0;        // intervals n_d
     std::uint32_t split_total = 0;  // of them split (the scan's total)
-    Buffer intervals;               // uvec2[n_d]; none at level 0 (implicit)
-    Buffer flags;                   // uint[n_d]: split flags, scanned in place
-    Buffer leaves;                  // uint[n_d + final]: leaves below, then first vertex
+    Ref intervals;                  // uvec2[n_d]; none at level 0 (implicit)
+    Ref flags;                      // uint[n_d]: split flags, scanned in place
+    Ref leaves;                     // uint[n_d + final]: leaves below, then first vertex
     std::unique_ptr<ExclusiveScan::Recording> scan;
   };
+  // Level d's three buffers of at least these sizes, from the store (grown where smaller).
+  void take_buffers(std::size_t d, Level& level, VkDeviceSize interval_bytes,
+                    VkDeviceSize flag_bytes, VkDeviceSize leaf_bytes);
 
   void record_first_level(VkCommandBuffer commands, GatherSource& gather, DescriptorPool& pool);
   // Level d's intervals from level d - 1's splits; false when d - 1 split none.
@@ -63,8 +71,11 @@ class RecursiveRun {
   layout::SubdividePush push_for(std::size_t d) const;
   // A pool for one stage of the run, sized for the `sets` that stage allocates.
   DescriptorPool& pool(std::size_t sets);
+  // Profiled runs: the pass just recorded (after its barrier) is `pass` at level d.
+  void mark(VkCommandBuffer commands, const char* pass, std::size_t d);
 
   Context* context_;
+  Submitter* submitter_ = nullptr;  // run()'s, for the profile's marks
   const SubdivisionPlan* plan_;
   SubdivisionPipelines* pipelines_;
   Buffer params_;
@@ -73,6 +84,9 @@ class RecursiveRun {
   Buffer dummy_;  // bound where a pass reads nothing (level 0's intervals, below the last)
   VkBuffer source_ = VK_NULL_HANDLE;
   std::vector<Level> levels_;
+  // The level buffers: the pipelines' (kept from call to call) or this run's own.
+  std::vector<SubdivisionPipelines::RecursiveLevelBuffers> own_buffers_;
+  std::vector<SubdivisionPipelines::RecursiveLevelBuffers>* store_ = nullptr;
   std::unique_ptr<ExclusiveScan::Recording> leaves_scan_;
   std::vector<std::unique_ptr<DescriptorPool>> pools_;
   std::vector<std::pair<VkBuffer, std::vector<VkDescriptorSet>>> emit_sets_;  // per output
