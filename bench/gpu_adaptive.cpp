@@ -196,9 +196,9 @@ void bm_adaptive(benchmark::State& state, SubdivisionMode mode, Size size, std::
     }
     report_common(state, track, size, calibrated, vertices);
     if (mode == SubdivisionMode::Recursive) {
-      report_recursive_profile(state, gpu::detail::time_subdivision(
-                                          sub, {curve, track.spec}, calibrated.options,
-                                          kRepetitions, true));
+      report_recursive_profile(
+          state, gpu::detail::time_subdivision(sub, {curve, track.spec}, calibrated.options,
+                                               kRepetitions, true));
     }
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
@@ -301,11 +301,10 @@ void register_gpu_adaptive(const Plan& plan) {
     }
     // Recursive with fresh level buffers in every call (keep_recursive_buffers = false): what
     // keeping them buys, in the same process as the default.
-    benchmark::RegisterBenchmark(
-        run_name("gpu_adaptive_recursive", BasisType::CatmullRom, size,
-                 std::string(kTrackTag) + "/fresh_buffers")
-            .c_str(),
-        bm_adaptive, SubdivisionMode::Recursive, size, 0u, true)
+    benchmark::RegisterBenchmark(run_name("gpu_adaptive_recursive", BasisType::CatmullRom, size,
+                                          std::string(kTrackTag) + "/fresh_buffers")
+                                     .c_str(),
+                                 bm_adaptive, SubdivisionMode::Recursive, size, 0u, true)
         ->UseManualTime()
         ->Iterations(plan.recursive_iterations)
         ->Unit(benchmark::kMillisecond);

@@ -2,7 +2,8 @@
 // subdivide_emit_leaves.comp (uniform cubics) and subdivide_pieces_emit_leaves.comp (pieces):
 // every leaf of level d writes its vertex, the interval's left end u0 = i 2^-d, at its offset.
 //
-// Reads:  params, source[], intervals[n_d] (level 0 implicit), scan[n_d], offsets[n_d + final]
+// Reads:  params, source[], intervals[n_d] (level 0 implicit), scan[B + n_d] (the split flags
+//         in two levels: subdivide_split_flags.glsl), offsets[n_d + final]
 //         (level 0 has the open curve's final vertex as entry S), header.vertex_count
 // Writes: vertices[] of the chunk: vertex o at index o - chunk_first, for the offsets o that
 //         fall in [chunk_first, chunk_first + chunk_count) and below vertex_count
@@ -32,6 +33,8 @@ layout(std430, set = 0, binding = VKS_LEAVES_BINDING_VERTICES) restrict writeonl
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
 
+#include "subdivide_split_flags.glsl"
+
 void main() {
   load_params();
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
@@ -46,9 +49,8 @@ void main() {
       segment = params.segment_count - 1u;  // the final vertex of an open curve
       u = 1.0;
     } else {
-      const uint before = scan[i];
-      const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
-      if (after != before) continue;  // split: its children write the vertices
+      uint before;
+      if (split_of(i, pc.count, before)) continue;  // split: its children write the vertices
       const uvec2 interval = pc.level == 0u ? uvec2(i, 0u) : intervals[i];
       segment = interval.x;
       u = ldexp(float(interval.y), -int(pc.level));

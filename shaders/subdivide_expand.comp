@@ -1,8 +1,8 @@
 #version 460
 // Recursive mode: the children of every interval of level d that splits.
 //
-// Reads:  parents[n_d] (level d intervals; level 0 implicit), scan[n_d] (the exclusive scan
-//         of the split flags; split_total its sum)
+// Reads:  parents[n_d] (level d intervals; level 0 implicit), scan[B + n_d] (the split flags
+//         in two levels, the block counts scanned: subdivide_split_flags.glsl)
 // Writes: children[2 split_total]: interval (k, i) -> (k, 2i) at 2 scan, (k, 2i+1) next
 //
 // The scan keeps the children in the parents' order, so level d+1 stays sorted by segment
@@ -24,13 +24,14 @@ layout(std430, set = 0, binding = VKS_EXPAND_BINDING_CHILDREN) restrict writeonl
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
 
+#include "subdivide_split_flags.glsl"
+
 void main() {
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count);
   for (uint i = begin; i < end; ++i) {
-    const uint before = scan[i];
-    const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
-    if (after == before) continue;  // a leaf
+    uint before;
+    if (!split_of(i, pc.count, before)) continue;  // a leaf
     const uvec2 parent = pc.level == 0u ? uvec2(i, 0u) : parents[i];
     children[2u * before] = uvec2(parent.x, 2u * parent.y);
     children[2u * before + 1u] = uvec2(parent.x, 2u * parent.y + 1u);

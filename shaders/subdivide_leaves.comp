@@ -1,7 +1,7 @@
 #version 460
 // Recursive mode, bottom-up: how many leaves (emitted vertices) lie under each interval.
 //
-// Reads:  scan[n_d] (level d's scanned split flags, split_total their sum),
+// Reads:  scan[B + n_d] (level d's split flags in two levels: subdivide_split_flags.glsl),
 //         below[n_d+1] (the leaves under each interval of level d+1; unread at the last level)
 // Writes: leaves[n_d + final_entry]: 1 for a leaf, the two children's sum for a split one;
 //         at level 0 an open curve's final vertex adds entry S = 1
@@ -22,6 +22,8 @@ layout(std430, set = 0, binding = VKS_TREE_BINDING_BELOW) restrict readonly buff
 };
 layout(push_constant) uniform Push { SubdividePush pc; };
 
+#include "subdivide_split_flags.glsl"
+
 void main() {
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count + pc.final_entry);
@@ -30,9 +32,9 @@ void main() {
       leaves[i] = 1u;  // the final vertex
       continue;
     }
-    const uint before = scan[i];
-    const uint after = i + 1u < pc.count ? scan[i + 1u] : pc.split_total;
+    uint before;
+    const bool split = split_of(i, pc.count, before);
     // At most 2^24 leaves under one interval (max_depth <= 24): no overflow.
-    leaves[i] = after == before ? 1u : below[2u * before] + below[2u * before + 1u];
+    leaves[i] = split ? below[2u * before] + below[2u * before + 1u] : 1u;
   }
 }

@@ -3,7 +3,9 @@
 //
 // Reads:  params, source[], intervals[n_d] (uvec2 segment, i: the interval [i, i+1] 2^-d;
 //         level 0 is implicit: interval k is segment k, i = 0)
-// Writes: flags[n_d]   1 when the interval splits (then scanned in place by the host's scan)
+// Writes: flags[B + n_d] the split flags in two levels (subdivide_split_flags.glsl): each
+//         block's count of splits, then per interval its place within the block and its flag
+//         (the host's scan turns the block counts into the blocks' first places)
 //         at_limit[S], header.segments_at_depth_limit: a split the depth limit refused
 //
 // The CPU recursion splits [u0, u1] when |p(u1) - p(u0)| > L and depth < max_depth. Here
@@ -38,6 +40,8 @@ void main() {
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count);
   const int exponent = -int(pc.level);
+  const uint blocks = (pc.count + kRun - 1u) / kRun;
+  uint splits = 0u;  // in this invocation's block, before i
   for (uint i = begin; i < end; ++i) {
     const uvec2 interval = pc.level == 0u ? uvec2(i, 0u) : intervals[i];
     const VKS_RECURSIVE_CURVE curve = recursive_curve(interval.x);
@@ -51,8 +55,10 @@ void main() {
       // Count each segment once, whichever of its intervals gets here first.
       if (atomicOr(at_limit[interval.x], 1u) == 0u) atomicAdd(header.segments_at_depth_limit, 1u);
     }
-    flags[i] = split ? 1u : 0u;
+    flags[blocks + i] = (splits << 1u) | (split ? 1u : 0u);
+    splits += split ? 1u : 0u;
   }
+  if (begin < end) flags[begin / kRun] = splits;
 }
 
 #endif

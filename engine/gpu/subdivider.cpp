@@ -291,8 +291,8 @@ std::vector<GpuVertex> subdivide_all(Subdivider& subdivider, const CurveSource& 
 namespace detail {
 
 SubdivisionTiming TimingAccess::time_subdivision(Subdivider& subdivider, const CurveSource& source,
-                                                 const SubdivisionOptions& options,
-                                                 int repetitions, bool profiled) {
+                                                 const SubdivisionOptions& options, int repetitions,
+                                                 bool profiled) {
   Context& context = *subdivider.context_;
   SubdivisionPipelines& pipelines = *subdivider.pipelines_;
   const SubdivisionPlan plan = plan_subdivision(context, source, options);

@@ -48,6 +48,15 @@ DescriptorPool& RecursiveRun::pool(std::size_t sets) {
   return *pools_.back();
 }
 
+std::uint64_t RecursiveRun::split_blocks(std::uint64_t count) const {
+  const std::uint64_t run = pipelines_->items_per_invocation();
+  return (count + run - 1) / run;
+}
+
+std::uint64_t RecursiveRun::flag_words(std::uint64_t count) const {
+  return split_blocks(count) + count;
+}
+
 void RecursiveRun::mark(VkCommandBuffer commands, const char* pass, std::size_t d) {
   if (submitter_ != nullptr) submitter_->mark(commands, pass, static_cast<std::uint32_t>(d));
 }
@@ -92,7 +101,7 @@ void RecursiveRun::record_first_level(VkCommandBuffer commands, GatherSource& ga
                                       DescriptorPool& pool) {
   Level level0;
   level0.count = plan_->segments;
-  take_buffers(0, level0, 0, plan_->segments * sizeof(std::uint32_t),
+  take_buffers(0, level0, 0, flag_words(plan_->segments) * sizeof(std::uint32_t),
                plan_->entries * sizeof(std::uint32_t));
   levels_.push_back(std::move(level0));
   source_ = gather.record(commands, pool);
@@ -120,7 +129,7 @@ bool RecursiveRun::add_level(std::size_t d, std::uint64_t finished) {
   }
   Level level;
   level.count = count;
-  take_buffers(d, level, count * sizeof(glm::uvec2), count * sizeof(std::uint32_t),
+  take_buffers(d, level, count * sizeof(glm::uvec2), flag_words(count) * sizeof(std::uint32_t),
                count * sizeof(std::uint32_t));
   levels_.push_back(std::move(level));
   return true;
@@ -151,7 +160,9 @@ void RecursiveRun::record_split(VkCommandBuffer commands, std::size_t d, Descrip
   pipelines_->dispatch(commands, split, set, push_for(d), level.count);
   compute_barrier(commands);
   mark(commands, "split", d);
-  level.scan = pipelines_->scan().record(commands, level.flags.get(), level.count);
+  // The split flags in two levels (subdivide_split_flags.glsl): only the block counts at the
+  // buffer's start go through the GPU scan.
+  level.scan = pipelines_->scan().record(commands, level.flags.get(), split_blocks(level.count));
   mark(commands, "scan", d);
 }
 

@@ -53,7 +53,7 @@ class RecursiveRun {
     std::uint64_t count = 0;        // intervals n_d
     std::uint32_t split_total = 0;  // of them split (the scan's total)
     Ref intervals;                  // uvec2[n_d]; none at level 0 (implicit)
-    Ref flags;                      // uint[n_d]: split flags, scanned in place
+    Ref flags;                      // uint[B + n_d]: split flags in two levels
     Ref leaves;                     // uint[n_d + final]: leaves below, then first vertex
     std::unique_ptr<ExclusiveScan::Recording> scan;
   };
@@ -71,6 +71,10 @@ class RecursiveRun {
   layout::SubdividePush push_for(std::size_t d) const;
   // A pool for one stage of the run, sized for the `sets` that stage allocates.
   DescriptorPool& pool(std::size_t sets);
+  // The split flags of a level of `count` intervals in two levels (subdivide_split_flags.glsl):
+  // one count per block of items_per_invocation intervals, then one word per interval.
+  std::uint64_t split_blocks(std::uint64_t count) const;
+  std::uint64_t flag_words(std::uint64_t count) const;
   // Profiled runs: the pass just recorded (after its barrier) is `pass` at level d.
   void mark(VkCommandBuffer commands, const char* pass, std::size_t d);
 

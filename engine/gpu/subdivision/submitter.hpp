@@ -25,7 +25,9 @@ class Submitter {
 
   // `profiled` (with `timed`): a timestamp at each mark() too, at most kMaxMarks a submission.
   Submitter(Context& context, bool timed, bool profiled = false)
-      : timestamps_(context, !timed ? 0 : profiled ? kMaxMarks + 2 : 2),
+      : timestamps_(context, !timed     ? 0
+                             : profiled ? kMaxMarks + 2
+                                        : 2),
         commands_(context),
         profiled_(timed && profiled && timestamps_.enabled()) {}
 
@@ -43,9 +45,9 @@ class Submitter {
     const auto wall_start = std::chrono::steady_clock::now();
     commands_.submit();
     commands_.wait();
-    wall_ns_ += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() -
-                                                         wall_start)
-                    .count();
+    wall_ns_ +=
+        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - wall_start)
+            .count();
     ++submissions_;
     if (!timestamps_.enabled()) return;
     const std::vector<double> intervals = timestamps_.intervals_ns(last + 1);
