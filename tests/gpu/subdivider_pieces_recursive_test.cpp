@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <random>
 #include <string>
@@ -346,6 +347,29 @@ TEST_F(PiecesTest, recursive_pieces_report_the_depth_limit_like_the_cpu) {
   EXPECT_NO_THROW(gpu::subdivide_all(subdivider, resident, options));
   options.max_depth = gpu::Subdivider::kMaxDepth + 1;
   EXPECT_ERROR(gpu::subdivide_all(subdivider, resident, options), vks::ErrorCode::BadInput);
+}
+
+// The level buffers kept from call to call (the default) give the vertices of fresh ones, bit
+// for bit, through calls that grow and shrink the levels: no pass reads what an earlier call
+// left there.
+TEST_F(PiecesTest, recursive_kept_level_buffers_give_the_vertices_of_fresh_ones) {
+  gpu::Subdivider kept(context());
+  gpu::SubdividerOptions fresh_options;
+  fresh_options.keep_recursive_buffers = false;
+  gpu::Subdivider fresh(context(), fresh_options);
+  const NurbsCase c = make_case(3, Knots::NonUniform, Weights::Mild, 14, 2000);
+  const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+  const double extent = extent_of(PiecesBound::nurbs(local_nurbs(c.curve, resident.origin())));
+  for (double fraction : {0.002, 0.25, 0.03, 0.001}) {
+    SubdivisionOptions options;
+    options.mode = SubdivisionMode::Recursive;
+    options.length = fraction * extent;
+    const std::vector<gpu::GpuVertex> a = gpu::subdivide_all(kept, resident, options);
+    const std::vector<gpu::GpuVertex> b = gpu::subdivide_all(fresh, resident, options);
+    ASSERT_EQ(a.size(), b.size()) << fraction;
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(gpu::GpuVertex)), 0) << fraction;
+    EXPECT_GT(a.size(), resident.piece_count()) << fraction;
+  }
 }
 
 // More vertices than max_vertices: refused level by level, before any vertex is written (the
