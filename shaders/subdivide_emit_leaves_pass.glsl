@@ -40,6 +40,9 @@ void main() {
   const uint begin = pc.first + gl_GlobalInvocationID.x * kRun;
   const uint end = min(begin + kRun, pc.count + pc.final_entry);
   const uint limit = min(header.vertex_count, pc.chunk_first + pc.chunk_count);
+  // The segment's data loaded where it changes, as in subdivide_split_pass.glsl.
+  uint loaded = 0xFFFFFFFFu;
+  VKS_RECURSIVE_CURVE curve;
   for (uint i = begin; i < end; ++i) {
     const uint o = offsets[i];
     if (o < pc.chunk_first || o >= limit) continue;
@@ -55,7 +58,11 @@ void main() {
       segment = interval.x;
       u = ldexp(float(interval.y), -int(pc.level));
     }
-    const vec3 p = recursive_position(recursive_curve(segment), u);
+    if (segment != loaded) {
+      curve = recursive_curve(segment);
+      loaded = segment;
+    }
+    const vec3 p = recursive_position(curve, u);
     const uint j = o - pc.chunk_first;
     vertices[j].segment = segment;
     vertices[j].u = u;

@@ -42,9 +42,16 @@ void main() {
   const int exponent = -int(pc.level);
   const uint blocks = (pc.count + kRun - 1u) / kRun;
   uint splits = 0u;  // in this invocation's block, before i
+  // A run's intervals mostly share their segment (a level is sorted by segment): its data is
+  // loaded where the segment changes (on lavapipe a load no lane takes skips its memory).
+  uint loaded = 0xFFFFFFFFu;
+  VKS_RECURSIVE_CURVE curve;
   for (uint i = begin; i < end; ++i) {
     const uvec2 interval = pc.level == 0u ? uvec2(i, 0u) : intervals[i];
-    const VKS_RECURSIVE_CURVE curve = recursive_curve(interval.x);
+    if (interval.x != loaded) {
+      curve = recursive_curve(interval.x);
+      loaded = interval.x;
+    }
     const float u0 = ldexp(float(interval.y), exponent);
     const float u1 = ldexp(float(interval.y + 1u), exponent);
     precise vec3 chord = recursive_position(curve, u1) - recursive_position(curve, u0);
