@@ -24,6 +24,7 @@
 
 #include "expect_error.hpp"
 #include "float_rounding.hpp"
+#include "gpu/detail/timing.hpp"
 #include "local_frame.hpp"
 #include "nurbs_cases.hpp"
 #include "pieces_bound.hpp"
@@ -370,6 +371,55 @@ TEST_F(PiecesTest, recursive_kept_level_buffers_give_the_vertices_of_fresh_ones)
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(gpu::GpuVertex)), 0) << fraction;
     EXPECT_GT(a.size(), resident.piece_count()) << fraction;
   }
+}
+
+// The benchmarks' profile (detail::time_subdivision, profiled): every pass of every level once,
+// in the order the run records them, under the validation layer; the same vertex count as an
+// untimed run. (Times are reported, never asserted.)
+TEST_F(PiecesTest, recursive_profile_names_every_pass_of_every_level) {
+  gpu::Subdivider subdivider(context());
+  const NurbsCase c = make_case(2, Knots::Clamped, Weights::Mild, 10, 2100);
+  const gpu::ResidentPieces resident = gpu::ResidentPieces::nurbs(context(), c.curve, c.closed);
+  SubdivisionOptions options;
+  options.mode = SubdivisionMode::Recursive;
+  options.length = 0.01 * extent_of(PiecesBound::nurbs(local_nurbs(c.curve, resident.origin())));
+  gpu::GpuSubdivisionSummary summary;
+  const std::size_t vertices = gpu::subdivide_all(subdivider, resident, options, &summary).size();
+  const gpu::detail::SubdivisionTiming t =
+      gpu::detail::time_subdivision(subdivider, resident, options, 1, true);
+  EXPECT_EQ(t.vertices, vertices);
+  EXPECT_EQ(t.levels, summary.levels);
+  EXPECT_EQ(t.submissions, summary.levels + 2) << "one a level, the tree, the emit";
+  if (!t.has_timestamps) {
+    EXPECT_TRUE(t.passes.empty());
+    GTEST_SKIP() << "no timestamps on this queue: no profile";
+  }
+  std::map<std::string, std::vector<std::uint32_t>> levels_of;
+  for (const gpu::detail::PassTime& p : t.passes) {
+    EXPECT_GE(p.ns, 0.0) << p.pass;
+    levels_of[p.pass].push_back(p.level);
+  }
+  const std::uint32_t n = t.levels;
+  auto range = [](std::uint32_t first, std::uint32_t last) {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t d = first; d < last; ++d) out.push_back(d);
+    return out;
+  };
+  EXPECT_EQ(levels_of["split"], range(0, n));
+  EXPECT_EQ(levels_of["scan"], range(0, n));
+  EXPECT_EQ(levels_of["expand"], range(1, n));
+  std::vector<std::uint32_t> bottom_up = range(0, n);
+  std::reverse(bottom_up.begin(), bottom_up.end());
+  EXPECT_EQ(levels_of["leaves"], bottom_up);
+  EXPECT_EQ(levels_of["offsets"], range(0, n - 1));
+  EXPECT_EQ(levels_of["emit"], range(0, n));
+  EXPECT_EQ(levels_of["leaves scan"].size(), 1u);
+  EXPECT_EQ(levels_of["finish"].size(), 1u);
+  EXPECT_EQ(levels_of["other"].size(), t.submissions) << "the rest of each submission";
+  const gpu::detail::SubdivisionTiming plain =
+      gpu::detail::time_subdivision(subdivider, resident, options, 1, false);
+  EXPECT_TRUE(plain.passes.empty()) << "an unprofiled run marks nothing";
+  EXPECT_EQ(plain.vertices, vertices);
 }
 
 // More vertices than max_vertices: refused level by level, before any vertex is written (the
