@@ -4,6 +4,8 @@
 // Reads:  parents[n_d] (level d intervals; level 0 implicit), scan[B + n_d] (the split flags
 //         in two levels, the block counts scanned: subdivide_split_flags.glsl)
 // Writes: children[2 split_total]: interval (k, i) -> (k, 2i) at 2 scan, (k, 2i+1) next
+//         leaf_list[n_d - split_total]: the index i of each interval that does not split, in
+//         order (the leaves before i: i - before), so that the emit pass visits leaves only
 //
 // The scan keeps the children in the parents' order, so level d+1 stays sorted by segment
 // and u, with no sort anywhere.
@@ -22,6 +24,9 @@ layout(std430, set = 0, binding = VKS_EXPAND_BINDING_SCAN) restrict readonly buf
 layout(std430, set = 0, binding = VKS_EXPAND_BINDING_CHILDREN) restrict writeonly buffer Children {
   uvec2 children[];
 };
+layout(std430, set = 0, binding = VKS_EXPAND_BINDING_LEAF_LIST) restrict writeonly buffer LeafList {
+  uint leaf_list[];
+};
 layout(push_constant) uniform Push { SubdividePush pc; };
 
 #include "subdivide_split_flags.glsl"
@@ -31,7 +36,10 @@ void main() {
   const uint end = min(begin + kRun, pc.count);
   for (uint i = begin; i < end; ++i) {
     uint before;
-    if (!split_of(i, pc.count, before)) continue;  // a leaf
+    if (!split_of(i, pc.count, before)) {
+      leaf_list[i - before] = i;
+      continue;
+    }
     const uvec2 parent = pc.level == 0u ? uvec2(i, 0u) : parents[i];
     children[2u * before] = uvec2(parent.x, 2u * parent.y);
     children[2u * before + 1u] = uvec2(parent.x, 2u * parent.y + 1u);

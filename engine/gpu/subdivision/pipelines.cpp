@@ -55,7 +55,7 @@ const SubdivisionPipelines::Recursive& SubdivisionPipelines::recursive() {
     Context& c = *context_;
     recursive_.reset(new Recursive{
         .split = make(c, kSubdivideSplitComp, VKS_SPLIT_BINDING_COUNT, run_),
-        .expand = make(c, kSubdivideExpandComp, VKS_TREE_BINDING_COUNT, run_),
+        .expand = make(c, kSubdivideExpandComp, VKS_EXPAND_BINDING_COUNT, run_),
         .leaves = make(c, kSubdivideLeavesComp, VKS_TREE_BINDING_COUNT, run_),
         .offsets = make(c, kSubdivideOffsetsComp, VKS_TREE_BINDING_COUNT, run_),
         .emit_leaves = make(c, kSubdivideEmitLeavesComp, VKS_LEAVES_BINDING_COUNT, run_)});

@@ -53,13 +53,14 @@ class SubdivisionPipelines {
   const ComputePipeline& recursive_split(const SubdivisionPlan& plan);
   const ComputePipeline& recursive_emit_leaves(const SubdivisionPlan& plan);
 
-  // Recursive's buffers of level d (intervals, split flags, leaves), kept from call to call
-  // when keep_recursive_buffers() and grown as needed (RecursiveRun): calls do not overlap and
+  // Recursive's buffers of level d (intervals, split flags, leaves, leaf list), kept from call to
+  // call when keep_recursive_buffers() and grown as needed (RecursiveRun): calls do not overlap and
   // each waits for its GPU work, and every pass reads only what this call's passes wrote.
   struct RecursiveLevelBuffers {
     Buffer intervals;
     Buffer flags;
     Buffer leaves;
+    Buffer leaf_list;
   };
   bool keep_recursive_buffers() const { return keep_recursive_buffers_; }
   std::vector<RecursiveLevelBuffers>& recursive_buffers() { return recursive_buffers_; }

@@ -40,6 +40,7 @@ void RecursiveRun::take_buffers(std::size_t d, Level& level, VkDeviceSize interv
   level.intervals = interval_bytes == 0 ? Ref{} : take(slot.intervals, interval_bytes);
   level.flags = take(slot.flags, flag_bytes);
   level.leaves = take(slot.leaves, leaf_bytes);
+  level.leaf_list = take(slot.leaf_list, flag_bytes);  // at most n_d words (flags: B + n_d)
 }
 
 DescriptorPool& RecursiveRun::pool(std::size_t sets) {
@@ -141,7 +142,8 @@ void RecursiveRun::record_expand(VkCommandBuffer commands, std::size_t d, Descri
   const VkDescriptorSet set =
       pool.allocate(expand, {{VKS_EXPAND_BINDING_PARENTS, intervals_of(d - 1)},
                              {VKS_EXPAND_BINDING_SCAN, levels_[d - 1].flags.get()},
-                             {VKS_EXPAND_BINDING_CHILDREN, intervals_of(d)}});
+                             {VKS_EXPAND_BINDING_CHILDREN, intervals_of(d)},
+                             {VKS_EXPAND_BINDING_LEAF_LIST, levels_[d - 1].leaf_list.get()}});
   pipelines_->dispatch(commands, expand, set, push_for(d - 1), levels_[d - 1].count);
   compute_barrier(commands);
   mark(commands, "expand", d);
@@ -210,13 +212,15 @@ void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::u
     std::vector<VkDescriptorSet> sets;
     for (std::size_t d = 0; d < levels_.size(); ++d) {
       const Level& level = levels_[d];
-      sets.push_back(sets_pool.allocate(emit, {{VKS_SUBDIVIDE_BINDING_PARAMS, params_.get()},
-                                               {VKS_SUBDIVIDE_BINDING_SOURCE, source_},
-                                               {VKS_LEAVES_BINDING_INTERVALS, intervals_of(d)},
-                                               {VKS_LEAVES_BINDING_SCAN, level.flags.get()},
-                                               {VKS_LEAVES_BINDING_OFFSETS, level.leaves.get()},
-                                               {VKS_LEAVES_BINDING_HEADER, header_.get()},
-                                               {VKS_LEAVES_BINDING_VERTICES, output}}));
+      sets.push_back(
+          sets_pool.allocate(emit, {{VKS_SUBDIVIDE_BINDING_PARAMS, params_.get()},
+                                    {VKS_SUBDIVIDE_BINDING_SOURCE, source_},
+                                    {VKS_LEAVES_BINDING_INTERVALS, intervals_of(d)},
+                                    {VKS_LEAVES_BINDING_SCAN, level.flags.get()},
+                                    {VKS_LEAVES_BINDING_OFFSETS, level.leaves.get()},
+                                    {VKS_LEAVES_BINDING_HEADER, header_.get()},
+                                    {VKS_LEAVES_BINDING_VERTICES, output},
+                                    {VKS_LEAVES_BINDING_LEAF_LIST, level.leaf_list.get()}}));
     }
     found = emit_sets_.insert(emit_sets_.end(), {output, std::move(sets)});
   }
@@ -232,7 +236,9 @@ void RecursiveRun::record_emit(VkCommandBuffer commands, VkBuffer output, std::u
     // No barrier between levels: every leaf owns its own vertex, so the levels' writes never
     // touch the same bytes (no hazard in the memory model); the caller's barrier after the
     // last level covers them all.
-    pipelines_->dispatch(commands, emit, found->second[d], push, level.count + level.final_entry);
+    // Over the level's leaves only (the expand pass listed them), then the final vertex.
+    pipelines_->dispatch(commands, emit, found->second[d], push,
+                         level.count - level.split_total + level.final_entry);
     mark(commands, "emit", d);
   }
 }

@@ -55,6 +55,7 @@ class RecursiveRun {
     Ref intervals;                  // uvec2[n_d]; none at level 0 (implicit)
     Ref flags;                      // uint[B + n_d]: split flags in two levels
     Ref leaves;                     // uint[n_d + final]: leaves below, then first vertex
+    Ref leaf_list;                  // uint[n_d - split_total]: the leaves' indices (expand's)
     std::unique_ptr<ExclusiveScan::Recording> scan;
   };
   // Level d's three buffers of at least these sizes, from the store (grown where smaller).

@@ -203,6 +203,8 @@ struct ScanPush {
 #define VKS_EXPAND_BINDING_PARENTS 0
 #define VKS_EXPAND_BINDING_SCAN 1
 #define VKS_EXPAND_BINDING_CHILDREN 2
+#define VKS_EXPAND_BINDING_LEAF_LIST 3  // level d's leaves: their interval indices, in order
+#define VKS_EXPAND_BINDING_COUNT 4
 // subdivide_leaves.comp (bottom-up: leaves under each interval of level d from level d+1's)
 // and subdivide_offsets.comp (top-down: level d+1's first vertices from level d's): level d's
 // scanned split flags, level d's leaves (offsets, once scanned), level d+1's
@@ -216,7 +218,8 @@ struct ScanPush {
 #define VKS_LEAVES_BINDING_OFFSETS 4
 #define VKS_LEAVES_BINDING_HEADER 5
 #define VKS_LEAVES_BINDING_VERTICES 6
-#define VKS_LEAVES_BINDING_COUNT 7
+#define VKS_LEAVES_BINDING_LEAF_LIST 7  // the expand pass's list (a level that splits none: all)
+#define VKS_LEAVES_BINDING_COUNT 8
 
 // One polyline vertex: the segment, u on it and p(u), float32, tightly packed (20 bytes). As
 // a vertex buffer: stride 20, position at offset 8 (VK_FORMAT_R32G32B32_SFLOAT).
