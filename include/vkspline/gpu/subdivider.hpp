@@ -61,8 +61,8 @@ struct SubdividerOptions {
   VkDeviceSize max_chunk_bytes = 0;
   // Copy chunks to a host-cached buffer even where device-local memory is host-visible.
   bool force_staged_readback = false;
-  // Recursive: keep the level buffers (16 bytes an interval of every level, about 30 bytes an
-  // output vertex) from call to call, grown as needed, so that the next call does not pay
+  // Recursive: keep the level buffers (20 bytes an interval of every level, about 40 bytes
+  // an output vertex) from call to call, grown as needed, so that the next call does not pay
   // their allocation and first-touch page faults again (on lavapipe a large part of the
   // recursion's time: docs/SUBDIVISION.md, "Recursive mode"). false frees them after each
   // call. The same vertices either way.
