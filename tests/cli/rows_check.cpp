@@ -5,10 +5,10 @@
 //     Every GPU sample row has the CPU row's curve, segment and u, and its six values lie
 //     within that sample's derived float32 bound (docs/GPU_ERROR_BOUND.md) of the CPU's.
 //   cli_rows_check vertices CPU.csv GPU.csv TRACK MODE VALUE [--basis B] [--closed | --open]
-//     MODE --recursive, --tolerance or --max-length. Every GPU vertex has the CPU row's curve
-//     and segment, its position lies within the evaluator's bound of the curve at the GPU's
-//     own u, and its u is the CPU's: exactly for --recursive (dyadic), within 5u of i/n for
-//     --tolerance on a uniform cubic (float(i) / float(n): 2.5 ulp), and otherwise strictly
+//     MODE --recursive, --tolerance, --screen-tolerance or --max-length. Every GPU vertex has
+//     the CPU row's curve and segment, its position lies within the evaluator's bound of the
+//     curve at the GPU's own u, and its u is the CPU's: exactly for --recursive (dyadic), and
+//     otherwise strictly
 //     between the CPU's neighbouring vertices of the segment (the ambiguity-free parameters
 //     of docs/SUBDIVISION.md are checked to their bound in gpu_tests).
 //   cli_rows_check knots CSV TRACK -n N [--basis B] [--closed | --open]
@@ -51,8 +51,6 @@ using vks::Vec3;
 using vks::cli::ReferenceCurve;
 using vks::gpu_test::ErrorBound;
 using vks::gpu_test::PiecesBound;
-
-constexpr double kUnit = 0x1p-24;
 
 struct Row {
   std::size_t curve = 0;
@@ -186,10 +184,15 @@ Arguments parse(int argc, char** argv, int first) {
       a.curve.open = true;
     } else if (arg == "-n" && has_value) {
       a.per_segment = std::strtod(argv[++i], nullptr);
-    } else if ((arg == "--recursive" || arg == "--tolerance" || arg == "--max-length") &&
+    } else if ((arg == "--recursive" || arg == "--tolerance" || arg == "--max-length" ||
+                arg == "--screen-tolerance") &&
                has_value) {
       a.mode = arg;
       ++i;  // the value decides nothing here
+    } else if ((arg == "--eye" || arg == "--target" || arg == "--up" || arg == "--fov" ||
+                arg == "--viewport" || arg == "--near" || arg == "--fallback-tolerance") &&
+               has_value) {
+      ++i;  // the camera decides nothing here either
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }
@@ -265,8 +268,6 @@ int check_vertices(const std::vector<Row>& cpu, const std::vector<Row>& gpu, con
     bool u_ok = false;
     if (a.mode == "--recursive") {
       u_ok = u == c.u;
-    } else if (a.mode == "--tolerance" && b.uniform) {
-      u_ok = std::abs(u - c.u) <= 5.0 * kUnit * c.u;
     } else {
       const double lo = r > 0 && same_place(cpu[r - 1], c) ? cpu[r - 1].u : 0.0;
       const double hi = r + 1 < rows && same_place(cpu[r + 1], c) ? cpu[r + 1].u : 1.0;
