@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "gpu/detail/subdivision_modes.hpp"
 #include "gpu/natural_solver.hpp"
@@ -24,7 +25,9 @@ class SubdivisionPipelines {
  public:
   // `items_per_invocation`: the run of items (segments, intervals, vertices) each invocation
   // takes (VKS_SPEC_ITEMS_PER_INVOCATION).
-  SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation);
+  // `keep_recursive_buffers`: SubdividerOptions::keep_recursive_buffers.
+  SubdivisionPipelines(Context& context, std::uint32_t items_per_invocation,
+                       bool keep_recursive_buffers = true);
   ~SubdivisionPipelines();
 
   std::uint32_t items_per_invocation() const { return run_; }
@@ -44,6 +47,23 @@ class SubdivisionPipelines {
     ComputePipeline emit_leaves;  // subdivide_emit_leaves.comp
   };
   const Recursive& recursive();
+  // The two passes that evaluate the curve, for the plan's source: Recursive's split and
+  // emit_leaves for a uniform cubic, the pieces' (subdivide_pieces_split.comp,
+  // subdivide_pieces_emit_leaves.comp, the degree a specialization constant) for pieces.
+  const ComputePipeline& recursive_split(const SubdivisionPlan& plan);
+  const ComputePipeline& recursive_emit_leaves(const SubdivisionPlan& plan);
+
+  // Recursive's buffers of level d (intervals, split flags, leaves, leaf list), kept from call to
+  // call when keep_recursive_buffers() and grown as needed (RecursiveRun): calls do not overlap and
+  // each waits for its GPU work, and every pass reads only what this call's passes wrote.
+  struct RecursiveLevelBuffers {
+    Buffer intervals;
+    Buffer flags;
+    Buffer leaves;
+    Buffer leaf_list;
+  };
+  bool keep_recursive_buffers() const { return keep_recursive_buffers_; }
+  std::vector<RecursiveLevelBuffers>& recursive_buffers() { return recursive_buffers_; }
 
   // MaxLength's break tables (16 unused bytes when the plan stores none), kept from call to
   // call and grown as needed: a fresh buffer per call pays its first-touch page faults inside
@@ -82,6 +102,14 @@ class SubdivisionPipelines {
   Stage cubic_;  // subdivide_count.comp, subdivide_emit.comp
   std::array<std::unique_ptr<Stage>, VKS_MAX_PIECE_DEGREE + 1> pieces_;  // per degree
   std::unique_ptr<Recursive> recursive_;
+  struct RecursivePieces {
+    ComputePipeline split;        // subdivide_pieces_split.comp
+    ComputePipeline emit_leaves;  // subdivide_pieces_emit_leaves.comp
+  };
+  const RecursivePieces& recursive_pieces(const SubdivisionPlan& plan);
+  std::array<std::unique_ptr<RecursivePieces>, VKS_MAX_PIECE_DEGREE + 1> recursive_pieces_;
+  bool keep_recursive_buffers_ = true;
+  std::vector<RecursiveLevelBuffers> recursive_buffers_;
   Buffer tables_;
 };
 
