@@ -21,7 +21,9 @@ Writes the full table (markdown) to --out and, with --summary FILE, replaces the
 the markers `<!-- subdivision-table:begin -->` and `<!-- subdivision-table:end -->` in FILE
 with the worst ratio of each mode and setting over the tracks. Exit status 1 when an output
 breaks its guarantee by more than the measurement's resolution (a chord above L (1 + 1e-5), a
-deviation above T (1 + 1e-3)), 2 for bad arguments.
+deviation above T (1 + 1e-3); for the float32 backends plus 16 ulp of the track's largest
+coordinate, two end points' rounding: gpu_tests check the derived per-vertex bound itself),
+2 for bad arguments.
 
 Pure Python (no numpy); about 10 minutes for every track on the three backends on lavapipe.
 """
@@ -216,6 +218,7 @@ def measure_track(vkspline, track, backends, samples_per_segment, log):
     lo = [min(c["hull_box"]["min"][i] for c in curves) for i in range(3)]
     hi = [max(c["hull_box"]["max"][i] for c in curves) for i in range(3)]
     diag = math.sqrt(sum((h - l) ** 2 for h, l in zip(hi, lo)))
+    magnitude = max(max(abs(x) for x in lo), max(abs(x) for x in hi))
     length = sum(c["length"] for c in curves)
     closed = {c["curve"]: c["closed"] for c in curves}
     segments = {c["curve"]: c["segments"] for c in curves}
@@ -229,7 +232,7 @@ def measure_track(vkspline, track, backends, samples_per_segment, log):
         for setting in settings:
             ideal = None
             row = {"track": os.path.basename(track), "mode": mode, "setting": setting,
-                   "backends": {}}
+                   "backends": {}, "magnitude": magnitude}
             for backend in backends:
                 started = time.time()
                 code, out, err = run([vkspline, "tessellate", track, flag, repr(setting),
@@ -307,7 +310,7 @@ def table(results, backends):
 def summary(results, backends):
     """The worst count ratio and worst guarantee ratio of each (mode, setting index)."""
     out = ["| mode | setting | guarantee | " +
-           " | ".join(f"{b}: lines / ideal (worst track)" for b in backends) +
+           " | ".join(f"{b}: lines / ideal over the tracks" for b in backends) +
            " | worst measured (all tracks, backends) |",
            "|" + "---|" * (4 + len(backends))]
     groups = {}
@@ -329,7 +332,13 @@ def summary(results, backends):
             ratios = [(x["backends"][b]["lines"] / x["ideal"], x["track"]) for x in rows
                       if b in x["backends"] and "lines" in x["backends"][b] and x["ideal"]]
             refused = sum(1 for x in rows if "refused" in x["backends"].get(b, {}))
-            text = f"{max(ratios)[0]:.2f} ({max(ratios)[1]})" if ratios else "-"
+            if ratios:
+                ordered = sorted(r for r, _ in ratios)
+                middle = ordered[len(ordered) // 2] if len(ordered) % 2 else \
+                    0.5 * (ordered[len(ordered) // 2 - 1] + ordered[len(ordered) // 2])
+                text = f"median {middle:.2f}, worst {max(ratios)[0]:.2f} ({max(ratios)[1]})"
+            else:
+                text = "-"
             if refused:
                 text += f"; refused on {refused}"
             cells.append(text)
@@ -347,6 +356,9 @@ def violations(results):
             if "worst" not in v:
                 continue
             limit = {"max-length": 1 + 1e-5, "tolerance": 1 + 1e-3, "screen": 1 + 1e-3}.get(r["mode"])
+            if limit and b != "cpu" and r["mode"] != "screen":
+                # float32 vertices: each end rounded (8 ulp of the largest coordinate each)
+                limit += 16.0 * 2.0 ** -24 * r["magnitude"] / r["setting"]
             if limit and v["worst"] > limit:
                 bad.append(f"{r['track']} {r['mode']} {r['setting']:g} {b}: worst {v['worst']:.6f}")
     return bad
