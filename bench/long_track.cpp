@@ -94,7 +94,8 @@ namespace {
 // Each segment's continuous count at parameter 1, so that the bisection costs a division
 // and a square root per segment: MaxLength's S(1) (count S(1) / L), Flatness's
 // 3/4 max |second difference| (count sqrt(c / T)), ScreenFlatness's R2 / 8 (count
-// sqrt(c / T)). The exact counts come from core/subdivision.hpp's functions at the end.
+// sqrt(c / T)). The exact counts come from core/subdivision.hpp's functions at the end
+// (Flatness: the density rule's, bisected once more below Wang's first guess).
 std::vector<double> unit_counts(const LongTrack& track, SubdivisionMode mode) {
   std::vector<double> c(track.reference.segment_count());
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -138,7 +139,7 @@ std::uint64_t exact_count(const LongTrack& track, SubdivisionMode mode, double p
         total += max_length_count(b, p);
         break;
       case SubdivisionMode::Flatness:
-        total += flatness_count(b, p);
+        total += flatness_table(b, p).lines;  // the density rule (at most Wang's count)
         break;
       case SubdivisionMode::ScreenFlatness: {
         const ScreenBound bound = screen_bound(b, track.camera);
@@ -180,7 +181,22 @@ const CalibratedOptions& calibrated_options(const LongTrack& track, SubdivisionM
       hi = mid;
     }
   }
-  const double p = std::exp(hi);
+  double p = std::exp(hi);
+  if (mode == SubdivisionMode::Flatness) {
+    // Wang's closed form found p; the density rule asks at most as many lines at the same T
+    // (about 15 % fewer on this track), so the T that gives the target is at most p: bisect
+    // the exact counts below it (30 steps of one table a segment).
+    double flo = std::log(p) - std::log(16.0), fhi = std::log(p);
+    for (int step = 0; step < 30; ++step) {
+      const double mid = 0.5 * (flo + fhi);
+      if (exact_count(track, mode, std::exp(mid)) > target_vertices) {
+        flo = mid;
+      } else {
+        fhi = mid;
+      }
+    }
+    p = std::exp(fhi);
+  }
   out.predicted_vertices = exact_count(track, mode, p);
   switch (mode) {  // no default: a new mode says which parameter the bisection found
     case SubdivisionMode::MaxLength:
