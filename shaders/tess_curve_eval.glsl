@@ -36,12 +36,6 @@ void main() {
   te_normal = vec3(0.0);  // lines are drawn unlit
 
 #ifdef VKS_TESS_CAPTURE
-  uint slot, segment;
-  if (capture_slot(k, n, i, slot, segment)) {
-    capture[slot].segment = segment;
-    capture[slot].u = u;
-    capture[slot].position = float[3](p.x, p.y, p.z);
-    capture[slot].derivative = float[3](d.x, d.y, d.z);
-  }
+  capture_vertex(k, n, i, u, p, d);
 #endif
 }

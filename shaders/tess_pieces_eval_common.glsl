@@ -7,26 +7,7 @@
 #define VKS_SUBDIVIDE_NOT_COMPUTE 1
 #include "tess_pieces_common.glsl"
 
-layout(location = 0) out vec3 te_normal;
-
-layout(std430, set = 0, binding = VKS_TESS_BINDING_SEGMENTS) readonly buffer Segments {
-  TessSegment segments[];
-};
-#ifdef VKS_TESS_CAPTURE
-layout(std430, set = 0, binding = VKS_TESS_BINDING_CAPTURE) writeonly buffer Capture {
-  VKS_TESS_CAPTURE_RECORD capture[];
-};
-
-// As tess_eval_common.glsl's capture_slot: vertex i of piece k (whose count this patch took
-// as n) at its slot, named VKS_TESS_MISMATCH where n differs from the count pass's; false
-// past the piece's slots.
-bool capture_slot(uint k, uint n, uint i, out uint slot, out uint segment) {
-  const TessSegment counted = segments[k];
-  slot = counted.slot_offset + i;
-  segment = counted.count == n ? k : VKS_TESS_MISMATCH;
-  return i <= counted.count;
-}
-#endif
+#include "tess_capture.glsl"
 
 // Vertex i of piece k's n: u from the plan (tess_piece_u, the emit pass's break points) and
 // C(u), C'(u) as subdivide_pieces_emit.comp evaluates them (piece_evaluate). The end vertex

@@ -6,6 +6,7 @@
 // cusp fallback of the frame (the second derivative where C' vanishes) is not available
 // here (piece_evaluate gives C and C'): a vanishing C' falls back to the up vector's frame.
 #define VKS_TESS_CAPTURE_RECORD TubeVertex
+#define VKS_TESS_TUBE 1
 #include "tess_pieces_eval_common.glsl"
 #include "tess_tube_frame.glsl"
 
@@ -13,13 +14,6 @@ layout(quads, equal_spacing, ccw) in;
 
 layout(location = 0) patch in uvec4 tp_info;
 layout(location = 1) patch in uint tp_plan[VKS_TESS_PIECE_PLAN_WORDS];
-
-layout(std430, set = 0, binding = VKS_TESS_BINDING_PROFILE) readonly buffer Profile {
-  vec4 profile[];  // xy: the point in (side, up) coordinates, zw: its normal
-};
-layout(std430, set = 0, binding = VKS_TESS_BINDING_FRAMES) readonly buffer Frames {
-  vec4 frames[];  // knot normals: S + 1 (open) or S (closed)
-};
 
 void main() {
   const uint k = tp_info.x;
@@ -51,14 +45,6 @@ void main() {
   te_normal = normal;
 
 #ifdef VKS_TESS_CAPTURE
-  uint slot, segment;
-  if (capture_slot(k, n, i, slot, segment)) {
-    const uint record = slot * (r + 1u) + j;
-    capture[record].segment = segment;
-    capture[record].u = u;
-    capture[record].around = j;
-    capture[record].position = float[3](position.x, position.y, position.z);
-    capture[record].normal = float[3](normal.x, normal.y, normal.z);
-  }
+  capture_vertex(k, n, i, r, j, u, position, normal);
 #endif
 }

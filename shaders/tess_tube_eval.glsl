@@ -10,6 +10,7 @@
 // linearly along the segment and projects it off the tangent: exact at the knots, so the
 // frames of neighbouring segments meet.
 #define VKS_TESS_CAPTURE_RECORD TubeVertex
+#define VKS_TESS_TUBE 1
 #include "tess_eval_common.glsl"
 
 layout(quads, equal_spacing, ccw) in;
@@ -20,13 +21,6 @@ layout(location = 4) patch in vec3 tp_start_tangent;
 layout(location = 5) patch in vec3 tp_end_tangent;
 layout(location = 6) patch in uint tp_end_shared;
 layout(location = 7) patch in float tp_speed[VKS_SPEED_BOUND_PIECES];
-
-layout(std430, set = 0, binding = VKS_TESS_BINDING_PROFILE) readonly buffer Profile {
-  vec4 profile[];  // xy: the point in (side, up) coordinates, zw: its normal
-};
-layout(std430, set = 0, binding = VKS_TESS_BINDING_FRAMES) readonly buffer Frames {
-  vec4 frames[];  // knot normals: S + 1 (open) or S (closed)
-};
 
 #include "tess_tube_frame.glsl"
 
@@ -77,14 +71,6 @@ void main() {
   te_normal = normal;
 
 #ifdef VKS_TESS_CAPTURE
-  uint slot, segment;
-  if (capture_slot(k, n, i, slot, segment)) {
-    const uint record = slot * (r + 1u) + j;
-    capture[record].segment = segment;
-    capture[record].u = u;
-    capture[record].around = j;
-    capture[record].position = float[3](position.x, position.y, position.z);
-    capture[record].normal = float[3](normal.x, normal.y, normal.z);
-  }
+  capture_vertex(k, n, i, r, j, u, position, normal);
 #endif
 }

@@ -1,4 +1,4 @@
-// A tube's frame at a curve point, shared by the tube evaluation shaders of the uniform cubics
+// A tube's cross-section and knot-normal buffers, and its frame at a curve point, shared by the tube evaluation shaders of the uniform cubics
 // (tess_tube_eval.glsl) and of pieces (tess_pieces_tube_eval.glsl): side and up, orthonormal
 // and orthogonal to the unit tangent. VKS_TESS_FRAME_UP projects `up_vector` off the tangent
 // (the coordinate axis least aligned with the tangent where they are parallel, the second
@@ -6,6 +6,14 @@
 // `knot_normal` (the engine's normals interpolated along the segment) off the tangent.
 #ifndef VKSPLINE_TESS_TUBE_FRAME_GLSL
 #define VKSPLINE_TESS_TUBE_FRAME_GLSL
+
+// The tube's inputs beside the patch, the same for both paths.
+layout(std430, set = 0, binding = VKS_TESS_BINDING_PROFILE) readonly buffer Profile {
+  vec4 profile[];  // xy: the point in (side, up) coordinates, zw: its normal
+};
+layout(std430, set = 0, binding = VKS_TESS_BINDING_FRAMES) readonly buffer Frames {
+  vec4 frames[];  // knot normals: S + 1 (open) or S (closed)
+};
 
 vec3 least_aligned_axis(vec3 t) {
   const vec3 a = abs(t);
