@@ -29,6 +29,7 @@
 #include "nurbs_cases.hpp"
 #include "pieces_bound.hpp"
 #include "pieces_fixture.hpp"
+#include "subdivision_comparison.hpp"
 #include "subdivision_report.hpp"
 #include "vkspline/core/catmull_rom_param.hpp"
 #include "vkspline/core/error.hpp"
@@ -41,45 +42,6 @@
 namespace vks::gpu_test {
 namespace {
 
-// The test's own recursion in double on the reference pieces, recording for every decision
-// whether float32 could take it the other way.
-struct Recursion {
-  std::vector<std::vector<double>> u;  // per piece
-  std::vector<bool> ambiguous;         // per piece
-  std::size_t at_limit = 0;
-  std::size_t decisions = 0;
-  std::size_t ambiguous_decisions = 0;
-};
-
-void recurse(const PiecesBound& bound, std::size_t k, double u0, double u1, std::uint32_t depth,
-             const SubdivisionOptions& options, Recursion& out, bool& hit) {
-  const PiecesBound::Sample a = bound.at_parameter(k, static_cast<float>(u0));
-  const PiecesBound::Sample b = bound.at_parameter(k, static_cast<float>(u1));
-  Fl3 chord;
-  for (int j = 0; j < 3; ++j) {
-    chord[static_cast<std::size_t>(j)] =
-        Fl{b.position[j], b.position_bound[j]} - Fl{a.position[j], a.position_bound[j]};
-  }
-  const Fl d = length_of(chord);
-  const double l_error =
-      std::abs(static_cast<double>(static_cast<float>(options.length)) - options.length);
-  ++out.decisions;
-  if (std::abs(d.v - options.length) <= d.e + l_error) {
-    out.ambiguous[k] = true;
-    ++out.ambiguous_decisions;
-  }
-  if (glm::length(b.position - a.position) > options.length) {
-    if (depth < options.max_depth) {
-      const double um = 0.5 * (u0 + u1);
-      recurse(bound, k, u0, um, depth + 1, options, out, hit);
-      recurse(bound, k, um, u1, depth + 1, options, out, hit);
-      return;
-    }
-    hit = true;
-  }
-  out.u[k].push_back(u0);
-}
-
 // The GPU's vertices of a recursive subdivision of `bound`'s pieces (in the GPU's frame)
 // against the test's recursion and the CPU reference on `exact`.
 SubdivisionReport compare_pieces_recursive(const PiecesBound& bound,
@@ -89,14 +51,14 @@ SubdivisionReport compare_pieces_recursive(const PiecesBound& bound,
                                            const gpu::GpuSubdivisionSummary& summary,
                                            const std::string& label) {
   const std::size_t pieces = bound.piece_count();
-  Recursion expected;
-  expected.u.resize(pieces);
-  expected.ambiguous.assign(pieces, false);
-  for (std::size_t k = 0; k < pieces; ++k) {
-    bool hit = false;
-    recurse(bound, k, 0.0, 1.0, 0, options, expected, hit);
-    expected.at_limit += hit ? 1 : 0;
-  }
+  // Points where the GPU evaluates them: at float(u) (exact: u is dyadic, depth <= 24).
+  const RecursionMirror expected = mirror_recursion(
+      pieces,
+      [&](std::size_t k, double u) {
+        const PiecesBound::Sample s = bound.at_parameter(k, static_cast<float>(u));
+        return MirrorPoint{s.position, s.position_bound};
+      },
+      options);
   SubdivisionReport report;
   report.segments = pieces;
   report.decisions = expected.decisions;

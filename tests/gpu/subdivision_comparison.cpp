@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <glm/geometric.hpp>
 
 #include "error_bound.hpp"
@@ -26,24 +27,16 @@ double norm(const Vec3& v) {
   return glm::length(v);
 }
 
-// The test's own recursion in double, recording for every decision whether float32 could
-// take it the other way.
-struct RecursionCase {
-  std::vector<std::vector<double>> u;  // per segment
-  std::vector<bool> ambiguous;         // per segment
-  std::size_t at_limit = 0;
-  std::size_t decisions = 0;
-  std::size_t ambiguous_decisions = 0;
-};
-
-void recurse(const ReferenceEvaluator& ref, const ErrorBound& bound, std::size_t k, double u0,
-             double u1, std::uint32_t depth, const SubdivisionOptions& options, RecursionCase& out,
-             bool& hit) {
-  const Vec3 p0 = ref.at(k, u0).position, p1 = ref.at(k, u1).position;
-  const Vec3 e0 = bound.at(k, u0).position, e1 = bound.at(k, u1).position;
+void recurse(const std::function<MirrorPoint(std::size_t, double)>& point, std::size_t k, double u0,
+             double u1, std::uint32_t depth, const SubdivisionOptions& options,
+             RecursionMirror& out, bool& hit) {
+  const MirrorPoint a = point(k, u0);
+  const MirrorPoint b = point(k, u1);
   Fl3 chord;
-  for (int j = 0; j < 3; ++j)
-    chord[static_cast<std::size_t>(j)] = Fl{p1[j], e1[j]} - Fl{p0[j], e0[j]};
+  for (int j = 0; j < 3; ++j) {
+    chord[static_cast<std::size_t>(j)] =
+        Fl{b.position[j], b.bound[j]} - Fl{a.position[j], a.bound[j]};
+  }
   const Fl d = length_of(chord);
   const double l_error =
       std::abs(static_cast<double>(static_cast<float>(options.length)) - options.length);
@@ -52,11 +45,11 @@ void recurse(const ReferenceEvaluator& ref, const ErrorBound& bound, std::size_t
     out.ambiguous[k] = true;
     ++out.ambiguous_decisions;
   }
-  if (glm::length(p1 - p0) > options.length) {
+  if (glm::length(b.position - a.position) > options.length) {
     if (depth < options.max_depth) {
       const double um = 0.5 * (u0 + u1);
-      recurse(ref, bound, k, u0, um, depth + 1, options, out, hit);
-      recurse(ref, bound, k, um, u1, depth + 1, options, out, hit);
+      recurse(point, k, u0, um, depth + 1, options, out, hit);
+      recurse(point, k, um, u1, depth + 1, options, out, hit);
       return;
     }
     hit = true;
@@ -66,7 +59,22 @@ void recurse(const ReferenceEvaluator& ref, const ErrorBound& bound, std::size_t
 
 }  // namespace
 
-// mode's guarantee on the GPU output. `label` names the case in failure texts.
+RecursionMirror mirror_recursion(std::size_t segments,
+                                 const std::function<MirrorPoint(std::size_t, double)>& point,
+                                 const SubdivisionOptions& options) {
+  RecursionMirror out;
+  out.u.resize(segments);
+  out.ambiguous.assign(segments, false);
+  for (std::size_t k = 0; k < segments; ++k) {
+    bool hit = false;
+    recurse(point, k, 0.0, 1.0, 0, options, out, hit);
+    out.at_limit += hit ? 1 : 0;
+  }
+  return out;
+}
+
+// A bounded mode against the CPU reference under the ambiguity policy, and the mode's
+// guarantee on the GPU output. `label` names the case in failure texts.
 SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions& options,
                                   const std::vector<GpuVertex>& gpu, const std::string& label) {
   const ReferenceEvaluator ref(spline);
@@ -291,14 +299,12 @@ SubdivisionReport compare_recursive(const Spline& spline, const SubdivisionOptio
   const ReferenceEvaluator ref(spline);
   const ErrorBound bound(spline);
   const std::size_t segments = ref.segment_count();
-  RecursionCase expected;
-  expected.u.resize(segments);
-  expected.ambiguous.assign(segments, false);
-  for (std::size_t k = 0; k < segments; ++k) {
-    bool hit = false;
-    recurse(ref, bound, k, 0.0, 1.0, 0, options, expected, hit);
-    expected.at_limit += hit ? 1 : 0;
-  }
+  const RecursionMirror expected = mirror_recursion(
+      segments,
+      [&](std::size_t k, double u) {
+        return MirrorPoint{ref.at(k, u).position, bound.at(k, u).position};
+      },
+      options);
   // The emulation is the CPU reference's algorithm: check that it is.
   const Subdivision cpu = subdivide(ref, spline.spec().closed, options);
   SubdivisionReport report;

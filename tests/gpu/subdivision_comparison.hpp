@@ -9,6 +9,8 @@
 // set, bit for bit); an ambiguous one may differ and is counted (subdivision_report.hpp).
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,26 @@ namespace vks::gpu_test {
 // `label` names the case in failure texts.
 SubdivisionReport compare_bounded(const Spline& spline, const SubdivisionOptions& options,
                                   const std::vector<gpu::GpuVertex>& gpu, const std::string& label);
+
+// The test's own Recursive subdivision in double, recording for every split decision whether
+// float32 could take it the other way: `point(k, u)` gives the curve's point of segment k at u
+// and the per-coordinate bound of its float32 evaluation, the chord's running error analysis
+// (float_rounding.hpp) adds its own roundings, and a decision is ambiguous where |d - L| is
+// within that bound plus L's own rounding. Shared by the uniform cubics' and the pieces' tests.
+struct RecursionMirror {
+  std::vector<std::vector<double>> u;  // per segment: the break points, in order
+  std::vector<bool> ambiguous;         // per segment: some decision was ambiguous
+  std::size_t at_limit = 0;            // segments where the depth limit stopped a split
+  std::size_t decisions = 0;
+  std::size_t ambiguous_decisions = 0;
+};
+struct MirrorPoint {
+  Vec3 position{0.0};
+  Vec3 bound{0.0};
+};
+RecursionMirror mirror_recursion(std::size_t segments,
+                                 const std::function<MirrorPoint(std::size_t, double)>& point,
+                                 const SubdivisionOptions& options);
 
 // Recursive: the u set of the test's own recursion in double (itself checked against
 // vks::subdivide) outside ambiguous split decisions, positions within the evaluator's bound,
