@@ -104,8 +104,8 @@ class TranslatedPieces {
     PiecesBound::Sample out;
     const CurvePoint reference = rational_de_casteljau(pieces_[k], ut);
     out.derivative = reference.d1;
-    const auto value = levels(t.points, ut);
-    const auto mag = levels(t.magnitude, ut);
+    const auto value = de_casteljau_levels(t.points, ut);
+    const auto mag = de_casteljau_levels(t.magnitude, ut);
     const double g3 = gamma(3);
     const Vec4& a = value[P][0];
     const Vec4 ea = t.error + p * g3 * mag[P][0];
@@ -152,16 +152,6 @@ class TranslatedPieces {
     return Vec4(std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w));
   }
   static Vec3 abs3(const Vec3& v) { return Vec3(std::abs(v.x), std::abs(v.y), std::abs(v.z)); }
-  static std::vector<std::vector<Vec4>> levels(const std::vector<Vec4>& q, double u) {
-    std::vector<std::vector<Vec4>> out{q};
-    for (std::size_t r = 1; r < q.size(); ++r) {
-      const std::vector<Vec4>& prev = out.back();
-      std::vector<Vec4> next(prev.size() - 1);
-      for (std::size_t i = 0; i < next.size(); ++i) next[i] = (1.0 - u) * prev[i] + u * prev[i + 1];
-      out.push_back(std::move(next));
-    }
-    return out;
-  }
   void add(const std::vector<Vec4>& q, const Vec4& e) {
     pieces_.push_back(q);
     r2_.push_back(rational_bound(q).r2);

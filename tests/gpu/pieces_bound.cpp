@@ -33,18 +33,6 @@ double knot_difference_error(double a, double b) {
   return gamma(2) + 4.0 * kU * kU * (std::abs(a) + std::abs(b)) / std::abs(a - b);
 }
 
-// de Casteljau levels at u: level[r][i], r = 0..p.
-std::vector<std::vector<Vec4>> levels(const std::vector<Vec4>& q, double u) {
-  std::vector<std::vector<Vec4>> out{q};
-  for (std::size_t r = 1; r < q.size(); ++r) {
-    const std::vector<Vec4>& prev = out.back();
-    std::vector<Vec4> next(prev.size() - 1);
-    for (std::size_t i = 0; i < next.size(); ++i) next[i] = (1.0 - u) * prev[i] + u * prev[i + 1];
-    out.push_back(std::move(next));
-  }
-  return out;
-}
-
 // The Catmull-Rom piece for given intervals (the library's), and the magnitudes of the two
 // tangent terms of its inner points (catmull_rom_param.cpp's formula), for the arithmetic's
 // error.
@@ -202,8 +190,8 @@ PiecesBound::Sample PiecesBound::bound(std::size_t k, double u, double ut) const
 
   std::vector<Vec4> magnitude(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) magnitude[i] = abs4(q[i]);
-  const auto value = levels(q, ut);
-  const auto mag = levels(magnitude, ut);
+  const auto value = de_casteljau_levels(q, ut);
+  const auto mag = de_casteljau_levels(magnitude, ut);
   const Vec4& e_pc = errors_[k];
   const double g3 = gamma(3);
   const auto P = static_cast<std::size_t>(p);
@@ -252,6 +240,17 @@ std::vector<Vec4> gpu_piece(std::span<const glm::vec4> all, int degree, std::siz
   const auto stride = static_cast<std::size_t>(degree + 1);
   std::vector<Vec4> out(stride);
   for (std::size_t j = 0; j < stride; ++j) out[j] = Vec4(all[k * stride + j]);
+  return out;
+}
+
+std::vector<std::vector<Vec4>> de_casteljau_levels(const std::vector<Vec4>& q, double u) {
+  std::vector<std::vector<Vec4>> out{q};
+  for (std::size_t r = 1; r < q.size(); ++r) {
+    const std::vector<Vec4>& prev = out.back();
+    std::vector<Vec4> next(prev.size() - 1);
+    for (std::size_t i = 0; i < next.size(); ++i) next[i] = (1.0 - u) * prev[i] + u * prev[i + 1];
+    out.push_back(std::move(next));
+  }
   return out;
 }
 

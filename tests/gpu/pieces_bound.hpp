@@ -85,4 +85,8 @@ class PiecesBound {
 // Piece k's GPU points out of ResidentPieces::read_pieces(), as double.
 std::vector<Vec4> gpu_piece(std::span<const glm::vec4> all, int degree, std::size_t k);
 
+// The de Casteljau levels of homogeneous points q at u, in double: level[r][i], r = 0..p
+// (level[p][0] is the point; the bounds above run the same recursion on magnitudes).
+std::vector<std::vector<Vec4>> de_casteljau_levels(const std::vector<Vec4>& q, double u);
+
 }  // namespace vks::gpu_test
